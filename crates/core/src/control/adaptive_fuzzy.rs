@@ -1,0 +1,193 @@
+//! The paper's adaptive fuzzy logic controller (Section 3, Theorem 3, Algorithm 1).
+
+use super::linalg::{check_spd, quad_form};
+use super::{Controller, StepInput};
+use crate::error::check;
+use crate::fuzzy::grid::{GridFls, MAX_INPUTS};
+use crate::Error;
+use alloc::{boxed::Box, format, vec::Vec};
+
+/// u = Psi-hat(E)^T Theta-hat (eq. 14) with Theta-hat' = -Gamma Psi-hat E1 (eq. 16),
+/// E1 = B^T P E, B = [0 .. 0 b-hat]^T; the fuzzy system's inputs are the tracking errors
+/// e_1 .. e_n, so P is n x n with n the number of inputs.
+#[derive(Clone, Debug)]
+pub struct AdaptiveFuzzyController {
+    fls: GridFls,
+    /// P (row-major n x n), the solution of A^T P + P A = -Q (eq. 8).
+    p: Vec<f64>,
+    b_hat: f64,
+    /// B^T P: E1 = e1_weights . E.
+    e1_weights: Vec<f64>,
+    /// Gamma = diag(gamma_l), one per rule.
+    gamma: Vec<f64>,
+    theta0: Vec<f64>,
+    theta: Vec<f64>,
+    last_e1: f64,
+    last_v: f64,
+}
+
+impl AdaptiveFuzzyController {
+    /// `gamma`: one value for every rule, or one per rule; `theta0`: Theta-hat(0), one per rule.
+    pub fn new(fls: GridFls, p: Vec<f64>, b_hat: f64, gamma: Vec<f64>, theta0: Vec<f64>) -> crate::Result<Self> {
+        let n = fls.n_inputs();
+        let r = fls.n_rules();
+        check_spd("p", &p, n)?;
+        check::positive("b_hat", b_hat)?;
+        let gamma = match gamma.len() {
+            1 => alloc::vec![gamma[0]; r],
+            k if k == r => gamma,
+            k => return Err(Error::new("gamma", format!("must have 1 or {r} (one per rule) values, got {k}"))),
+        };
+        if let Some(i) = gamma.iter().position(|g| !(g.is_finite() && *g > 0.0)) {
+            return Err(Error::new("gamma", format!("must be > 0, got {} (rule {i})", gamma[i])));
+        }
+        check::len("theta0", &theta0, r)?;
+        check::all_finite("theta0", &theta0)?;
+        let e1_weights = (0..n).map(|j| b_hat * p[(n - 1) * n + j]).collect();
+        Ok(AdaptiveFuzzyController {
+            fls,
+            p,
+            b_hat,
+            e1_weights,
+            gamma,
+            theta: theta0.clone(),
+            theta0,
+            last_e1: 0.0,
+            last_v: 0.0,
+        })
+    }
+
+    pub fn fls(&self) -> &GridFls {
+        &self.fls
+    }
+    pub fn p(&self) -> &[f64] {
+        &self.p
+    }
+    pub fn b_hat(&self) -> f64 {
+        self.b_hat
+    }
+    pub fn gamma(&self) -> &[f64] {
+        &self.gamma
+    }
+    pub fn theta0(&self) -> &[f64] {
+        &self.theta0
+    }
+
+    #[inline]
+    fn monitors(&mut self, e: &[f64]) -> f64 {
+        let e1: f64 = self.e1_weights.iter().zip(e).map(|(a, b)| a * b).sum();
+        self.last_e1 = e1;
+        self.last_v = 0.5 * quad_form(&self.p, e);
+        e1
+    }
+}
+
+impl Controller for AdaptiveFuzzyController {
+    fn params(&self) -> &[f64] {
+        &self.theta
+    }
+    fn params_mut(&mut self) -> &mut [f64] {
+        &mut self.theta
+    }
+
+    fn evaluate(&mut self, input: &StepInput<'_>, theta_dot: &mut [f64]) -> crate::Result<f64> {
+        let mut idx = [0usize; 1 << MAX_INPUTS];
+        let mut w = [0.0f64; 1 << MAX_INPUTS];
+        self.fls.active(input.e, &mut idx, &mut w)?;
+        let e1 = self.monitors(input.e);
+        theta_dot.iter_mut().for_each(|v| *v = 0.0);
+        let mut u = 0.0;
+        for c in 0..self.fls.n_active() {
+            let l = idx[c];
+            u += w[c] * self.theta[l];
+            theta_dot[l] -= self.gamma[l] * w[c] * e1;
+        }
+        Ok(u)
+    }
+
+    #[inline]
+    fn step(&mut self, input: &StepInput<'_>, ts: f64) -> crate::Result<f64> {
+        let mut idx = [0usize; 1 << MAX_INPUTS];
+        let mut w = [0.0f64; 1 << MAX_INPUTS];
+        self.fls.active(input.e, &mut idx, &mut w)?;
+        let e1 = self.monitors(input.e);
+        let k = self.fls.n_active();
+        let mut u = 0.0;
+        for c in 0..k {
+            u += w[c] * self.theta[idx[c]];
+        }
+        // Algorithm 1, steps 5-6: Theta-hat += Ts * (-Gamma Psi-hat E1), after u (eq. 14).
+        let s = -e1 * ts;
+        for c in 0..k {
+            let l = idx[c];
+            self.theta[l] += self.gamma[l] * w[c] * s;
+        }
+        Ok(u)
+    }
+
+    fn e1(&self) -> f64 {
+        self.last_e1
+    }
+    fn lyapunov(&self) -> f64 {
+        self.last_v
+    }
+    fn reset(&mut self) {
+        self.theta.copy_from_slice(&self.theta0);
+        self.last_e1 = 0.0;
+        self.last_v = 0.0;
+    }
+    fn box_clone(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fuzzy::{TNorm, TriangularPartition};
+    use alloc::vec;
+
+    fn ctl() -> AdaptiveFuzzyController {
+        let fls = GridFls::new(
+            vec![TriangularPartition::uniform(5, 0.5).unwrap(), TriangularPartition::uniform(5, 2.0).unwrap()],
+            TNorm::AlgebraicProduct,
+        )
+        .unwrap();
+        AdaptiveFuzzyController::new(fls, vec![2.0, 0.5, 0.5, 1.0], 1.5, vec![10.0], vec![0.1; 25]).unwrap()
+    }
+
+    #[test]
+    fn one_step_is_minus_gamma_psi_e1_ts() {
+        let mut c = ctl();
+        let e = [0.13, -0.4];
+        let mut psi = vec![0.0; 25];
+        c.fls().regressor(&e, &mut psi).unwrap();
+        let before = c.params().to_vec();
+        let input = StepInput { t: 0.0, y: &[0.0, 0.0], reference: &[0.0; 3], e: &e };
+        let u = c.step(&input, 1e-3).unwrap();
+        let e1 = 1.5 * (0.5 * e[0] + 1.0 * e[1]);
+        assert!((u - 0.1).abs() < 1e-15);
+        for l in 0..25 {
+            let want = before[l] - 10.0 * psi[l] * e1 * 1e-3;
+            assert!((c.params()[l] - want).abs() < 1e-15, "rule {l}");
+        }
+        // evaluate gives the same rate without moving theta
+        let mut c2 = ctl();
+        let mut rate = vec![0.0; 25];
+        c2.evaluate(&input, &mut rate).unwrap();
+        for l in 0..25 {
+            assert!((rate[l] + 10.0 * psi[l] * e1).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn validation() {
+        let fls = ctl().fls().clone();
+        let e = AdaptiveFuzzyController::new(fls.clone(), vec![1.0, 2.0, 2.0, 1.0], 1.0, vec![1.0], vec![0.0; 25]).unwrap_err();
+        assert_eq!(e.to_string(), "p: must be positive definite");
+        let e = AdaptiveFuzzyController::new(fls.clone(), vec![1.0, 0.0, 0.0, 1.0], 1.0, vec![0.0], vec![0.0; 25]).unwrap_err();
+        assert!(e.to_string().starts_with("gamma: must be > 0, got 0"), "{e}");
+        let e = AdaptiveFuzzyController::new(fls, vec![1.0, 0.0, 0.0, 1.0], 1.0, vec![1.0], vec![0.0; 3]).unwrap_err();
+        assert_eq!(e.to_string(), "theta0: must have 25 elements, got 3");
+    }
+}

@@ -1,0 +1,43 @@
+//! Controllers and their adaptation laws.
+
+pub mod adaptive_fuzzy;
+pub mod linalg;
+
+pub use adaptive_fuzzy::AdaptiveFuzzyController;
+
+use alloc::boxed::Box;
+
+/// What a controller sees at one evaluation.
+#[derive(Clone, Copy, Debug)]
+pub struct StepInput<'a> {
+    /// Time (s).
+    pub t: f64,
+    /// Measured plant state (after noise and quantisation), length = plant dimension.
+    pub y: &'a [f64],
+    /// Reference x*_1 .. x*_n followed by x*_n' (length n + 1), n the tracked order.
+    pub reference: &'a [f64],
+    /// Tracking error e = x - x* on the tracked states (length n).
+    pub e: &'a [f64],
+}
+
+/// A feedback controller, possibly adaptive, with its adaptive parameters Theta-hat exposed so
+/// that the loop can either hold them (sampled-data mode, [`step`](Controller::step)) or
+/// integrate them with the plant (continuous mode, [`evaluate`](Controller::evaluate)).
+pub trait Controller: Send {
+    /// The adapted parameters Theta-hat (empty for a fixed controller).
+    fn params(&self) -> &[f64];
+    fn params_mut(&mut self) -> &mut [f64];
+    /// Control output at the current parameters, and the adaptation law's rate
+    /// Theta-hat' into `theta_dot` (length `params().len()`). Updates the monitors.
+    fn evaluate(&mut self, input: &StepInput<'_>, theta_dot: &mut [f64]) -> crate::Result<f64>;
+    /// One control period of sampled-data operation (Algorithm 1, steps 3-6): the output at
+    /// the current parameters, then Theta-hat <- Theta-hat + Ts Theta-hat'.
+    fn step(&mut self, input: &StepInput<'_>, ts: f64) -> crate::Result<f64>;
+    /// E1 = B^T P E at the last evaluation (0 for controllers without one).
+    fn e1(&self) -> f64;
+    /// The controller's Lyapunov monitor at the last evaluation.
+    fn lyapunov(&self) -> f64;
+    /// Back to the initial parameters.
+    fn reset(&mut self);
+    fn box_clone(&self) -> Box<dyn Controller>;
+}

@@ -1,0 +1,204 @@
+//! Zero-order (singleton consequent) fuzzy system on a grid of triangular partitions,
+//! eq. (11)-(13): one rule per cell of the grid, rule `l` firing with
+//! mu_l = T(mu_{F_1^l}(x_1), ..., mu_{F_p^l}(x_p)); the regressor is Psi-hat_l = mu_l / sum mu_l
+//! (eq. 13) and the output Psi-hat^T Theta-hat (eq. 12).
+//!
+//! Since each partition has at most two non-zero sets at any input, at most 2^p rules fire:
+//! evaluation visits those corners only. Rules are numbered in C order of the set indices
+//! (input 0 slowest): l = sum_k i_k * stride_k, stride_{p-1} = 1.
+
+use super::{TNorm, TriangularPartition};
+use crate::Error;
+use alloc::{format, vec::Vec};
+
+/// Most inputs a grid system takes (2^8 = 256 firing rules at most).
+pub const MAX_INPUTS: usize = 8;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridFls {
+    partitions: Vec<TriangularPartition>,
+    strides: Vec<usize>,
+    tnorm: TNorm,
+    n_rules: usize,
+}
+
+impl GridFls {
+    pub fn new(partitions: Vec<TriangularPartition>, tnorm: TNorm) -> crate::Result<Self> {
+        let p = partitions.len();
+        if p == 0 || p > MAX_INPUTS {
+            return Err(Error::new("partitions", format!("needs 1 to {MAX_INPUTS} inputs, got {p}")));
+        }
+        let mut strides = alloc::vec![1usize; p];
+        for k in (0..p - 1).rev() {
+            strides[k] = strides[k + 1] * partitions[k + 1].len();
+        }
+        let n_rules = strides[0] * partitions[0].len();
+        Ok(GridFls { partitions, strides, tnorm, n_rules })
+    }
+
+    pub fn n_inputs(&self) -> usize {
+        self.partitions.len()
+    }
+
+    pub fn n_rules(&self) -> usize {
+        self.n_rules
+    }
+
+    /// Number of rules that can fire at once: 2^p.
+    pub fn n_active(&self) -> usize {
+        1 << self.partitions.len()
+    }
+
+    pub fn partitions(&self) -> &[TriangularPartition] {
+        &self.partitions
+    }
+
+    pub fn tnorm(&self) -> TNorm {
+        self.tnorm
+    }
+
+    /// The firing rules at `x`: writes 2^p rule indices and their normalised weights
+    /// (Psi-hat entries, eq. 13) into `idx` and `w` (each at least [`n_active`](Self::n_active)
+    /// long). Entries may repeat an index with weight 0 on a shoulder; all other regressor
+    /// entries are 0. A NaN input is an error naming the input.
+    #[inline]
+    pub fn active(&self, x: &[f64], idx: &mut [usize], w: &mut [f64]) -> crate::Result<()> {
+        let p = self.partitions.len();
+        debug_assert!(x.len() >= p);
+        let mut cell = [(0usize, 0.0f64); MAX_INPUTS];
+        for k in 0..p {
+            if x[k].is_nan() {
+                return Err(Error::new("input", format!("input {k} is NaN")));
+            }
+            cell[k] = self.partitions[k].locate(x[k]);
+        }
+        let corners = 1usize << p;
+        match self.tnorm {
+            TNorm::AlgebraicProduct => {
+                // product of partitions of unity: the weights already sum to one.
+                for c in 0..corners {
+                    let mut l = 0;
+                    let mut m = 1.0;
+                    for (k, &(i, wk)) in cell[..p].iter().enumerate() {
+                        if c >> k & 1 == 1 {
+                            l += (i + 1) * self.strides[k];
+                            m *= wk;
+                        } else {
+                            l += i * self.strides[k];
+                            m *= 1.0 - wk;
+                        }
+                    }
+                    idx[c] = l;
+                    w[c] = m;
+                }
+            }
+            t => {
+                let mut total = 0.0;
+                for c in 0..corners {
+                    let mut l = 0;
+                    let mut m = 1.0;
+                    for (k, &(i, wk)) in cell[..p].iter().enumerate() {
+                        let (j, mk) = if c >> k & 1 == 1 { (i + 1, wk) } else { (i, 1.0 - wk) };
+                        l += j * self.strides[k];
+                        m = if k == 0 { mk } else { t.apply(m, mk) };
+                    }
+                    idx[c] = l;
+                    w[c] = m;
+                    total += m;
+                }
+                // Every input has a set at membership >= 1/2, so the corner made of those has
+                // T >= 0 and for the continuous t-norms > 0; guard the degenerate ones.
+                if total > 0.0 {
+                    let inv = 1.0 / total;
+                    w[..corners].iter_mut().for_each(|v| *v *= inv);
+                } else {
+                    // bounded difference / drastic product can zero every corner: fall back on
+                    // the product weights so that the regressor stays a partition of unity.
+                    return self.product_fallback(&cell[..p], idx, w);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn product_fallback(&self, cell: &[(usize, f64)], idx: &mut [usize], w: &mut [f64]) -> crate::Result<()> {
+        for c in 0..1usize << cell.len() {
+            let mut l = 0;
+            let mut m = 1.0;
+            for (k, &(i, wk)) in cell.iter().enumerate() {
+                let (j, mk) = if c >> k & 1 == 1 { (i + 1, wk) } else { (i, 1.0 - wk) };
+                l += j * self.strides[k];
+                m *= mk;
+            }
+            idx[c] = l;
+            w[c] = m;
+        }
+        Ok(())
+    }
+
+    /// Dense regressor Psi-hat (eq. 13) into `out` (length n_rules).
+    pub fn regressor(&self, x: &[f64], out: &mut [f64]) -> crate::Result<()> {
+        let mut idx = [0usize; 1 << MAX_INPUTS];
+        let mut w = [0.0f64; 1 << MAX_INPUTS];
+        self.active(x, &mut idx, &mut w)?;
+        out.iter_mut().for_each(|v| *v = 0.0);
+        for c in 0..self.n_active() {
+            out[idx[c]] += w[c];
+        }
+        Ok(())
+    }
+
+    /// Output Psi-hat^T Theta-hat (eq. 12) for consequents `theta` (length n_rules).
+    #[inline]
+    pub fn output(&self, x: &[f64], theta: &[f64]) -> crate::Result<f64> {
+        let mut idx = [0usize; 1 << MAX_INPUTS];
+        let mut w = [0.0f64; 1 << MAX_INPUTS];
+        self.active(x, &mut idx, &mut w)?;
+        Ok((0..self.n_active()).map(|c| w[c] * theta[idx[c]]).sum())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use alloc::vec;
+    use proptest::prelude::*;
+
+    fn paper() -> GridFls {
+        GridFls::new(
+            vec![TriangularPartition::uniform(5, 0.5).unwrap(), TriangularPartition::uniform(5, 2.0).unwrap()],
+            TNorm::AlgebraicProduct,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn nan_is_an_error() {
+        let mut out = vec![0.0; 25];
+        let e = paper().regressor(&[0.0, f64::NAN], &mut out).unwrap_err();
+        assert_eq!(e.to_string(), "input: input 1 is NaN");
+    }
+
+    #[test]
+    fn rule_order_is_c_order() {
+        let g = paper();
+        let mut out = vec![0.0; 25];
+        g.regressor(&[-0.5, 2.0], &mut out).unwrap();
+        assert!((out[4] - 1.0).abs() < 1e-15, "{out:?}"); // (e1 set 0, e2 set 4)
+    }
+
+    proptest! {
+        #[test]
+        fn regressor_is_a_partition_of_unity(x0 in -1e3f64..1e3, x1 in -1e3f64..1e3, t in 0usize..7) {
+            let mut g = paper();
+            g.tnorm = TNorm::ALL[t];
+            let mut out = vec![0.0; 25];
+            g.regressor(&[x0 * 1e-3, x1], &mut out).unwrap();
+            prop_assert!(out.iter().all(|&v| v >= 0.0));
+            prop_assert!((out.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+            prop_assert!(out.iter().filter(|&&v| v != 0.0).count() <= 4);
+            g.regressor(&[x0, x1 * 1e6], &mut out).unwrap();
+            prop_assert!((out.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        }
+    }
+}

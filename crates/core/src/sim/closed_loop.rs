@@ -1,0 +1,457 @@
+//! The closed loop: measure -> controller -> actuator -> plant, with logs preallocated before the
+//! first step and a status that says whether and when the run diverged.
+//!
+//! Two time modes share the loop. Sampled-data (default): every control period Ts the controller
+//! steps once (Algorithm 1) and u is held (zero-order hold) while the plant is integrated by
+//! `substeps` fixed RK4 steps of h = Ts / substeps. Continuous: the controller and its adaptation
+//! law are evaluated at every RK4 stage and Theta-hat is integrated together with the plant
+//! state, so that Lyapunov arguments hold up to integration error.
+
+use crate::control::{Controller, StepInput};
+use crate::error::check;
+use crate::plant::Plant;
+use crate::sim::Signal;
+use crate::Error;
+use alloc::{format, string::String, vec, vec::Vec};
+#[cfg(not(feature = "std"))]
+use num_traits::Float;
+use rand_xoshiro::rand_core::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+/// How the controller meets continuous time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TimeMode {
+    SampledData,
+    Continuous,
+}
+
+/// Timing, the tracked states and divergence bounds of one run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// Control period Ts (s).
+    pub ts: f64,
+    /// RK4 steps per control period (h = Ts / substeps).
+    pub substeps: usize,
+    /// Final time (s); the run has round(t_end / Ts) control periods.
+    pub t_end: f64,
+    /// Plant state indices that form x_1 .. x_n of the tracking error (x_{i+1} = x_i').
+    pub tracked: Vec<usize>,
+    /// (state index, bound): the run diverges when |x[index]| exceeds the bound.
+    pub bounds: Vec<(usize, f64)>,
+    pub mode: TimeMode,
+    /// Log Theta-hat every this many control periods (1 logs every row).
+    pub theta_every: usize,
+}
+
+impl Settings {
+    pub fn new(ts: f64, substeps: usize, t_end: f64, tracked: Vec<usize>) -> crate::Result<Self> {
+        check::positive("ts", ts)?;
+        check::positive("t_end", t_end)?;
+        if substeps == 0 {
+            return Err(Error::new("substeps", "must be >= 1, got 0"));
+        }
+        if tracked.is_empty() {
+            return Err(Error::new("tracked", "must name at least one state"));
+        }
+        if t_end / ts > 1e9 {
+            return Err(Error::new("t_end", format!("t_end / ts = {} control periods is too many", t_end / ts)));
+        }
+        Ok(Settings { ts, substeps, t_end, tracked, bounds: Vec::new(), mode: TimeMode::SampledData, theta_every: 1 })
+    }
+
+    pub fn n_steps(&self) -> usize {
+        (self.t_end / self.ts).round() as usize
+    }
+}
+
+/// Measurement effects per plant state: additive Gaussian noise and quantisation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sensor {
+    /// Noise standard deviation per state (empty: no noise).
+    pub noise_std: Vec<f64>,
+    /// Quantisation step per state, 0 for none (empty: none).
+    pub quantum: Vec<f64>,
+    /// Seed of the noise generator (xoshiro256++).
+    pub seed: u64,
+}
+
+impl Default for Sensor {
+    fn default() -> Self {
+        Sensor { noise_std: Vec::new(), quantum: Vec::new(), seed: 0 }
+    }
+}
+
+impl Sensor {
+    pub fn new(noise_std: Vec<f64>, quantum: Vec<f64>, seed: u64) -> crate::Result<Self> {
+        for (i, v) in noise_std.iter().enumerate() {
+            if !(v.is_finite() && *v >= 0.0) {
+                return Err(Error::new("noise_std", format!("element {i} must be >= 0, got {v}")));
+            }
+        }
+        for (i, v) in quantum.iter().enumerate() {
+            if !(v.is_finite() && *v >= 0.0) {
+                return Err(Error::new("quantum", format!("element {i} must be >= 0, got {v}")));
+            }
+        }
+        Ok(Sensor { noise_std, quantum, seed })
+    }
+}
+
+/// Actuator effects, applied to the controller's command in this order: transport delay (whole
+/// control periods; 0 is output before the first command arrives), rate limit
+/// (|u_k - u_{k-1}| <= rate_limit Ts, from u = 0 at rest), saturation (|u| <= saturation).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Actuator {
+    pub saturation: f64,
+    pub rate_limit: f64,
+    pub delay: usize,
+}
+
+impl Default for Actuator {
+    fn default() -> Self {
+        Actuator { saturation: f64::INFINITY, rate_limit: f64::INFINITY, delay: 0 }
+    }
+}
+
+impl Actuator {
+    pub fn new(saturation: f64, rate_limit: f64, delay: usize) -> crate::Result<Self> {
+        if !(saturation > 0.0) {
+            return Err(Error::new("saturation", format!("must be > 0, got {saturation}")));
+        }
+        if !(rate_limit > 0.0) {
+            return Err(Error::new("rate_limit", format!("must be > 0, got {rate_limit}")));
+        }
+        Ok(Actuator { saturation, rate_limit, delay })
+    }
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    Ok,
+    /// The state left its bounds or stopped being finite at time `t`.
+    Diverged { t: f64, reason: String },
+}
+
+/// Logs of one run, row-major, one row per control instant t_k = k Ts (k = 0 ..= n_steps, or up
+/// to the last finite row of a diverged run). Row k holds the state at t_k and the command
+/// computed there (applied over [t_k, t_k+1)).
+#[derive(Clone, Debug, Default)]
+pub struct Logs {
+    pub rows: usize,
+    pub nx: usize,
+    pub n: usize,
+    pub n_theta: usize,
+    pub t: Vec<f64>,
+    /// True plant state (rows x nx).
+    pub x: Vec<f64>,
+    /// Reference on the tracked states (rows x n).
+    pub x_ref: Vec<f64>,
+    /// True tracking error e = x - x* on the tracked states (rows x n).
+    pub e: Vec<f64>,
+    /// Controller output before the actuator.
+    pub u_cmd: Vec<f64>,
+    /// Force applied to the plant.
+    pub u: Vec<f64>,
+    /// Theta-hat every `theta_every` rows (theta_rows x n_theta).
+    pub theta: Vec<f64>,
+    pub theta_t: Vec<f64>,
+    /// E1 = B^T P E as the controller saw it.
+    pub e1: Vec<f64>,
+    /// The controller's Lyapunov monitor.
+    pub v: Vec<f64>,
+}
+
+struct Noise {
+    rng: Xoshiro256PlusPlus,
+    spare: Option<f64>,
+}
+
+impl Noise {
+    /// Standard normal by the Box-Muller transform (both values used).
+    fn normal(&mut self) -> f64 {
+        if let Some(z) = self.spare.take() {
+            return z;
+        }
+        let u1 = ((self.rng.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64);
+        let u2 = (self.rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+        let r = (-2.0 * u1.ln()).sqrt();
+        let a = 2.0 * core::f64::consts::PI * u2;
+        self.spare = Some(r * a.sin());
+        r * a.cos()
+    }
+}
+
+/// Run one closed-loop experiment from `x0`. The controller is advanced in place (its final
+/// Theta-hat stays in it). Errors are configuration mismatches found before the first step.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate(
+    plant: &dyn Plant,
+    controller: &mut dyn Controller,
+    reference: &Signal,
+    disturbance: &Signal,
+    x0: &[f64],
+    settings: &Settings,
+    sensor: &Sensor,
+    actuator: &Actuator,
+) -> crate::Result<(Logs, Status)> {
+    let nx = plant.dim();
+    let n = settings.tracked.len();
+    let np = controller.params().len();
+    check::len("x0", x0, nx)?;
+    check::all_finite("x0", x0)?;
+    if let Some(&i) = settings.tracked.iter().find(|&&i| i >= nx) {
+        return Err(Error::new("tracked", format!("state index {i} is out of range for a plant of dimension {nx}")));
+    }
+    if let Some(&(i, _)) = settings.bounds.iter().find(|(i, _)| *i >= nx) {
+        return Err(Error::new("bounds", format!("state index {i} is out of range for a plant of dimension {nx}")));
+    }
+    for (name, v) in [("noise_std", &sensor.noise_std), ("quantum", &sensor.quantum)] {
+        if !v.is_empty() && v.len() != nx {
+            return Err(Error::new(name, format!("must have one value per plant state ({nx}), got {}", v.len())));
+        }
+    }
+    let continuous = settings.mode == TimeMode::Continuous;
+    if continuous && (actuator.delay > 0 || actuator.rate_limit.is_finite()) {
+        return Err(Error::new("mode", "continuous mode takes neither a transport delay nor a rate limit (they are sampled-data effects)"));
+    }
+    let theta_every = settings.theta_every.max(1);
+
+    let n_steps = settings.n_steps();
+    let rows = n_steps + 1;
+    let theta_rows = (rows + theta_every - 1) / theta_every;
+    let mut logs = Logs {
+        rows: 0,
+        nx,
+        n,
+        n_theta: np,
+        t: Vec::with_capacity(rows),
+        x: Vec::with_capacity(rows * nx),
+        x_ref: Vec::with_capacity(rows * n),
+        e: Vec::with_capacity(rows * n),
+        u_cmd: Vec::with_capacity(rows),
+        u: Vec::with_capacity(rows),
+        theta: Vec::with_capacity(theta_rows * np),
+        theta_t: Vec::with_capacity(theta_rows),
+        e1: Vec::with_capacity(rows),
+        v: Vec::with_capacity(rows),
+    };
+
+    // Scratch, allocated once: the integrated state z = [x, theta (continuous mode)].
+    let nz = if continuous { nx + np } else { nx };
+    let mut z = vec![0.0; nz];
+    z[..nx].copy_from_slice(x0);
+    if continuous {
+        z[nx..].copy_from_slice(controller.params());
+    }
+    let mut k1 = vec![0.0; nz];
+    let mut k2 = vec![0.0; nz];
+    let mut k3 = vec![0.0; nz];
+    let mut k4 = vec![0.0; nz];
+    let mut zs = vec![0.0; nz];
+    let mut obs = Observer {
+        sensor,
+        reference,
+        tracked: &settings.tracked,
+        has_quant: sensor.quantum.iter().any(|&q| q > 0.0),
+        noise: vec![0.0; nx],
+        y: vec![0.0; nx],
+        r: vec![0.0; n + 1],
+        e: vec![0.0; n],
+    };
+    let mut delay_line = vec![0.0; actuator.delay + 1];
+    let mut noise = Noise { rng: Xoshiro256PlusPlus::seed_from_u64(sensor.seed), spare: None };
+    let has_noise = sensor.noise_std.iter().any(|&s| s > 0.0);
+
+    let ts = settings.ts;
+    let h = ts / settings.substeps as f64;
+    let mut u_prev = 0.0;
+    let mut status = Status::Ok;
+
+    for k in 0..=n_steps {
+        let t = k as f64 * ts;
+        if has_noise {
+            for i in 0..nx {
+                let s = sensor.noise_std.get(i).copied().unwrap_or(0.0);
+                obs.noise[i] = if s > 0.0 { s * noise.normal() } else { 0.0 };
+            }
+        }
+        let (u_cmd, u) = if continuous {
+            // u at the sample instant is the first stage's; the stage closure updates monitors.
+            match stage(&mut obs, t, &z, &mut k1, controller, plant, disturbance, actuator.saturation) {
+                Ok(u) => (u, u),
+                Err(err) => {
+                    status = Status::Diverged { t, reason: format!("controller: {err}") };
+                    break;
+                }
+            }
+        } else {
+            obs.observe(t, &z[..nx]);
+            let input = StepInput { t, y: &obs.y, reference: &obs.r, e: &obs.e };
+            let u_cmd = match controller.step(&input, ts) {
+                Ok(u) if u.is_finite() => u,
+                Ok(u) => {
+                    status = Status::Diverged { t, reason: format!("controller output is {u}") };
+                    break;
+                }
+                Err(err) => {
+                    status = Status::Diverged { t, reason: format!("controller: {err}") };
+                    break;
+                }
+            };
+            // actuator: delay line, rate limit, saturation
+            let d = actuator.delay;
+            let delayed = if d == 0 {
+                u_cmd
+            } else {
+                let slot = k % (d + 1);
+                let out = if k >= d { delay_line[(k - d) % (d + 1)] } else { 0.0 };
+                delay_line[slot] = u_cmd;
+                if k >= d { out } else { 0.0 }
+            };
+            let step = actuator.rate_limit * ts;
+            let limited = delayed.clamp(u_prev - step, u_prev + step);
+            let u = limited.clamp(-actuator.saturation, actuator.saturation);
+            (u_cmd, u)
+        };
+        u_prev = u;
+
+        // log row k (true state, reference, true error)
+        let r = &obs.r;
+        logs.t.push(t);
+        logs.x.extend_from_slice(&z[..nx]);
+        for j in 0..n {
+            logs.x_ref.push(r[j]);
+            logs.e.push(z[settings.tracked[j]] - r[j]);
+        }
+        logs.u_cmd.push(u_cmd);
+        logs.u.push(u);
+        logs.e1.push(controller.e1());
+        logs.v.push(controller.lyapunov());
+        if k % theta_every == 0 {
+            logs.theta_t.push(t);
+            if continuous {
+                logs.theta.extend_from_slice(&z[nx..]);
+            } else {
+                logs.theta.extend_from_slice(controller.params());
+            }
+        }
+        logs.rows += 1;
+        if k == n_steps {
+            break;
+        }
+
+        // integrate over [t_k, t_k+1)
+        let mut failed: Option<String> = None;
+        for s in 0..settings.substeps {
+            let t0 = t + s as f64 * h;
+            if continuous {
+                let res = (|| -> crate::Result<()> {
+                    if s > 0 {
+                        stage(&mut obs, t0, &z, &mut k1, controller, plant, disturbance, actuator.saturation)?;
+                    }
+                    axpy(&mut zs, &z, 0.5 * h, &k1);
+                    stage(&mut obs, t0 + 0.5 * h, &zs, &mut k2, controller, plant, disturbance, actuator.saturation)?;
+                    axpy(&mut zs, &z, 0.5 * h, &k2);
+                    stage(&mut obs, t0 + 0.5 * h, &zs, &mut k3, controller, plant, disturbance, actuator.saturation)?;
+                    axpy(&mut zs, &z, h, &k3);
+                    stage(&mut obs, t0 + h, &zs, &mut k4, controller, plant, disturbance, actuator.saturation)?;
+                    Ok(())
+                })();
+                if let Err(err) = res {
+                    failed = Some(format!("controller: {err}"));
+                    break;
+                }
+            } else {
+                plant.derivative(t0, &z, u, disturbance.value(t0), &mut k1);
+                axpy(&mut zs, &z, 0.5 * h, &k1);
+                let dm = disturbance.value(t0 + 0.5 * h);
+                plant.derivative(t0 + 0.5 * h, &zs, u, dm, &mut k2);
+                axpy(&mut zs, &z, 0.5 * h, &k2);
+                plant.derivative(t0 + 0.5 * h, &zs, u, dm, &mut k3);
+                axpy(&mut zs, &z, h, &k3);
+                plant.derivative(t0 + h, &zs, u, disturbance.value(t0 + h), &mut k4);
+            }
+            for i in 0..nz {
+                z[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+            }
+        }
+        if continuous && failed.is_none() {
+            controller.params_mut().copy_from_slice(&z[nx..]);
+        }
+        let t_next = (k + 1) as f64 * ts;
+        if failed.is_none() {
+            if let Some(i) = z.iter().position(|v| !v.is_finite()) {
+                failed = Some(if i < nx { format!("state {i} is not finite") } else { format!("theta[{}] is not finite", i - nx) });
+            }
+        }
+        if failed.is_none() {
+            if let Some(&(i, b)) = settings.bounds.iter().find(|&&(i, b)| z[i].abs() > b) {
+                failed = Some(format!("|x[{i}]| = {} exceeds its bound {b}", z[i].abs()));
+            }
+        }
+        if let Some(reason) = failed {
+            status = Status::Diverged { t: t_next, reason };
+            break;
+        }
+    }
+    Ok((logs, status))
+}
+
+/// Scratch of one measurement: the period's noise sample, measured state, reference and error.
+struct Observer<'a> {
+    sensor: &'a Sensor,
+    reference: &'a Signal,
+    tracked: &'a [usize],
+    has_quant: bool,
+    noise: Vec<f64>,
+    y: Vec<f64>,
+    r: Vec<f64>,
+    e: Vec<f64>,
+}
+
+impl Observer<'_> {
+    /// Measure `x` at `t`: y = quantise(x + noise), r = x*, x*', ..., e = y[tracked] - x*.
+    #[inline]
+    fn observe(&mut self, t: f64, x: &[f64]) {
+        for i in 0..x.len() {
+            self.y[i] = measure(self.sensor, self.has_quant, x[i] + self.noise[i], i);
+        }
+        self.reference.derivatives(t, &mut self.r);
+        for j in 0..self.e.len() {
+            self.e[j] = self.y[self.tracked[j]] - self.r[j];
+        }
+    }
+}
+
+/// The continuous-mode right-hand side at one RK4 stage: measurement (with the period's noise
+/// sample), controller output and adaptation rate at the stage's Theta-hat, plant derivative.
+#[inline]
+fn stage(obs: &mut Observer<'_>, t: f64, z: &[f64], dz: &mut [f64], controller: &mut dyn Controller, plant: &dyn Plant, disturbance: &Signal, saturation: f64) -> crate::Result<f64> {
+    let nx = obs.y.len();
+    obs.observe(t, &z[..nx]);
+    controller.params_mut().copy_from_slice(&z[nx..]);
+    let input = StepInput { t, y: &obs.y, reference: &obs.r, e: &obs.e };
+    let u = controller.evaluate(&input, &mut dz[nx..])?;
+    let u = u.clamp(-saturation, saturation);
+    plant.derivative(t, &z[..nx], u, disturbance.value(t), &mut dz[..nx]);
+    Ok(u)
+}
+
+#[inline]
+fn measure(sensor: &Sensor, has_quant: bool, v: f64, i: usize) -> f64 {
+    if has_quant {
+        let q = sensor.quantum.get(i).copied().unwrap_or(0.0);
+        if q > 0.0 {
+            return q * (v / q).round();
+        }
+    }
+    v
+}
+
+#[inline]
+fn axpy(out: &mut [f64], z: &[f64], a: f64, k: &[f64]) {
+    for i in 0..out.len() {
+        out[i] = z[i] + a * k[i];
+    }
+}
