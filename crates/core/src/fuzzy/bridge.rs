@@ -1,0 +1,1 @@
+//! Bridges between the general engine and the grid system.

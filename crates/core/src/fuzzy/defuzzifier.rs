@@ -1,0 +1,268 @@
+//! Defuzzifiers: from an output's fuzzy set (or its activated terms) to a crisp value.
+//!
+//! Integral defuzzifiers sample the aggregated set at the midpoints of `resolution` equal
+//! cells of the output range, x_i = min + (i + 1/2) dx, as fuzzylite does. Weighted
+//! defuzzifiers combine each activated term's value z (Takagi-Sugeno: the term's crisp value;
+//! Tsukamoto: the x where a monotonic term reaches the degree) with its degree w.
+//! An output no rule activated takes its default instead (see the engine).
+
+use crate::Error;
+use alloc::format;
+
+/// Tolerance of fuzzylite's comparisons when looking for maxima (its `macheps`).
+pub const MACHEPS: f64 = 1e-6;
+
+/// How a weighted defuzzifier gets z from a term.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WeightedKind {
+    /// Per term: Takagi-Sugeno for Constant/Linear/Function, Tsukamoto for monotonic shapes.
+    Automatic,
+    TakagiSugeno,
+    Tsukamoto,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Defuzzifier {
+    Centroid(usize),
+    Bisector(usize),
+    MeanOfMaximum(usize),
+    SmallestOfMaximum(usize),
+    LargestOfMaximum(usize),
+    /// sum w z / sum w
+    WeightedAverage(WeightedKind),
+    /// sum w z
+    WeightedSum(WeightedKind),
+    /// Centre of sets: sum over activated terms of w c / sum w, c the term's centroid over the
+    /// output range (computed once at the given resolution).
+    CenterOfSets(usize),
+    /// Centre of sums: the centroid of the sum of the implied sets (overlaps counted twice).
+    CenterOfSums(usize),
+}
+
+/// Default resolution of integral defuzzifiers (fuzzylite's).
+pub const DEFAULT_RESOLUTION: usize = 100;
+/// Most samples an integral defuzzifier takes.
+pub const MAX_RESOLUTION: usize = 1 << 24;
+
+impl Defuzzifier {
+    pub const NAMES: [&'static str; 9] = [
+        "Centroid",
+        "Bisector",
+        "MeanOfMaximum",
+        "SmallestOfMaximum",
+        "LargestOfMaximum",
+        "WeightedAverage",
+        "WeightedSum",
+        "CenterOfSets",
+        "CenterOfSums",
+    ];
+
+    /// From fuzzylite's class name; `resolution` for the integral ones, `kind` for the
+    /// weighted ones ("Automatic", "TakagiSugeno", "Tsukamoto").
+    pub fn parse(name: &str, resolution: usize, kind: &str) -> crate::Result<Defuzzifier> {
+        let n = Self::NAMES.iter().find(|n| n.eq_ignore_ascii_case(name)).ok_or_else(|| {
+            Error::new("defuzzifier", format!("unknown defuzzifier {name:?}; expected one of {}", Self::NAMES.join(", ")))
+        })?;
+        let integral = !matches!(*n, "WeightedAverage" | "WeightedSum");
+        if integral && !(2..=MAX_RESOLUTION).contains(&resolution) {
+            return Err(Error::new("resolution", format!("must be in 2..={MAX_RESOLUTION}, got {resolution}")));
+        }
+        let k = match kind {
+            "" | "Automatic" => WeightedKind::Automatic,
+            "TakagiSugeno" => WeightedKind::TakagiSugeno,
+            "Tsukamoto" => WeightedKind::Tsukamoto,
+            _ => return Err(Error::new("defuzzifier", format!("unknown weighted type {kind:?}; expected Automatic, TakagiSugeno or Tsukamoto"))),
+        };
+        Ok(match *n {
+            "Centroid" => Defuzzifier::Centroid(resolution),
+            "Bisector" => Defuzzifier::Bisector(resolution),
+            "MeanOfMaximum" => Defuzzifier::MeanOfMaximum(resolution),
+            "SmallestOfMaximum" => Defuzzifier::SmallestOfMaximum(resolution),
+            "LargestOfMaximum" => Defuzzifier::LargestOfMaximum(resolution),
+            "WeightedAverage" => Defuzzifier::WeightedAverage(k),
+            "WeightedSum" => Defuzzifier::WeightedSum(k),
+            "CenterOfSets" => Defuzzifier::CenterOfSets(resolution),
+            _ => Defuzzifier::CenterOfSums(resolution),
+        })
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Defuzzifier::Centroid(_) => "Centroid",
+            Defuzzifier::Bisector(_) => "Bisector",
+            Defuzzifier::MeanOfMaximum(_) => "MeanOfMaximum",
+            Defuzzifier::SmallestOfMaximum(_) => "SmallestOfMaximum",
+            Defuzzifier::LargestOfMaximum(_) => "LargestOfMaximum",
+            Defuzzifier::WeightedAverage(_) => "WeightedAverage",
+            Defuzzifier::WeightedSum(_) => "WeightedSum",
+            Defuzzifier::CenterOfSets(_) => "CenterOfSets",
+            Defuzzifier::CenterOfSums(_) => "CenterOfSums",
+        }
+    }
+
+    /// Resolution of an integral defuzzifier (None for the weighted ones).
+    pub fn resolution(&self) -> Option<usize> {
+        match *self {
+            Defuzzifier::Centroid(r)
+            | Defuzzifier::Bisector(r)
+            | Defuzzifier::MeanOfMaximum(r)
+            | Defuzzifier::SmallestOfMaximum(r)
+            | Defuzzifier::LargestOfMaximum(r)
+            | Defuzzifier::CenterOfSets(r)
+            | Defuzzifier::CenterOfSums(r) => Some(r),
+            _ => None,
+        }
+    }
+
+    pub fn weighted_kind(&self) -> Option<WeightedKind> {
+        match *self {
+            Defuzzifier::WeightedAverage(k) | Defuzzifier::WeightedSum(k) => Some(k),
+            _ => None,
+        }
+    }
+
+    /// True when the defuzzifier samples the aggregated set (needs an aggregation s-norm).
+    pub fn samples_aggregate(&self) -> bool {
+        matches!(self, Defuzzifier::Centroid(_) | Defuzzifier::Bisector(_) | Defuzzifier::MeanOfMaximum(_) | Defuzzifier::SmallestOfMaximum(_) | Defuzzifier::LargestOfMaximum(_))
+    }
+}
+
+/// Centroid of `mu` on [min, max] by the midpoint rule (NaN when the area is 0).
+#[inline]
+pub fn centroid(mu: impl Fn(f64) -> f64, min: f64, max: f64, resolution: usize) -> f64 {
+    if !(min + max).is_finite() {
+        return f64::NAN;
+    }
+    let dx = (max - min) / resolution as f64;
+    let (mut area, mut moment) = (0.0, 0.0);
+    for i in 0..resolution {
+        let x = min + (i as f64 + 0.5) * dx;
+        let y = mu(x);
+        area += y;
+        moment += y * x;
+    }
+    moment / area
+}
+
+/// The x splitting the area in two halves: cells are added from the side with the smaller
+/// area so far, and the two last abscissae are averaged with inverse area weights.
+pub fn bisector(mu: impl Fn(f64) -> f64, min: f64, max: f64, resolution: usize) -> f64 {
+    if !(min + max).is_finite() {
+        return f64::NAN;
+    }
+    let dx = (max - min) / resolution as f64;
+    let (mut left, mut right) = (0usize, 0usize);
+    let (mut la, mut ra) = (0.0, 0.0);
+    let (mut xl, mut xr) = (min, max);
+    for _ in 0..resolution {
+        if la <= ra {
+            xl = min + (left as f64 + 0.5) * dx;
+            la += mu(xl);
+            left += 1;
+        } else {
+            xr = max - (right as f64 + 0.5) * dx;
+            ra += mu(xr);
+            right += 1;
+        }
+    }
+    (la * xr + ra * xl) / (la + ra)
+}
+
+/// Which maximum: the smallest, the largest or the mean of the first plateau of maxima.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Maximum {
+    Smallest,
+    Largest,
+    Mean,
+}
+
+pub fn maximum(mu: impl Fn(f64) -> f64, min: f64, max: f64, resolution: usize, which: Maximum) -> f64 {
+    if !(min + max).is_finite() {
+        return f64::NAN;
+    }
+    let dx = (max - min) / resolution as f64;
+    let mut ymax = -1.0f64;
+    let (mut xs, mut xl) = (min, max);
+    let mut plateau = false;
+    let eq = |a: f64, b: f64| a == b || (a - b).abs() < MACHEPS;
+    for i in 0..resolution {
+        let x = min + (i as f64 + 0.5) * dx;
+        let y = mu(x);
+        match which {
+            Maximum::Smallest => {
+                if y > ymax && !eq(y, ymax) {
+                    ymax = y;
+                    xs = x;
+                }
+            }
+            Maximum::Largest => {
+                if y > ymax || eq(y, ymax) {
+                    ymax = y;
+                    xl = x;
+                }
+            }
+            Maximum::Mean => {
+                if y > ymax && !eq(y, ymax) {
+                    ymax = y;
+                    xs = x;
+                    xl = x;
+                    plateau = true;
+                } else if eq(y, ymax) && plateau {
+                    xl = x;
+                } else if y < ymax {
+                    plateau = false;
+                }
+            }
+        }
+    }
+    match which {
+        Maximum::Smallest => xs,
+        Maximum::Largest => xl,
+        Maximum::Mean => 0.5 * (xs + xl),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fuzzy::term::piecewise::triangle;
+    use proptest::prelude::*;
+
+    #[test]
+    fn midpoint_rule() {
+        // symmetric triangle: centroid and bisector at the peak
+        let c = centroid(|x| triangle(x, 0.0, 0.5, 1.0), 0.0, 1.0, 200);
+        assert!((c - 0.5).abs() < 1e-12);
+        let b = bisector(|x| triangle(x, 0.0, 0.5, 1.0), 0.0, 1.0, 200);
+        assert!((b - 0.5).abs() < 1e-12, "{b}");
+        // clipped triangle: plateau [0.4, 0.6] at 0.5
+        let mu = |x: f64| triangle(x, 0.0, 0.5, 1.0).min(0.8);
+        let s = maximum(mu, 0.0, 1.0, 100, Maximum::Smallest);
+        let l = maximum(mu, 0.0, 1.0, 100, Maximum::Largest);
+        let m = maximum(mu, 0.0, 1.0, 100, Maximum::Mean);
+        assert!((s - 0.405).abs() < 1e-12 && (l - 0.595).abs() < 1e-12 && (m - 0.5).abs() < 1e-12, "{s} {l} {m}");
+        assert!(centroid(|_| 0.0, 0.0, 1.0, 10).is_nan());
+        assert!(centroid(|_| 1.0, 0.0, f64::INFINITY, 10).is_nan());
+    }
+
+    #[test]
+    fn parse_names() {
+        assert_eq!(Defuzzifier::parse("centroid", 200, "").unwrap(), Defuzzifier::Centroid(200));
+        assert_eq!(Defuzzifier::parse("WeightedAverage", 0, "TakagiSugeno").unwrap(), Defuzzifier::WeightedAverage(WeightedKind::TakagiSugeno));
+        assert!(Defuzzifier::parse("Centroid", 1, "").unwrap_err().to_string().starts_with("resolution: must be in 2..="));
+        assert!(Defuzzifier::parse("Foo", 1, "").unwrap_err().to_string().contains("unknown defuzzifier \"Foo\""));
+        assert!(Defuzzifier::parse("WeightedSum", 1, "Bar").unwrap_err().to_string().contains("unknown weighted type"));
+        for n in Defuzzifier::NAMES { assert_eq!(Defuzzifier::parse(n, 10, "").unwrap().name(), n); }
+    }
+
+    proptest! {
+        #[test]
+        fn integral_results_are_in_range(a in -5.0f64..5.0, w in 0.01f64..3.0, h in 0.01f64..1.0, lo in -10.0f64..0.0, span in 0.1f64..10.0) {
+            let hi = lo + span;
+            let mu = |x: f64| triangle(x, a - w, a, a + w).min(h) + 0.001 * h;
+            for v in [centroid(mu, lo, hi, 97), bisector(mu, lo, hi, 97), maximum(mu, lo, hi, 97, Maximum::Smallest), maximum(mu, lo, hi, 97, Maximum::Largest), maximum(mu, lo, hi, 97, Maximum::Mean)] {
+                prop_assert!(v >= lo && v <= hi, "{v} outside [{lo}, {hi}]");
+            }
+        }
+    }
+}
