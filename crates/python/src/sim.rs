@@ -1,0 +1,251 @@
+//! Signals, run settings and the closed-loop simulation.
+
+use crate::control::PyController;
+use crate::plant::PyPlant;
+use crate::{array1, array2, err, new_dict, value_error, vec1};
+use adaptfuzz_core::sim::{self, Actuator, Sensor, Settings, Signal, Status, TimeMode};
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// A signal of time with analytic derivatives (references and disturbances).
+#[pyclass(name = "Signal", module = "adaptfuzz._core", frozen, from_py_object)]
+#[derive(Clone)]
+pub struct PySignal {
+    pub inner: Signal,
+}
+
+#[pymethods]
+impl PySignal {
+    #[staticmethod]
+    fn constant(value: f64) -> PyResult<Self> {
+        adaptfuzz_core::error::check::finite("value", value).map_err(err)?;
+        Ok(Self { inner: Signal::Constant(value) })
+    }
+    /// offset + amplitude sin(omega t + phase).
+    #[staticmethod]
+    #[pyo3(signature = (*, amplitude, omega = 1.0, phase = 0.0, offset = 0.0))]
+    fn sine(amplitude: f64, omega: f64, phase: f64, offset: f64) -> PyResult<Self> {
+        for (k, v) in [("amplitude", amplitude), ("omega", omega), ("phase", phase), ("offset", offset)] {
+            adaptfuzz_core::error::check::finite(k, v).map_err(err)?;
+        }
+        Ok(Self { inner: Signal::Sine { amplitude, omega, phase, offset } })
+    }
+    /// `before` until `time`, then `after`.
+    #[staticmethod]
+    #[pyo3(signature = (*, time, after, before = 0.0))]
+    fn step(time: f64, after: f64, before: f64) -> PyResult<Self> {
+        for (k, v) in [("time", time), ("after", after), ("before", before)] {
+            adaptfuzz_core::error::check::finite(k, v).map_err(err)?;
+        }
+        Ok(Self { inner: Signal::Step { time, before, after } })
+    }
+    /// The sum of `parts`.
+    #[staticmethod]
+    fn sum(parts: Vec<PySignal>) -> Self {
+        Self { inner: Signal::Sum(parts.into_iter().map(|p| p.inner).collect()) }
+    }
+    fn __add__(&self, other: PySignal) -> Self {
+        Self { inner: Signal::Sum(vec![self.inner.clone(), other.inner]) }
+    }
+    /// Values at times `t`.
+    fn value<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.derivative(py, t, 0)
+    }
+    /// `order`-th derivative at times `t`.
+    fn derivative<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>, order: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let ts = match t.extract::<f64>() {
+            Ok(v) => vec![v],
+            Err(_) => vec1(t, "t")?,
+        };
+        Ok(array1(py, ts.iter().map(|&x| self.inner.derivative(x, order)).collect()))
+    }
+    fn __repr__(&self) -> String {
+        format!("Signal({:?})", self.inner)
+    }
+}
+
+/// Timing, tracked states and divergence bounds of a run.
+#[pyclass(name = "Settings", module = "adaptfuzz._core", frozen, from_py_object)]
+#[derive(Clone)]
+pub struct PySettings {
+    pub inner: Settings,
+}
+
+#[pymethods]
+impl PySettings {
+    #[new]
+    #[pyo3(signature = (*, ts, t_end, tracked, substeps = 1, bounds = None, mode = "sampled", theta_every = 1))]
+    fn new(ts: f64, t_end: f64, tracked: Vec<usize>, substeps: usize, bounds: Option<Vec<(usize, f64)>>, mode: &str, theta_every: usize) -> PyResult<Self> {
+        let mut s = Settings::new(ts, substeps, t_end, tracked).map_err(err)?;
+        s.mode = match mode {
+            "sampled" => TimeMode::SampledData,
+            "continuous" => TimeMode::Continuous,
+            other => return Err(value_error("mode", format!("must be \"sampled\" or \"continuous\", got {other:?}"))),
+        };
+        if theta_every == 0 {
+            return Err(value_error("theta_every", "must be >= 1, got 0"));
+        }
+        s.theta_every = theta_every;
+        if let Some(b) = bounds {
+            if let Some((i, v)) = b.iter().find(|(_, v)| !(*v > 0.0)) {
+                return Err(value_error("bounds", format!("bound of state {i} must be > 0, got {v}")));
+            }
+            s.bounds = b;
+        }
+        Ok(Self { inner: s })
+    }
+    #[getter]
+    fn ts(&self) -> f64 {
+        self.inner.ts
+    }
+    #[getter]
+    fn t_end(&self) -> f64 {
+        self.inner.t_end
+    }
+    #[getter]
+    fn substeps(&self) -> usize {
+        self.inner.substeps
+    }
+    #[getter]
+    fn tracked(&self) -> Vec<usize> {
+        self.inner.tracked.clone()
+    }
+    #[getter]
+    fn bounds(&self) -> Vec<(usize, f64)> {
+        self.inner.bounds.clone()
+    }
+    #[getter]
+    fn mode(&self) -> &'static str {
+        match self.inner.mode {
+            TimeMode::SampledData => "sampled",
+            TimeMode::Continuous => "continuous",
+        }
+    }
+    #[getter]
+    fn n_steps(&self) -> usize {
+        self.inner.n_steps()
+    }
+}
+
+/// Measurement noise (std per state) and quantisation (step per state), seeded.
+#[pyclass(name = "Sensor", module = "adaptfuzz._core", frozen, from_py_object)]
+#[derive(Clone)]
+pub struct PySensor {
+    pub inner: Sensor,
+}
+
+#[pymethods]
+impl PySensor {
+    #[new]
+    #[pyo3(signature = (*, noise_std = None, quantum = None, seed = 0))]
+    fn new(noise_std: Option<Vec<f64>>, quantum: Option<Vec<f64>>, seed: u64) -> PyResult<Self> {
+        Ok(Self { inner: Sensor::new(noise_std.unwrap_or_default(), quantum.unwrap_or_default(), seed).map_err(err)? })
+    }
+    #[getter]
+    fn noise_std(&self) -> Vec<f64> {
+        self.inner.noise_std.clone()
+    }
+    #[getter]
+    fn quantum(&self) -> Vec<f64> {
+        self.inner.quantum.clone()
+    }
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.inner.seed
+    }
+}
+
+/// Actuator: transport delay (control periods), rate limit (units/s), saturation (|u| bound).
+#[pyclass(name = "Actuator", module = "adaptfuzz._core", frozen, from_py_object)]
+#[derive(Clone)]
+pub struct PyActuator {
+    pub inner: Actuator,
+}
+
+#[pymethods]
+impl PyActuator {
+    #[new]
+    #[pyo3(signature = (*, saturation = f64::INFINITY, rate_limit = f64::INFINITY, delay = 0))]
+    fn new(saturation: f64, rate_limit: f64, delay: usize) -> PyResult<Self> {
+        Ok(Self { inner: Actuator::new(saturation, rate_limit, delay).map_err(err)? })
+    }
+    #[getter]
+    fn saturation(&self) -> f64 {
+        self.inner.saturation
+    }
+    #[getter]
+    fn rate_limit(&self) -> f64 {
+        self.inner.rate_limit
+    }
+    #[getter]
+    fn delay(&self) -> usize {
+        self.inner.delay
+    }
+}
+
+/// Run one closed loop; the controller is copied, so `controller` keeps its Theta-hat(0).
+/// Returns a dict of named arrays plus "status", "diverged_at", "reason" and the final
+/// Theta-hat ("theta_final"). The GIL is released while the core runs.
+#[pyfunction]
+#[pyo3(signature = (*, plant, controller, reference, x0, settings, disturbance = None, sensor = None, actuator = None))]
+#[allow(clippy::too_many_arguments)]
+fn simulate<'py>(
+    py: Python<'py>,
+    plant: PyRef<'py, PyPlant>,
+    controller: PyRef<'py, PyController>,
+    reference: PySignal,
+    x0: &Bound<'py, PyAny>,
+    settings: PySettings,
+    disturbance: Option<PySignal>,
+    sensor: Option<PySensor>,
+    actuator: Option<PyActuator>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let x0 = vec1(x0, "x0")?;
+    let plant_box = plant.inner.box_clone();
+    let mut ctl = controller.clone_inner();
+    let dist = disturbance.map(|d| d.inner).unwrap_or(Signal::Constant(0.0));
+    let sensor = sensor.map(|s| s.inner).unwrap_or_default();
+    let actuator = actuator.map(|a| a.inner).unwrap_or_default();
+    let reference = reference.inner;
+    let s = settings.inner;
+    let (logs, status) = py
+        .detach(|| sim::simulate(plant_box.as_ref(), ctl.as_mut(), &reference, &dist, &x0, &s, &sensor, &actuator))
+        .map_err(err)?;
+    let d = new_dict(py);
+    let rows = logs.rows;
+    d.set_item("t", array1(py, logs.t))?;
+    d.set_item("x", array2(py, logs.x, rows, logs.nx)?)?;
+    d.set_item("x_ref", array2(py, logs.x_ref, rows, logs.n)?)?;
+    d.set_item("e", array2(py, logs.e, rows, logs.n)?)?;
+    d.set_item("u_cmd", array1(py, logs.u_cmd))?;
+    d.set_item("u", array1(py, logs.u))?;
+    let th_rows = logs.theta_t.len();
+    d.set_item("theta", array2(py, logs.theta, th_rows, logs.n_theta)?)?;
+    d.set_item("theta_t", array1(py, logs.theta_t))?;
+    d.set_item("E1", array1(py, logs.e1))?;
+    d.set_item("V", array1(py, logs.v))?;
+    d.set_item("theta_final", array1(py, ctl.params().to_vec()))?;
+    match status {
+        Status::Ok => {
+            d.set_item("status", "ok")?;
+            d.set_item("diverged_at", py.None())?;
+            d.set_item("reason", "")?;
+        }
+        Status::Diverged { t, reason } => {
+            d.set_item("status", "diverged")?;
+            d.set_item("diverged_at", t)?;
+            d.set_item("reason", reason)?;
+        }
+    }
+    Ok(d)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PySignal>()?;
+    m.add_class::<PySettings>()?;
+    m.add_class::<PySensor>()?;
+    m.add_class::<PyActuator>()?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    Ok(())
+}

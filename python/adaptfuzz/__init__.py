@@ -1,0 +1,15 @@
+"""adaptfuzz: Lyapunov-based adaptive fuzzy control (Chaoui & Gualous) with a Rust core.
+
+>>> import adaptfuzz
+>>> result = adaptfuzz.simulate(adaptfuzz.Experiment.load("paper"))
+>>> result.status, result.metrics["rms_e1_steady"]
+"""
+
+from . import _core, design, metrics
+from ._core import ParameterError
+from .config import ConfigError, Experiment
+from .simulation import Result, simulate
+from . import plants, controllers, signals
+
+__version__ = "0.1.0"
+__all__ = ["ConfigError", "Experiment", "ParameterError", "Result", "simulate", "design", "metrics", "plants", "controllers", "signals"]

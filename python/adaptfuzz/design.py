@@ -1,0 +1,176 @@
+"""Design-time maths of the error dynamics (eq. 5-8): gains, the Lyapunov matrix P, E1 weights.
+
+The closed-loop error obeys e_n' + k_n e_n + ... + k_1 e_1 = (input) (eq. 5), i.e. E' = A E + B U
+(eq. 6) with A the companion matrix whose last row is -k (``k = [k_1 .. k_n]``, k_1 multiplying
+e_1) and B = [0 .. 0 b_hat]^T. P = P^T > 0 solves A^T P + P A = -Q (eq. 8). Note that
+``scipy.linalg.solve_continuous_lyapunov(a, q)`` solves a X + X a^H = q, so P is
+``solve_continuous_lyapunov(A.T, -Q)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+
+class DesignError(ValueError):
+    """A design input that cannot give a stable error dynamics; ``field`` names the input."""
+
+    def __init__(self, field: str, reason: str):
+        super().__init__(f"{field}: {reason}")
+        self.field = field
+        self.reason = reason
+
+
+def companion_matrix(gains) -> np.ndarray:
+    """A of eq. (6): ones on the super-diagonal, last row -[k_1 .. k_n]."""
+    k = np.asarray(gains, dtype=float)
+    n = k.size
+    a = np.zeros((n, n))
+    a[np.arange(n - 1), np.arange(1, n)] = 1.0
+    a[-1, :] = -k
+    return a
+
+
+def input_matrix(n: int, b_hat: float = 1.0) -> np.ndarray:
+    """B of eq. (6), an (n, 1) column."""
+    b = np.zeros((n, 1))
+    b[-1, 0] = b_hat
+    return b
+
+
+def gains_from_poles(poles) -> np.ndarray:
+    """Gains k = [k_1 .. k_n] that give A the characteristic roots ``poles`` (companion form:
+    s^n + k_n s^(n-1) + ... + k_1). Complex poles must come in conjugate pairs."""
+    p = np.asarray(poles, dtype=complex)
+    if p.ndim != 1 or p.size == 0:
+        raise DesignError("poles", f"must be a non-empty list, got {poles!r}")
+    if np.any(p.real >= 0):
+        raise DesignError("poles", f"must all have negative real parts for A to be Hurwitz, got {list(np.real_if_close(p))}")
+    coeffs = np.poly(p)
+    if np.max(np.abs(coeffs.imag)) > 1e-9 * max(1.0, np.max(np.abs(coeffs.real))):
+        raise DesignError("poles", "complex poles must come in conjugate pairs")
+    c = coeffs.real  # [1, k_n, ..., k_1]
+    return c[1:][::-1].copy()
+
+
+def lqr_gains(q, r: float = 1.0) -> np.ndarray:
+    """Gains from the Riccati equation of the chain of integrators E' = A0 E + B0 v (LQR), which
+    makes A = A0 - B0 K Hurwitz. ``q``: diagonal (length n) or full (n, n) state weight."""
+    qm = _weight("q", q)
+    n = qm.shape[0]
+    if not (np.isfinite(r) and r > 0):
+        raise DesignError("r", f"must be > 0, got {r}")
+    a0 = companion_matrix(np.zeros(n))
+    b0 = input_matrix(n)
+    x = scipy.linalg.solve_continuous_are(a0, b0, qm, np.array([[r]]))
+    return (b0.T @ x / r).ravel()
+
+
+def lyapunov_p(a: np.ndarray, q, field: str = "q") -> np.ndarray:
+    """P = P^T > 0 with A^T P + P A = -Q (eq. 8); checks A Hurwitz and Q, P positive definite."""
+    a = np.asarray(a, dtype=float)
+    check_hurwitz(a)
+    qm = _weight(field, q, a.shape[0])
+    p = scipy.linalg.solve_continuous_lyapunov(a.T, -qm)
+    p = 0.5 * (p + p.T)
+    if np.min(np.linalg.eigvalsh(p)) <= 0:
+        raise DesignError(field, "gave a P that is not positive definite")
+    return p
+
+
+def check_hurwitz(a: np.ndarray, field: str = "gains") -> None:
+    eig = np.linalg.eigvals(a)
+    if np.any(eig.real >= 0):
+        raise DesignError(field, f"A is not Hurwitz: eigenvalues {np.round(eig, 6).tolist()}")
+
+
+def _weight(field: str, q, n: int | None = None) -> np.ndarray:
+    qa = np.asarray(q, dtype=float)
+    if qa.ndim == 1:
+        qa = np.diag(qa)
+    if qa.ndim != 2 or qa.shape[0] != qa.shape[1]:
+        raise DesignError(field, f"must be a list (diagonal) or a square matrix, got shape {qa.shape}")
+    if n is not None and qa.shape[0] != n:
+        raise DesignError(field, f"must be {n}x{n} (one weight per error state), got {qa.shape[0]}x{qa.shape[1]}")
+    if not np.all(np.isfinite(qa)):
+        raise DesignError(field, "must be finite")
+    if not np.allclose(qa, qa.T):
+        raise DesignError(field, "must be symmetric")
+    if np.min(np.linalg.eigvalsh(qa)) <= 0:
+        raise DesignError(field, f"Q must be positive definite, eigenvalues {np.round(np.linalg.eigvalsh(qa), 6).tolist()}")
+    return qa
+
+
+@dataclass(frozen=True)
+class ErrorDynamics:
+    """The designed error dynamics: gains k, A, B, Q, P and the E1 weights B^T P."""
+
+    gains: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    q: np.ndarray
+    p: np.ndarray
+
+    @property
+    def e1_weights(self) -> np.ndarray:
+        return (self.b.T @ self.p).ravel()
+
+
+def error_dynamics(n: int, *, poles=None, lqr_q=None, lqr_r: float = 1.0, q=None, b_hat: float = 1.0) -> ErrorDynamics:
+    """Design the error dynamics of order n: gains by pole placement (``poles``) or LQR
+    (``lqr_q``, ``lqr_r``), then P from ``q`` (default identity)."""
+    if (poles is None) == (lqr_q is None):
+        raise DesignError("design", "give exactly one of poles or lqr_q")
+    if not (np.isfinite(b_hat) and b_hat > 0):
+        raise DesignError("b_hat", f"must be > 0, got {b_hat}")
+    if poles is not None:
+        if len(poles) != n:
+            raise DesignError("poles", f"must have {n} values (one per error state), got {len(poles)}")
+        k = gains_from_poles(poles)
+    else:
+        k = lqr_gains(lqr_q, lqr_r)
+        if k.size != n:
+            raise DesignError("lqr_q", f"must be {n}x{n}, got {k.size}")
+    a = companion_matrix(k)
+    qm = _weight("q", np.ones(n) if q is None else q, n)
+    p = lyapunov_p(a, qm)
+    return ErrorDynamics(gains=k, a=a, b=input_matrix(n, b_hat), q=qm, p=p)
+
+
+# Table 1 of the paper as printed: rows e2 = PL, PS, Z, NS, NL; columns e1 = NL, NS, Z, PS, PL.
+LABELS = ("NL", "NS", "Z", "PS", "PL")
+TABLE1 = (
+    ("Z", "PL", "PL", "PL", "PL"),
+    ("NL", "Z", "PS", "PL", "PL"),
+    ("NL", "NS", "Z", "PS", "PL"),
+    ("NL", "NL", "NS", "Z", "PL"),
+    ("NL", "NL", "NL", "NL", "Z"),
+)
+
+
+def table_to_theta(table=TABLE1, *, scale: float, sign: float = -1.0, labels=LABELS) -> np.ndarray:
+    """Consequents from a 2-input rule table laid out as Table 1 (rows e2 from the largest label
+    down, columns e1 from the smallest up), label i of ``labels`` worth (i - centre) * scale.
+
+    The table's labels read as those of -u when e = x - x* (PAPER.md), hence ``sign = -1`` by
+    default. Returns Theta-hat in the grid's rule order, l = i_e1 * N + i_e2.
+    """
+    rows = [list(r) for r in table]
+    nlab = len(labels)
+    centre = (nlab - 1) / 2
+    value = {lab: (i - centre) * scale * sign for i, lab in enumerate(labels)}
+    n2 = len(rows)
+    n1 = len(rows[0]) if rows else 0
+    if n2 == 0 or any(len(r) != n1 for r in rows):
+        raise DesignError("table", "must be a non-empty rectangular list of rows")
+    theta = np.zeros((n1, n2))
+    for r, row in enumerate(rows):
+        i2 = n2 - 1 - r
+        for i1, lab in enumerate(row):
+            if lab not in value:
+                raise DesignError("table", f"row {r + 1}, column {i1 + 1}: unknown label {lab!r}; expected one of {', '.join(labels)}")
+            theta[i1, i2] = value[lab]
+    return theta.ravel()

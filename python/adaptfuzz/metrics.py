@@ -1,0 +1,69 @@
+"""Performance metrics of a run (numpy only)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: Keys every metrics dict has, in display order.
+KEYS = (
+    "rms_e1_steady", "max_abs_e1_steady", "rms_e2_steady", "iae", "ise", "itae", "settling_time",
+    "max_abs_u", "u2_integral", "tv_u", "chatter_u",
+)
+
+
+def _trapz(y: np.ndarray, t: np.ndarray) -> float:
+    if t.size < 2:
+        return 0.0
+    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)))
+
+
+def compute(t, e, u, *, steady_from: float = 5.0, settling_band: float = 0.01) -> dict[str, float]:
+    """Metrics of a run from time ``t``, tracking error ``e`` (rows x n, column 0 = e1) and the
+    applied input ``u``.
+
+    - ``rms_e1_steady``, ``max_abs_e1_steady``, ``rms_e2_steady``: over t >= steady_from.
+    - ``iae``, ``ise``, ``itae``: integrals of |e1|, e1^2 and t |e1| over the run (trapezoid).
+    - ``settling_time``: first time after which |e1| stays within ``settling_band`` (inf if never).
+    - ``max_abs_u``; ``u2_integral``, the control energy integral of u^2; ``tv_u``, the total
+      variation sum |u_k+1 - u_k|.
+    - ``chatter_u``: over the steady window, the fraction of control periods at which the
+      increment of u changes sign. A smooth command has a few reversals per period of the
+      reference (about 0.001 at 1 kHz for a 1 rad/s reference); chattering at the controller
+      rate gives values near 1.
+    """
+    t = np.asarray(t, dtype=float)
+    e = np.asarray(e, dtype=float)
+    e = e.reshape(len(t), -1)
+    u = np.asarray(u, dtype=float)
+    e1 = e[:, 0]
+    a1 = np.abs(e1)
+    steady = t >= steady_from
+    out: dict[str, float] = {}
+    if steady.any():
+        out["rms_e1_steady"] = float(np.sqrt(np.mean(e1[steady] ** 2)))
+        out["max_abs_e1_steady"] = float(np.max(a1[steady]))
+        out["rms_e2_steady"] = float(np.sqrt(np.mean(e[steady, 1] ** 2))) if e.shape[1] > 1 else math.nan
+    else:
+        out["rms_e1_steady"] = out["max_abs_e1_steady"] = out["rms_e2_steady"] = math.inf
+    out["iae"] = _trapz(a1, t)
+    out["ise"] = _trapz(e1 ** 2, t)
+    out["itae"] = _trapz(t * a1, t)
+    outside = np.nonzero(a1 > settling_band)[0]
+    if outside.size == 0:
+        out["settling_time"] = float(t[0]) if t.size else 0.0
+    elif outside[-1] == t.size - 1:
+        out["settling_time"] = math.inf
+    else:
+        out["settling_time"] = float(t[outside[-1] + 1])
+    out["max_abs_u"] = float(np.max(np.abs(u))) if u.size else 0.0
+    out["u2_integral"] = _trapz(u ** 2, t)
+    out["tv_u"] = float(np.sum(np.abs(np.diff(u))))
+    du = np.diff(u[steady]) if steady.sum() > 2 else np.array([])
+    if du.size > 1:
+        s = np.sign(du)
+        out["chatter_u"] = float(np.mean(s[1:] * s[:-1] < 0))
+    else:
+        out["chatter_u"] = 0.0
+    return out

@@ -1,0 +1,5 @@
+"""Plant models (core classes)."""
+
+from ._core import Pendulum, Plant, StribeckFriction
+
+__all__ = ["Plant", "Pendulum", "StribeckFriction"]

@@ -1,0 +1,69 @@
+"""simulate(experiment) -> Result: the core loop, with named arrays and metrics."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import _core, metrics
+from .config import Experiment
+
+
+@dataclass
+class Result:
+    """One run. Arrays share the time base ``t`` (one row per control period) except ``theta``,
+    logged at ``theta_t``.
+
+    t: (N,) s; x: (N, nx) true plant state; x_ref: (N, n) reference of the tracked states;
+    e: (N, n) tracking error x - x*; u: (N,) applied input; u_cmd: (N,) controller output before
+    the actuator; theta: (M, rules) Theta-hat; E1: (N,) filtered error B^T P E; V: (N,) the
+    controller's Lyapunov monitor (1/2 E^T P E for the adaptive fuzzy controller, eq. 17).
+    status: "ok" or "diverged" (then ``diverged_at`` in s and ``reason``).
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    x_ref: np.ndarray
+    e: np.ndarray
+    u: np.ndarray
+    u_cmd: np.ndarray
+    theta: np.ndarray
+    theta_t: np.ndarray
+    E1: np.ndarray
+    V: np.ndarray
+    theta_final: np.ndarray
+    status: str
+    diverged_at: float | None
+    reason: str
+    metrics: dict[str, float]
+    experiment: Experiment | None = None
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+
+def simulate(experiment: Experiment | str, **overrides) -> Result:
+    """Run an experiment (an Experiment, or a packaged name / TOML path). Keyword overrides set
+    dotted keys with "__" for ".", e.g. ``simulate("paper", controller__gamma=500)``."""
+    if not isinstance(experiment, Experiment):
+        experiment = Experiment.load(experiment)
+    if overrides:
+        experiment = experiment.with_overrides({k.replace("__", "."): v for k, v in overrides.items()})
+    b = experiment.built
+    out = _core.simulate(
+        plant=b.plant.plant, controller=b.controller.controller, reference=b.reference, x0=b.x0,
+        settings=b.settings, disturbance=b.disturbance, sensor=b.sensor, actuator=b.actuator,
+    )
+    m = metrics.compute(out["t"], out["e"], out["u"], steady_from=b.steady_from, settling_band=b.settling_band)
+    if out["status"] != "ok":
+        m = {k: (v if k in ("max_abs_u", "tv_u", "u2_integral", "iae", "ise", "itae") else np.inf) for k, v in m.items()}
+    return Result(
+        t=out["t"], x=out["x"], x_ref=out["x_ref"], e=out["e"], u=out["u"], u_cmd=out["u_cmd"], theta=out["theta"],
+        theta_t=out["theta_t"], E1=out["E1"], V=out["V"], theta_final=out["theta_final"], status=out["status"],
+        diverged_at=out["diverged_at"], reason=out["reason"], metrics=m, experiment=experiment,
+        meta=dict(b.controller.meta),
+    )
