@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 mod control;
+mod fis;
 mod fuzzy;
 mod plant;
 mod sim;
@@ -59,6 +60,7 @@ pub(crate) fn new_dict(py: Python<'_>) -> Bound<'_, PyDict> {
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ParameterError", m.py().get_type::<ParameterError>())?;
     fuzzy::register(m)?;
+    fis::register(m)?;
     plant::register(m)?;
     control::register(m)?;
     sim::register(m)?;

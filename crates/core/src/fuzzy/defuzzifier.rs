@@ -42,7 +42,7 @@ pub enum Defuzzifier {
 /// Default resolution of integral defuzzifiers (fuzzylite's).
 pub const DEFAULT_RESOLUTION: usize = 100;
 /// Most samples an integral defuzzifier takes.
-pub const MAX_RESOLUTION: usize = 1 << 24;
+pub const MAX_RESOLUTION: usize = 1 << 20;
 
 impl Defuzzifier {
     pub const NAMES: [&'static str; 9] = [
@@ -84,6 +84,38 @@ impl Defuzzifier {
             "CenterOfSets" => Defuzzifier::CenterOfSets(resolution),
             _ => Defuzzifier::CenterOfSums(resolution),
         })
+    }
+
+    /// fuzzylite's text: "Centroid 200", "WeightedAverage TakagiSugeno", "Bisector" (the
+    /// resolution defaults to [`DEFAULT_RESOLUTION`], the weighted type to Automatic).
+    pub fn parse_text(text: &str) -> crate::Result<Defuzzifier> {
+        let w: alloc::vec::Vec<&str> = text.split_whitespace().collect();
+        let Some(name) = w.first() else { return Err(Error::new("defuzzifier", "is empty")) };
+        if w.len() > 2 {
+            return Err(Error::new("defuzzifier", format!("too many parameters in {text:?}")));
+        }
+        let weighted = matches!(name.to_ascii_lowercase().as_str(), "weightedaverage" | "weightedsum");
+        if weighted {
+            return Defuzzifier::parse(name, DEFAULT_RESOLUTION, w.get(1).copied().unwrap_or(""));
+        }
+        let res = match w.get(1) {
+            None => DEFAULT_RESOLUTION,
+            Some(t) => t.parse::<usize>().map_err(|_| Error::new("resolution", format!("must be a whole number, got {t:?}")))?,
+        };
+        Defuzzifier::parse(name, res, "")
+    }
+
+    /// The text [`parse_text`](Self::parse_text) reads.
+    pub fn to_text(&self) -> alloc::string::String {
+        match (self.resolution(), self.weighted_kind()) {
+            (Some(r), _) => format!("{} {r}", self.name()),
+            (None, Some(k)) => format!("{} {}", self.name(), match k {
+                WeightedKind::Automatic => "Automatic",
+                WeightedKind::TakagiSugeno => "TakagiSugeno",
+                WeightedKind::Tsukamoto => "Tsukamoto",
+            }),
+            _ => alloc::string::String::from(self.name()),
+        }
     }
 
     pub fn name(&self) -> &'static str {

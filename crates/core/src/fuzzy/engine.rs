@@ -133,6 +133,59 @@ pub enum Activation {
     Threshold(Comparison, f64),
 }
 
+impl Activation {
+    /// fuzzylite's text: "General", "Proportional", "First 1 0.0", "Last 1 0.0", "Highest 1",
+    /// "Lowest 1", "Threshold >= 0.5" (counts and thresholds optional, defaults 1 and 0).
+    pub fn parse(text: &str) -> crate::Result<Activation> {
+        let w: Vec<&str> = text.split_whitespace().collect();
+        let err = |m: String| Error::new("activation", m);
+        let num = |i: usize, d: f64| -> crate::Result<f64> {
+            match w.get(i) {
+                None => Ok(d),
+                Some(t) => t.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| err(format!("expected a number, got {t:?} in {text:?}"))),
+            }
+        };
+        let count = |i: usize| -> crate::Result<usize> {
+            let v = num(i, 1.0)?;
+            if v >= 0.0 && v.fract() == 0.0 && v < 1e9 { Ok(v as usize) } else { Err(err(format!("expected a rule count, got {v} in {text:?}"))) }
+        };
+        let max_words = match w.first().copied().unwrap_or("General") {
+            "General" | "Proportional" | "none" => 1,
+            "Highest" | "Lowest" => 2,
+            _ => 3,
+        };
+        if w.len() > max_words {
+            return Err(err(format!("too many parameters in {text:?}")));
+        }
+        Ok(match w.first().copied().unwrap_or("General") {
+            "General" | "none" => Activation::General,
+            "Proportional" => Activation::Proportional,
+            "First" => Activation::First { n: count(1)?, threshold: num(2, 0.0)? },
+            "Last" => Activation::Last { n: count(1)?, threshold: num(2, 0.0)? },
+            "Highest" => Activation::Highest(count(1)?),
+            "Lowest" => Activation::Lowest(count(1)?),
+            "Threshold" => {
+                let c = w.get(1).map_or(Some(Comparison::Ge), |c| Comparison::parse(c)).ok_or_else(|| err(format!("unknown comparison {:?}; expected one of < <= == != >= >", w[1])))?;
+                Activation::Threshold(c, num(2, 0.0)?)
+            }
+            other => return Err(err(format!("unknown activation {other:?}; expected General, Proportional, First, Last, Highest, Lowest or Threshold"))),
+        })
+    }
+
+    /// The text [`parse`](Self::parse) reads.
+    pub fn to_text(&self) -> String {
+        match *self {
+            Activation::General => "General".into(),
+            Activation::Proportional => "Proportional".into(),
+            Activation::First { n, threshold } => format!("First {n} {threshold}"),
+            Activation::Last { n, threshold } => format!("Last {n} {threshold}"),
+            Activation::Highest(n) => format!("Highest {n}"),
+            Activation::Lowest(n) => format!("Lowest {n}"),
+            Activation::Threshold(c, v) => format!("Threshold {} {v}", c.symbol()),
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct RuleBlockSpec {
     pub name: String,
@@ -441,7 +494,7 @@ impl Engine {
             let bname = if b.name.is_empty() { format!("rule block {}", bi + 1) } else { format!("rule block {:?}", b.name) };
             let mut members = Vec::new();
             for text in &b.rules {
-                let r = Rule::parse(text, &resolver).map_err(|e| Error::new(&bname, e.to_string()))?;
+                let r = Rule::parse(text, &resolver).map_err(|e| Error::new(&bname, format!("{e}")))?;
                 let uses = |op: Op| r.antecedent.contains(&op);
                 if uses(Op::And) && b.conjunction.is_none() {
                     return Err(Error::new(&bname, format!("rule {:?} uses 'and' but the block has no conjunction", r.text)));
@@ -471,7 +524,8 @@ impl Engine {
                 slots.push(s);
             }
             // rules of a General block in dependency order
-            if b.activation == Activation::General {
+            let chained = members.iter().any(|&m| rules[m].reads().any(|v| matches!(v, VarRef::Output(_))));
+            if b.activation == Activation::General && chained {
                 let reads_written = |a: usize, c: usize| {
                     let ra: &Rule = &rules[members[a]];
                     let rc: &Rule = &rules[members[c]];

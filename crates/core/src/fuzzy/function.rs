@@ -16,6 +16,8 @@ use num_traits::Float;
 
 /// Deepest nesting accepted, so that hostile text cannot overflow the stack.
 const MAX_DEPTH: usize = 64;
+/// Most nodes of an expression (bounds the evaluation's recursion depth).
+const MAX_NODES: usize = 1000;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum F1 {
@@ -52,6 +54,9 @@ impl Function {
         let tokens = tokenize(text)?;
         let mut p = Parser { toks: &tokens, pos: 0, names, nodes: Vec::new(), depth: 0 };
         let root = p.expr(0)?;
+        if p.nodes.len() > MAX_NODES {
+            return Err(Error::new("function", format!("expression has more than {MAX_NODES} operations")));
+        }
         if p.pos < tokens.len() {
             return Err(Error::new("function", format!("unexpected {:?} at character {} in {text:?}", tokens[p.pos].text, tokens[p.pos].at)));
         }
@@ -392,5 +397,7 @@ mod tests {
         }
         let deep = "(".repeat(1000) + "1" + &")".repeat(1000);
         assert!(Function::parse(&deep, &names).unwrap_err().to_string().contains("nested deeper"));
+        let long = "1".to_string() + &"+1".repeat(2000);
+        assert!(Function::parse(&long, &names).unwrap_err().to_string().contains("more than 1000 operations"));
     }
 }

@@ -35,6 +35,34 @@ impl Fuzzifier {
         Ok(Fuzzifier::Triangular { half_width, tnorm })
     }
 
+    /// "singleton", "gaussian SIGMA [TNORM]", "triangular HALF_WIDTH [TNORM]" (t-norm by
+    /// fuzzylite or configuration name, default Minimum).
+    pub fn parse(text: &str) -> crate::Result<Fuzzifier> {
+        let w: alloc::vec::Vec<&str> = text.split_whitespace().collect();
+        let err = |m: alloc::string::String| crate::Error::new("fuzzifier", m);
+        match w.first().map(|s| s.to_ascii_lowercase()).as_deref() {
+            None | Some("singleton") if w.len() <= 1 => Ok(Fuzzifier::Singleton),
+            Some(k @ ("gaussian" | "triangular")) if (2..=3).contains(&w.len()) => {
+                let v: f64 = w[1].parse().map_err(|_| err(alloc::format!("width {:?} is not a number", w[1])))?;
+                let t = match w.get(2) {
+                    Some(n) => TNorm::from_name(n)?,
+                    None => TNorm::Minimum,
+                };
+                if k == "gaussian" { Fuzzifier::gaussian(v, t) } else { Fuzzifier::triangular(v, t) }
+            }
+            _ => Err(err(alloc::format!("expected 'singleton', 'gaussian SIGMA [TNORM]' or 'triangular HALF_WIDTH [TNORM]', got {text:?}"))),
+        }
+    }
+
+    /// The text [`parse`](Self::parse) reads.
+    pub fn to_text(&self) -> alloc::string::String {
+        match *self {
+            Fuzzifier::Singleton => "singleton".into(),
+            Fuzzifier::Gaussian { sigma, tnorm } => alloc::format!("gaussian {sigma} {}", tnorm.fuzzylite_name()),
+            Fuzzifier::Triangular { half_width, tnorm } => alloc::format!("triangular {half_width} {}", tnorm.fuzzylite_name()),
+        }
+    }
+
     /// The degree of `term` for the crisp input `x0`.
     pub fn degree(&self, term: &Term, x0: f64, vars: &[f64]) -> f64 {
         match *self {

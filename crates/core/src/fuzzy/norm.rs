@@ -146,6 +146,48 @@ impl SNorm {
     }
 }
 
+impl TNorm {
+    /// fuzzylite's class name ("Minimum", "AlgebraicProduct", ...).
+    pub fn fuzzylite_name(self) -> &'static str {
+        match self {
+            TNorm::Minimum => "Minimum",
+            TNorm::AlgebraicProduct => "AlgebraicProduct",
+            TNorm::BoundedDifference => "BoundedDifference",
+            TNorm::DrasticProduct => "DrasticProduct",
+            TNorm::EinsteinProduct => "EinsteinProduct",
+            TNorm::HamacherProduct => "HamacherProduct",
+            TNorm::NilpotentMinimum => "NilpotentMinimum",
+        }
+    }
+
+    /// From fuzzylite's class name (case-insensitive) or a configuration name.
+    pub fn from_name(name: &str) -> crate::Result<TNorm> {
+        TNorm::ALL.iter().copied().find(|t| t.fuzzylite_name().eq_ignore_ascii_case(name)).map_or_else(|| TNorm::parse(name), Ok)
+    }
+}
+
+impl SNorm {
+    /// fuzzylite's class name ("Maximum", "AlgebraicSum", ...).
+    pub fn fuzzylite_name(self) -> &'static str {
+        match self {
+            SNorm::Maximum => "Maximum",
+            SNorm::AlgebraicSum => "AlgebraicSum",
+            SNorm::BoundedSum => "BoundedSum",
+            SNorm::DrasticSum => "DrasticSum",
+            SNorm::EinsteinSum => "EinsteinSum",
+            SNorm::HamacherSum => "HamacherSum",
+            SNorm::NilpotentMaximum => "NilpotentMaximum",
+            SNorm::NormalizedSum => "NormalizedSum",
+            SNorm::UnboundedSum => "UnboundedSum",
+        }
+    }
+
+    /// From fuzzylite's class name (case-insensitive) or a configuration name.
+    pub fn from_name(name: &str) -> crate::Result<SNorm> {
+        SNorm::ALL.iter().copied().find(|t| t.fuzzylite_name().eq_ignore_ascii_case(name)).map_or_else(|| SNorm::parse(name), Ok)
+    }
+}
+
 fn names(list: &[&str]) -> alloc::string::String {
     list.join(", ")
 }
@@ -187,6 +229,24 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn identities_at_the_corners() {
+        for t in TNorm::ALL {
+            assert_eq!(t.apply(0.0, 0.0), 0.0, "{t:?}");
+            assert_eq!(t.apply(1.0, 1.0), 1.0, "{t:?}");
+            assert_eq!(t.apply(0.3, 0.0), 0.0, "{t:?}: 0 absorbs");
+            assert_eq!(TNorm::from_name(t.fuzzylite_name()).unwrap(), t);
+        }
+        for s in SNorm::ALL {
+            assert_eq!(s.apply(0.0, 0.0), 0.0, "{s:?}");
+            assert_eq!(SNorm::from_name(s.fuzzylite_name()).unwrap(), s);
+        }
+        for s in [SNorm::Maximum, SNorm::AlgebraicSum, SNorm::BoundedSum, SNorm::DrasticSum, SNorm::EinsteinSum, SNorm::HamacherSum, SNorm::NilpotentMaximum] {
+            assert!((s.apply(0.3, 1.0) - 1.0).abs() < 1e-12, "{s:?}: 1 absorbs");
+        }
+        assert!(TNorm::from_name("Foo").unwrap_err().to_string().contains("unknown t-norm"));
     }
 
     #[test]

@@ -186,7 +186,7 @@ impl Term {
             }
             _ => unreachable!(),
         };
-        if let Shape::Triangle(..) | Shape::Trapezoid(..) | Shape::Rectangle(..) | Shape::PiShape(..) | Shape::Constant(_) = shape {
+        if let Shape::Triangle(..) | Shape::Trapezoid(..) | Shape::Rectangle(..) | Shape::Constant(_) = shape {
             // infinite breakpoints are open shoulders; fine.
         } else if let Some(i) = p.iter().position(|v| v.is_infinite()) {
             if !matches!(shape, Shape::Binary(..)) {

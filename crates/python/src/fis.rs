@@ -1,0 +1,359 @@
+//! The general fuzzy system (fuzzylite semantics) as `adaptfuzz._core.FuzzySystem`.
+//!
+//! Built from a plain dict (what the .fis / .fll readers produce; `spec()` gives it back):
+//! ```text
+//! {"name": str,
+//!  "inputs":  [{"name", "enabled", "range": (lo, hi), "lock_range", "fuzzifier": "singleton",
+//!               "terms": [{"name", "kind", "params": [...], "text": ""}]}],
+//!  "outputs": [{"name", "enabled", "range", "lock_range", "aggregation": "Maximum" | None,
+//!               "defuzzifier": "Centroid 200" | None, "default": nan, "lock_previous", "terms"}],
+//!  "rule_blocks": [{"name", "enabled", "conjunction": "Minimum" | None, "disjunction",
+//!                   "implication", "activation": "General", "rules": [str]}]}
+//! ```
+
+use crate::{array1, array2, err, value_error};
+use adaptfuzz_core::fuzzy::engine::{Activation, EngineSpec, InputSpec, OutputSpec, RuleBlockSpec, TermSpec, Workspace};
+use adaptfuzz_core::fuzzy::{Defuzzifier, Engine, Fuzzifier, SNorm, TNorm};
+use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::sync::Mutex;
+
+fn get<'py>(d: &Bound<'py, PyDict>, key: &str, at: &str) -> PyResult<Bound<'py, PyAny>> {
+    d.get_item(key)?.ok_or_else(|| value_error(at, format!("missing key {key:?}")))
+}
+
+fn opt<'py, T: for<'a> FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str, at: &str, default: T) -> PyResult<T> {
+    match d.get_item(key)? {
+        None => Ok(default),
+        Some(v) if v.is_none() => Ok(default),
+        Some(v) => v.extract::<T>().map_err(|_| value_error(at, format!("{key:?} has the wrong type ({})", v.get_type().name().map(|n| n.to_string()).unwrap_or_default()))),
+    }
+}
+
+fn dict<'py>(v: &Bound<'py, PyAny>, at: &str) -> PyResult<Bound<'py, PyDict>> {
+    v.cast::<PyDict>().map(|d| d.clone()).map_err(|_| value_error(at, "must be a dict"))
+}
+
+fn range(d: &Bound<'_, PyDict>, at: &str) -> PyResult<(f64, f64)> {
+    get(d, "range", at)?.extract::<(f64, f64)>().map_err(|_| value_error(at, "\"range\" must be a pair of numbers"))
+}
+
+fn terms(d: &Bound<'_, PyDict>, at: &str) -> PyResult<Vec<TermSpec>> {
+    let list = get(d, "terms", at)?;
+    let mut out = Vec::new();
+    for (i, t) in list.try_iter()?.enumerate() {
+        let at = format!("{at} term {}", i + 1);
+        let t = dict(&t?, &at)?;
+        out.push(TermSpec {
+            name: get(&t, "name", &at)?.extract().map_err(|_| value_error(&at, "\"name\" must be a string"))?,
+            kind: get(&t, "kind", &at)?.extract().map_err(|_| value_error(&at, "\"kind\" must be a string"))?,
+            params: opt(&t, "params", &at, Vec::new())?,
+            text: opt(&t, "text", &at, String::new())?,
+        });
+    }
+    Ok(out)
+}
+
+fn tnorm(d: &Bound<'_, PyDict>, key: &str, at: &str) -> PyResult<Option<TNorm>> {
+    let s: Option<String> = opt(d, key, at, None)?;
+    match s.as_deref() {
+        None | Some("") | Some("none") => Ok(None),
+        Some(n) => TNorm::from_name(n).map(Some).map_err(|e| value_error(&format!("{at} {key}"), e.message)),
+    }
+}
+
+fn snorm(d: &Bound<'_, PyDict>, key: &str, at: &str) -> PyResult<Option<SNorm>> {
+    let s: Option<String> = opt(d, key, at, None)?;
+    match s.as_deref() {
+        None | Some("") | Some("none") => Ok(None),
+        Some(n) => SNorm::from_name(n).map(Some).map_err(|e| value_error(&format!("{at} {key}"), e.message)),
+    }
+}
+
+fn spec_from(d: &Bound<'_, PyDict>) -> PyResult<EngineSpec> {
+    let name: String = opt(d, "name", "system", String::new())?;
+    let mut inputs = Vec::new();
+    for (i, v) in get(d, "inputs", "system")?.try_iter()?.enumerate() {
+        let at = format!("input {}", i + 1);
+        let v = dict(&v?, &at)?;
+        let (min, max) = range(&v, &at)?;
+        let fz: String = opt(&v, "fuzzifier", &at, String::from("singleton"))?;
+        inputs.push(InputSpec {
+            name: get(&v, "name", &at)?.extract().map_err(|_| value_error(&at, "\"name\" must be a string"))?,
+            enabled: opt(&v, "enabled", &at, true)?,
+            min,
+            max,
+            lock_range: opt(&v, "lock_range", &at, false)?,
+            terms: terms(&v, &at)?,
+            fuzzifier: Fuzzifier::parse(&fz).map_err(|e| value_error(&format!("{at} fuzzifier"), e.message))?,
+        });
+    }
+    let mut outputs = Vec::new();
+    for (i, v) in get(d, "outputs", "system")?.try_iter()?.enumerate() {
+        let at = format!("output {}", i + 1);
+        let v = dict(&v?, &at)?;
+        let (min, max) = range(&v, &at)?;
+        let df: Option<String> = opt(&v, "defuzzifier", &at, None)?;
+        let defuzzifier = match df.as_deref() {
+            None | Some("") | Some("none") => None,
+            Some(t) => Some(Defuzzifier::parse_text(t).map_err(|e| value_error(&format!("{at} {}", e.field), e.message))?),
+        };
+        outputs.push(OutputSpec {
+            name: get(&v, "name", &at)?.extract().map_err(|_| value_error(&at, "\"name\" must be a string"))?,
+            enabled: opt(&v, "enabled", &at, true)?,
+            min,
+            max,
+            lock_range: opt(&v, "lock_range", &at, false)?,
+            aggregation: snorm(&v, "aggregation", &at)?,
+            defuzzifier,
+            default: opt(&v, "default", &at, f64::NAN)?,
+            lock_previous: opt(&v, "lock_previous", &at, false)?,
+            terms: terms(&v, &at)?,
+        });
+    }
+    let mut blocks = Vec::new();
+    if let Some(list) = d.get_item("rule_blocks")? {
+        for (i, b) in list.try_iter()?.enumerate() {
+            let at = format!("rule block {}", i + 1);
+            let b = dict(&b?, &at)?;
+            let act: String = opt(&b, "activation", &at, String::from("General"))?;
+            blocks.push(RuleBlockSpec {
+                name: opt(&b, "name", &at, String::new())?,
+                enabled: opt(&b, "enabled", &at, true)?,
+                conjunction: tnorm(&b, "conjunction", &at)?,
+                disjunction: snorm(&b, "disjunction", &at)?,
+                implication: tnorm(&b, "implication", &at)?,
+                activation: Activation::parse(&act).map_err(|e| value_error(&format!("{at} activation"), e.message))?,
+                rules: opt(&b, "rules", &at, Vec::new())?,
+            });
+        }
+    }
+    Ok(EngineSpec { name, inputs, outputs, blocks })
+}
+
+fn terms_to<'py>(py: Python<'py>, ts: &[TermSpec]) -> PyResult<Bound<'py, PyList>> {
+    let list = PyList::empty(py);
+    for t in ts {
+        let d = PyDict::new(py);
+        d.set_item("name", &t.name)?;
+        d.set_item("kind", &t.kind)?;
+        d.set_item("params", t.params.clone())?;
+        d.set_item("text", &t.text)?;
+        list.append(d)?;
+    }
+    Ok(list)
+}
+
+fn spec_to<'py>(py: Python<'py>, s: &EngineSpec) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("name", &s.name)?;
+    let ins = PyList::empty(py);
+    for v in &s.inputs {
+        let e = PyDict::new(py);
+        e.set_item("name", &v.name)?;
+        e.set_item("enabled", v.enabled)?;
+        e.set_item("range", (v.min, v.max))?;
+        e.set_item("lock_range", v.lock_range)?;
+        e.set_item("fuzzifier", v.fuzzifier.to_text())?;
+        e.set_item("terms", terms_to(py, &v.terms)?)?;
+        ins.append(e)?;
+    }
+    d.set_item("inputs", ins)?;
+    let outs = PyList::empty(py);
+    for v in &s.outputs {
+        let e = PyDict::new(py);
+        e.set_item("name", &v.name)?;
+        e.set_item("enabled", v.enabled)?;
+        e.set_item("range", (v.min, v.max))?;
+        e.set_item("lock_range", v.lock_range)?;
+        e.set_item("aggregation", v.aggregation.map(|a| a.fuzzylite_name()))?;
+        e.set_item("defuzzifier", v.defuzzifier.map(|f| f.to_text()))?;
+        e.set_item("default", v.default)?;
+        e.set_item("lock_previous", v.lock_previous)?;
+        e.set_item("terms", terms_to(py, &v.terms)?)?;
+        outs.append(e)?;
+    }
+    d.set_item("outputs", outs)?;
+    let blocks = PyList::empty(py);
+    for b in &s.blocks {
+        let e = PyDict::new(py);
+        e.set_item("name", &b.name)?;
+        e.set_item("enabled", b.enabled)?;
+        e.set_item("conjunction", b.conjunction.map(|t| t.fuzzylite_name()))?;
+        e.set_item("disjunction", b.disjunction.map(|t| t.fuzzylite_name()))?;
+        e.set_item("implication", b.implication.map(|t| t.fuzzylite_name()))?;
+        e.set_item("activation", b.activation.to_text())?;
+        e.set_item("rules", b.rules.clone())?;
+        blocks.append(e)?;
+    }
+    d.set_item("rule_blocks", blocks)?;
+    Ok(d)
+}
+
+/// A variable of a fuzzy system: name, range and term names.
+#[pyclass(name = "Variable", module = "adaptfuzz._core", frozen, get_all)]
+pub struct PyVariable {
+    name: String,
+    range: (f64, f64),
+    terms: Vec<String>,
+}
+
+#[pymethods]
+impl PyVariable {
+    fn __repr__(&self) -> String {
+        format!("Variable({:?}, range={:?}, terms={:?})", self.name, self.range, self.terms)
+    }
+}
+
+/// A general fuzzy inference system (Mamdani, Larsen, Takagi-Sugeno, Tsukamoto, hybrid) with
+/// fuzzylite's semantics. Read one with `adaptfuzz.io.read_fis` / `read_fll`.
+#[pyclass(name = "FuzzySystem", module = "adaptfuzz._core", frozen)]
+pub struct PyFuzzySystem {
+    pub inner: Engine,
+    ws: Mutex<Workspace>,
+}
+
+#[pymethods]
+impl PyFuzzySystem {
+    /// Build from a specification dict (see `spec()`).
+    #[new]
+    fn new(spec: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let d = dict(spec, "system")?;
+        let inner = Engine::new(spec_from(&d)?).map_err(err)?;
+        let ws = Mutex::new(inner.workspace());
+        Ok(Self { inner, ws })
+    }
+
+    /// The specification dict this system was built from.
+    fn spec<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        spec_to(py, self.inner.spec())
+    }
+
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.spec().name.clone()
+    }
+    /// "Mamdani", "Larsen", "TakagiSugeno", "Tsukamoto", "Hybrid" or "Unknown".
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.inner.kind()
+    }
+    #[getter]
+    fn inputs(&self) -> Vec<PyVariable> {
+        self.inner.spec().inputs.iter().map(|v| PyVariable { name: v.name.clone(), range: (v.min, v.max), terms: v.terms.iter().map(|t| t.name.clone()).collect() }).collect()
+    }
+    #[getter]
+    fn outputs(&self) -> Vec<PyVariable> {
+        self.inner.spec().outputs.iter().map(|v| PyVariable { name: v.name.clone(), range: (v.min, v.max), terms: v.terms.iter().map(|t| t.name.clone()).collect() }).collect()
+    }
+    #[getter]
+    fn n_rules(&self) -> usize {
+        self.inner.n_rules()
+    }
+    /// Rule texts, in the order of `firing`.
+    #[getter]
+    fn rules(&self) -> Vec<String> {
+        self.inner.rules().iter().map(|r| r.text.clone()).collect()
+    }
+
+    /// Outputs at X: shape (n, inputs) -> (n, outputs), in parallel with the GIL released; a
+    /// 1-D X of length inputs is one row -> (outputs,).
+    fn evaluate<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let (ni, no) = (self.inner.n_inputs(), self.inner.n_outputs());
+        if let Ok(a) = x.extract::<PyReadonlyArray1<'_, f64>>() {
+            return self.one(py, a.as_slice().map_err(|_| value_error("X", "not contiguous"))?);
+        }
+        if let Ok(a) = x.extract::<PyReadonlyArray2<'_, f64>>() {
+            if a.shape()[1] != ni {
+                return Err(value_error("X", format!("must have {ni} columns (one per input), got {}", a.shape()[1])));
+            }
+            let rows = a.shape()[0];
+            let owned;
+            let xs: &[f64] = match a.as_slice() {
+                Ok(s) => s,
+                Err(_) => {
+                    owned = a.as_array().iter().copied().collect::<Vec<f64>>();
+                    &owned
+                }
+            };
+            return self.rows(py, xs, rows, no);
+        }
+        if let Ok(v) = x.extract::<Vec<f64>>() {
+            return self.one(py, &v);
+        }
+        let (v, rows, cols) = crate::mat2(x, "X")?;
+        if cols != ni {
+            return Err(value_error("X", format!("must have {ni} columns (one per input), got {cols}")));
+        }
+        self.rows(py, &v, rows, no)
+    }
+
+    /// Firing strength of each rule at one input (after the activation method).
+    fn firing<'py>(&self, py: Python<'py>, x: Vec<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let mut ws = self.ws.lock().map_err(|_| value_error("system", "workspace poisoned"))?;
+        let mut d = vec![0.0; self.inner.n_rules()];
+        self.inner.firing(&x, &mut ws, &mut d).map_err(err)?;
+        Ok(array1(py, d))
+    }
+
+    /// Membership of term `term` of variable `variable` at each x (for plots).
+    fn membership<'py>(&self, py: Python<'py>, variable: &str, term: &str, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let xs = crate::vec1(x, "x")?;
+        let s = self.inner.spec();
+        let (terms, var_index) = if let Some(i) = s.inputs.iter().position(|v| v.name == variable) {
+            (self.inner.input_terms(i), i)
+        } else if let Some(o) = s.outputs.iter().position(|v| v.name == variable) {
+            (self.inner.output_terms(o), s.inputs.len() + o)
+        } else {
+            return Err(value_error("variable", format!("no variable {variable:?}")));
+        };
+        let t = terms.iter().find(|t| t.name == term).ok_or_else(|| value_error("term", format!("variable {variable:?} has no term {term:?}")))?;
+        let mut vars = vec![0.0; s.inputs.len() + s.outputs.len()];
+        Ok(array1(py, xs.iter().map(|&x| {
+            vars[var_index] = x;
+            t.membership(x, &vars)
+        }).collect()))
+    }
+
+    /// Forget lock-previous state.
+    fn reset(&self) -> PyResult<()> {
+        let mut ws = self.ws.lock().map_err(|_| value_error("system", "workspace poisoned"))?;
+        *ws = self.inner.workspace();
+        Ok(())
+    }
+
+    fn __repr__(&self) -> String {
+        format!("FuzzySystem({:?}, kind={}, inputs={}, outputs={}, rules={})", self.inner.spec().name, self.inner.kind(), self.inner.n_inputs(), self.inner.n_outputs(), self.inner.n_rules())
+    }
+}
+
+impl PyFuzzySystem {
+    fn one<'py>(&self, py: Python<'py>, x: &[f64]) -> PyResult<Bound<'py, PyAny>> {
+        let mut out = vec![0.0; self.inner.n_outputs()];
+        let mut ws = self.ws.lock().map_err(|_| value_error("system", "workspace poisoned"))?;
+        self.inner.evaluate(x, &mut out, &mut ws).map_err(err)?;
+        Ok(array1(py, out).into_any())
+    }
+
+    fn rows<'py>(&self, py: Python<'py>, x: &[f64], rows: usize, no: usize) -> PyResult<Bound<'py, PyAny>> {
+        let eng = &self.inner;
+        let mut out = vec![0.0; rows * no];
+        if eng.is_stateful() {
+            let mut ws = self.ws.lock().map_err(|_| value_error("system", "workspace poisoned"))?;
+            let ni = eng.n_inputs();
+            for k in 0..rows {
+                eng.evaluate(&x[k * ni..(k + 1) * ni], &mut out[k * no..(k + 1) * no], &mut ws).map_err(err)?;
+            }
+        } else {
+            py.detach(|| eng.evaluate_rows(x, &mut out)).map_err(err)?;
+        }
+        Ok(array2(py, out, rows, no)?.into_any())
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyFuzzySystem>()?;
+    m.add_class::<PyVariable>()?;
+    Ok(())
+}
