@@ -1,0 +1,91 @@
+"""Shared pieces of the file formats: the error type, numbers, and mapping core errors to lines."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+from .. import _core
+
+__all__ = ["FormatError", "Lines", "fmt_number", "parse_number", "build_system"]
+
+
+class FormatError(ValueError):
+    """A malformed fuzzy-system file: ``path``, 1-based ``line`` and ``reason``."""
+
+    def __init__(self, path: str | Path, line: int, reason: str):
+        self.path = str(path)
+        self.line = line
+        self.reason = reason
+        super().__init__(f"{self.path}:{line}: {reason}")
+
+
+def parse_number(text: str) -> float:
+    """A float as fuzzylite and MATLAB write them (also nan, inf, -inf); ValueError otherwise."""
+    t = text.strip()
+    low = t.lower()
+    if low in ("nan", "+nan", "-nan"):
+        return math.nan
+    if low in ("inf", "+inf", "infinity"):
+        return math.inf
+    if low in ("-inf", "-infinity"):
+        return -math.inf
+    if not re.fullmatch(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?", t):
+        raise ValueError(f"{text!r} is not a number")
+    return float(t)
+
+
+def fmt_number(v: float) -> str:
+    """Shortest text that reads back to the same float."""
+    v = float(v)
+    if math.isnan(v):
+        return "nan"
+    if math.isinf(v):
+        return "inf" if v > 0 else "-inf"
+    if v == int(v) and abs(v) < 1e15:
+        return f"{int(v)}.0" if v != 0 or math.copysign(1, v) > 0 else "-0.0"
+    return repr(v)
+
+
+class Lines:
+    """Where each part of a system was read, to name the line of a core error."""
+
+    def __init__(self, path: str | Path):
+        self.path = str(path)
+        self.where: dict[tuple, int] = {}
+        self.first = 1
+
+    def mark(self, key: tuple, line: int) -> None:
+        self.where.setdefault(key, line)
+
+    def error(self, line: int, reason: str) -> FormatError:
+        return FormatError(self.path, line, reason)
+
+    def locate(self, message: str, field: str) -> int:
+        m = re.search(r'in rule "(.*)"\)?$', message)
+        if m and ("rule", m.group(1)) in self.where:
+            return self.where[("rule", m.group(1))]
+        m = re.match(r'(input|output) "([^"]*)"(?: term "([^"]*)")?', field or message)
+        if m:
+            kind, var, term = m.groups()
+            if term is not None and (kind, var, term) in self.where:
+                return self.where[(kind, var, term)]
+            if (kind, var) in self.where:
+                return self.where[(kind, var)]
+        m = re.match(r"(input|output|rule block) (\d+)", field or message)
+        if m and (m.group(1), int(m.group(2))) in self.where:
+            return self.where[(m.group(1), int(m.group(2)))]
+        m = re.search(r"blocks (\d+) and", message)
+        if m and ("rule block", int(m.group(1))) in self.where:
+            return self.where[("rule block", int(m.group(1)))]
+        return self.first
+
+
+def build_system(spec: dict, lines: Lines):
+    """The core FuzzySystem of ``spec``; a core validation error becomes a FormatError at its line."""
+    try:
+        return _core.FuzzySystem(spec)
+    except _core.ParameterError as e:
+        message, field = e.args[0], e.args[1] if len(e.args) > 1 else ""
+        raise lines.error(lines.locate(message, field), message) from None

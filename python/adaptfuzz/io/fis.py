@@ -1,0 +1,479 @@
+"""MATLAB Fuzzy Logic Toolbox files (.fis): read and write.
+
+Sections ``[System]``, ``[Input<i>]``, ``[Output<i>]`` and ``[Rules]`` of ``Key=Value`` lines;
+``%``, ``#`` and ``//`` start comments. Membership functions map onto fuzzylite's terms as
+fuzzylite's own importer does (``gaussmf [sigma c]`` -> ``Gaussian c sigma``, ``gbellmf [a b c]``
+-> ``Bell c a b``, ...), with fuzzylite's extensions (``rectmf``, ``cosinemf``, ``spikemf``,
+``binarymf``, ``concavemf``, ``rampmf``, ``discretemf``, ``function``) and MATLAB's ``linsmf`` /
+``linzmf`` (as Ramp). Rule lines read ``i1 i2 ..., o1 ... (weight) : connection`` with
+connection 1 = and, 2 = or; index 0 leaves a variable out, a negative index negates it, and
+fuzzylite's fractional codes add hedges (.01 seldom, .05 somewhat, .2 very, .3 extremely,
+.4 very very, .99 any).
+
+A .fis file carries no resolution for the integral defuzzifiers: ``read_fis(path, resolution)``
+sets it and defaults to :data:`DEFAULT_RESOLUTION` (100, fuzzylite's default). Sugeno systems
+get no aggregation and no implication (each rule's consequent counts once, as in MATLAB).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+from ._common import FormatError, Lines, build_system, fmt_number, parse_number
+
+__all__ = ["read_fis", "write_fis", "loads_fis", "dumps_fis", "parse_fis", "DEFAULT_RESOLUTION"]
+
+DEFAULT_RESOLUTION = 100
+
+_TNORM = {"min": "Minimum", "prod": "AlgebraicProduct", "bounded_difference": "BoundedDifference",
+          "drastic_product": "DrasticProduct", "einstein_product": "EinsteinProduct",
+          "hamacher_product": "HamacherProduct", "nilpotent_minimum": "NilpotentMinimum"}
+_SNORM = {"max": "Maximum", "probor": "AlgebraicSum", "bounded_sum": "BoundedSum",
+          "normalized_sum": "NormalizedSum", "drastic_sum": "DrasticSum", "einstein_sum": "EinsteinSum",
+          "hamacher_sum": "HamacherSum", "nilpotent_maximum": "NilpotentMaximum", "sum": "UnboundedSum"}
+_DEFUZZ = {"centroid": "Centroid", "bisector": "Bisector", "lom": "LargestOfMaximum", "mom": "MeanOfMaximum",
+           "som": "SmallestOfMaximum", "wtaver": "WeightedAverage", "wtsum": "WeightedSum"}
+_TNORM_BACK = {v: k for k, v in _TNORM.items()}
+_SNORM_BACK = {v: k for k, v in _SNORM.items()}
+_DEFUZZ_BACK = {v: k for k, v in _DEFUZZ.items()}
+
+# MATLAB name -> (fuzzylite kind, number of MATLAB parameters or None, MATLAB -> fuzzylite order)
+_MF = {
+    "trimf": ("Triangle", 3, None), "trapmf": ("Trapezoid", 4, None),
+    "gaussmf": ("Gaussian", 2, (1, 0)), "gauss2mf": ("GaussianProduct", 4, (1, 0, 3, 2)),
+    "gbellmf": ("Bell", 3, (2, 0, 1)), "sigmf": ("Sigmoid", 2, (1, 0)),
+    "dsigmf": ("SigmoidDifference", 4, (1, 0, 2, 3)), "psigmf": ("SigmoidProduct", 4, (1, 0, 2, 3)),
+    "smf": ("SShape", 2, None), "zmf": ("ZShape", 2, None), "pimf": ("PiShape", 4, None),
+    "linsmf": ("Ramp", 2, None), "linzmf": ("Ramp", 2, (1, 0)), "rampmf": ("Ramp", 2, None),
+    "rectmf": ("Rectangle", 2, None), "cosinemf": ("Cosine", 2, None), "spikemf": ("Spike", 2, None),
+    "binarymf": ("Binary", 2, None), "concavemf": ("Concave", 2, None), "discretemf": ("Discrete", None, None),
+    "constant": ("Constant", 1, None), "linear": ("Linear", None, None),
+}
+_HEDGES = {1: "seldom", 5: "somewhat", 20: "very", 30: "extremely", 40: "very very", 99: "any"}
+_HEDGE_CODES = {"seldom": 0.01, "somewhat": 0.05, "very": 0.2, "extremely": 0.3, "very very": 0.4, "any": 0.99}
+
+
+def _unquote(v: str) -> str:
+    v = v.strip()
+    if len(v) >= 2 and v[0] == v[-1] == "'":
+        return v[1:-1]
+    return v
+
+
+def _numbers(text: str, lines: Lines, n: int, what: str) -> list[float]:
+    t = text.strip()
+    if not (t.startswith("[") and t.endswith("]")):
+        raise lines.error(n, f"{what}: expected [numbers ...], got {text.strip()!r}")
+    try:
+        return [parse_number(p) for p in t[1:-1].replace(",", " ").split()]
+    except ValueError as e:
+        raise lines.error(n, f"{what}: {e}") from None
+
+
+def _term(value: str, lines: Lines, n: int, key: str) -> dict:
+    m = re.fullmatch(r"\s*'([^']*)'\s*:\s*'([^']*)'\s*,\s*(.*)", value)
+    if not m:
+        raise lines.error(n, f"{key}: expected 'name':'type',[parameters], got {value.strip()!r}")
+    name, mf, rest = m.group(1).strip(), m.group(2).strip(), m.group(3).strip()
+    if mf == "function":
+        if not (rest.startswith("[") and rest.endswith("]")):
+            raise lines.error(n, f"{key}: expected 'name':'function',[expression], got {value.strip()!r}")
+        return {"name": name, "kind": "Function", "params": [], "text": rest[1:-1].strip()}
+    if mf not in _MF:
+        raise lines.error(n, f"{key}: unknown membership function {mf!r} (expected one of {', '.join(sorted(_MF))})")
+    kind, count, order = _MF[mf]
+    p = _numbers(rest, lines, n, key)
+    height = []
+    if count is not None and order is not None:
+        if len(p) not in (count, count + 1):
+            raise lines.error(n, f"{key}: {mf} takes {count} parameters, got {len(p)}")
+        height = p[count:]
+        p = [p[i] for i in order]
+    return {"name": name, "kind": kind, "params": p + height, "text": ""}
+
+
+def parse_fis(text: str, path: str | Path = "<string>", resolution: int | None = None):
+    """Parse .fis text into (specification dict, line registry)."""
+    if resolution is None:
+        resolution = DEFAULT_RESOLUTION
+    if isinstance(resolution, bool) or not isinstance(resolution, int) or resolution < 2:
+        raise ValueError(f"resolution: must be an integer >= 2, got {resolution!r}")
+    lines = Lines(path)
+    system: dict[str, tuple[str, int]] = {}
+    inputs: list[dict] = []
+    outputs: list[dict] = []
+    rules: list[tuple[str, int]] = []
+    section = None
+    current = None
+    for n, raw in enumerate(text.splitlines(), start=1):
+        line = raw.split("//", 1)[0].split("#", 1)[0].strip()
+        if not line or line.startswith("%"):
+            continue
+        if line.startswith("["):
+            m = re.fullmatch(r"\[(System|Input(\d+)|Output(\d+)|Rules)\]", line)
+            if not m:
+                raise lines.error(n, f"unknown section {line!r} (expected [System], [Input<i>], [Output<i>] or [Rules])")
+            section = m.group(1)
+            if section.startswith("Input") or section.startswith("Output"):
+                idx = int(m.group(2) or m.group(3))
+                group = inputs if section.startswith("Input") else outputs
+                if idx != len(group) + 1:
+                    raise lines.error(n, f"section {line} out of order (expected [{section.rstrip('0123456789')}{len(group) + 1}])")
+                current = {"_line": n, "mfs": [], "keys": {}}
+                group.append(current)
+            elif section == "System" and system:
+                raise lines.error(n, "a second [System] section")
+            continue
+        if section is None:
+            raise lines.error(n, f"{line!r} does not belong to any section")
+        if section == "Rules":
+            rules.append((line, n))
+            continue
+        key, sep, value = line.partition("=")
+        key = key.strip()
+        if not sep:
+            raise lines.error(n, f"expected Key=Value, got {line!r}")
+        if section == "System":
+            if key not in ("Name", "Type", "Version", "NumInputs", "NumOutputs", "NumRules", "AndMethod",
+                           "OrMethod", "ImpMethod", "AggMethod", "DefuzzMethod"):
+                raise lines.error(n, f"unknown key {key!r} in [System]")
+            system[key] = (_unquote(value), n)
+        elif key.startswith("MF") and key[2:].isdigit():
+            if int(key[2:]) != len(current["mfs"]) + 1:
+                raise lines.error(n, f"{key} out of order (expected MF{len(current['mfs']) + 1})")
+            current["mfs"].append((_term(value, lines, n, key), n))
+        elif key in ("Name", "Range", "NumMFs", "Enabled", "Default", "LockPrevious", "LockRange"):
+            current["keys"][key] = (value.strip(), n)
+        else:
+            raise lines.error(n, f"unknown key {key!r} in [{section}]")
+
+    def sys_key(k, default=None):
+        if k in system:
+            return system[k]
+        return default, lines.first
+
+    typ, tline = sys_key("Type", "mamdani")
+    typ = typ.lower()
+    if typ not in ("mamdani", "sugeno"):
+        raise lines.error(tline, f"Type: expected 'mamdani' or 'sugeno', got {typ!r}")
+    sugeno = typ == "sugeno"
+
+    def count_check(key, actual, what):
+        if key in system:
+            v, ln = system[key]
+            try:
+                k = parse_number(v)
+            except ValueError as e:
+                raise lines.error(ln, f"{key}: {e}") from None
+            if k != actual:
+                raise lines.error(ln, f"{key}={v} but the file has {actual} {what}")
+
+    count_check("NumInputs", len(inputs), "[Input] sections")
+    count_check("NumOutputs", len(outputs), "[Output] sections")
+    count_check("NumRules", len(rules), "rule lines")
+
+    def norm(key, table, kind):
+        v, ln = sys_key(key)
+        if v is None or v == "" or v == "none":
+            return None
+        if v in table:
+            return table[v]
+        if v in table.values():
+            return v
+        raise lines.error(ln, f"{key}: unknown {kind} {v!r} (expected one of {', '.join(table)})")
+
+    conj = norm("AndMethod", _TNORM, "t-norm")
+    disj = norm("OrMethod", _SNORM, "s-norm")
+    imp = norm("ImpMethod", _TNORM, "t-norm")
+    agg = norm("AggMethod", _SNORM, "s-norm")
+    dv, dline = sys_key("DefuzzMethod", "wtaver" if sugeno else "centroid")
+    if dv not in _DEFUZZ and dv not in _DEFUZZ.values():
+        raise lines.error(dline, f"DefuzzMethod: unknown defuzzifier {dv!r} (expected one of {', '.join(_DEFUZZ)})")
+    defuzz = _DEFUZZ.get(dv, dv)
+    if defuzz in ("WeightedAverage", "WeightedSum"):
+        defuzz_text = f"{defuzz} {'TakagiSugeno' if sugeno else 'Automatic'}"
+    else:
+        defuzz_text = f"{defuzz} {resolution}"
+    if sugeno:
+        imp, agg = None, None
+
+    name, _ = sys_key("Name", "")
+
+    def variable(v: dict, kind: str, i: int) -> dict:
+        keys = v["keys"]
+        if "Name" not in keys:
+            raise lines.error(v["_line"], f"[{kind.capitalize()}{i}] has no Name")
+        vname = _unquote(keys["Name"][0])
+        lines.mark((kind, vname), keys["Name"][1])
+        lines.mark((kind, i), v["_line"])
+        if "Range" in keys:
+            r = _numbers(keys["Range"][0], lines, keys["Range"][1], "Range")
+            if len(r) != 2:
+                raise lines.error(keys["Range"][1], f"Range: expected [min max], got {len(r)} numbers")
+        else:
+            raise lines.error(v["_line"], f"[{kind.capitalize()}{i}] has no Range")
+        if "NumMFs" in keys:
+            try:
+                k = parse_number(keys["NumMFs"][0])
+            except ValueError as e:
+                raise lines.error(keys["NumMFs"][1], f"NumMFs: {e}") from None
+            if k != len(v["mfs"]):
+                raise lines.error(keys["NumMFs"][1], f"NumMFs={keys['NumMFs'][0]} but the section has {len(v['mfs'])} MF lines")
+        for t, ln in v["mfs"]:
+            lines.mark((kind, vname, t["name"]), ln)
+
+        def flag(key, default):
+            if key not in keys:
+                return default
+            try:
+                return parse_number(keys[key][0]) == 1.0
+            except ValueError as e:
+                raise lines.error(keys[key][1], f"{key}: {e}") from None
+
+        out = {"name": vname, "enabled": flag("Enabled", True), "range": (r[0], r[1]),
+               "lock_range": flag("LockRange", False), "terms": [t for t, _ in v["mfs"]]}
+        if kind == "input":
+            out["fuzzifier"] = "singleton"
+        else:
+            default = math.nan
+            if "Default" in keys:
+                try:
+                    default = parse_number(keys["Default"][0])
+                except ValueError as e:
+                    raise lines.error(keys["Default"][1], f"Default: {e}") from None
+            out.update(aggregation=agg, defuzzifier=defuzz_text, default=default,
+                       lock_previous=flag("LockPrevious", False))
+        return out
+
+    ins = [variable(v, "input", i + 1) for i, v in enumerate(inputs)]
+    outs = [variable(v, "output", i + 1) for i, v in enumerate(outputs)]
+
+    def proposition(code: float, var: dict, ln: int) -> str:
+        index = int(math.floor(abs(code))) - 1
+        frac = round((abs(code) - math.floor(abs(code))) * 100)
+        if index >= len(var["terms"]):
+            raise lines.error(ln, f"index {fmt_number(code)} refers to term {index + 1} of {var['name']!r}, "
+                                  f"which has {len(var['terms'])} terms")
+        words = []
+        if code < 0:
+            words.append("not")
+        if frac:
+            if frac not in _HEDGES:
+                raise lines.error(ln, f"index {fmt_number(code)}: no hedge has the code .{frac:02d}")
+            words.append(_HEDGES[frac])
+        if index >= 0 and frac != 99:
+            words.append(var["terms"][index]["name"])
+        elif frac != 99:
+            raise lines.error(ln, f"index {fmt_number(code)} names no term of {var['name']!r}")
+        return f"{var['name']} is {' '.join(words)}"
+
+    texts = []
+    for line, ln in rules:
+        m = re.fullmatch(r"([^,]*),([^(]*)\(([^)]*)\)\s*:\s*(\S+)", line)
+        if not m:
+            raise lines.error(ln, f"rule {line!r} does not read 'inputs, outputs (weight) : connection'")
+        try:
+            icodes = [parse_number(t) for t in m.group(1).split()]
+            ocodes = [parse_number(t) for t in m.group(2).split()]
+            weight = parse_number(m.group(3))
+            conn = parse_number(m.group(4))
+        except ValueError as e:
+            raise lines.error(ln, f"rule {line!r}: {e}") from None
+        if len(icodes) != len(ins):
+            raise lines.error(ln, f"rule has {len(icodes)} input indices, expected {len(ins)}")
+        if len(ocodes) != len(outs):
+            raise lines.error(ln, f"rule has {len(ocodes)} output indices, expected {len(outs)}")
+        if conn not in (1.0, 2.0):
+            raise lines.error(ln, f"connection must be 1 (and) or 2 (or), got {m.group(4)}")
+        if not all(math.isfinite(c) for c in icodes + ocodes):
+            raise lines.error(ln, "rule indices must be finite")
+        ante = [proposition(c, v, ln) for c, v in zip(icodes, ins) if c != 0]
+        cons = [proposition(c, v, ln) for c, v in zip(ocodes, outs) if c != 0]
+        if not ante:
+            raise lines.error(ln, "rule uses no input (every input index is 0)")
+        if not cons:
+            raise lines.error(ln, "rule sets no output (every output index is 0)")
+        text = f"if {(' and ' if conn == 1.0 else ' or ').join(ante)} then {' and '.join(cons)}"
+        if weight != 1.0:
+            text += f" with {fmt_number(weight)}"
+        texts.append(text)
+        lines.mark(("rule", text), ln)
+    block = {"name": "", "enabled": True, "conjunction": conj, "disjunction": disj, "implication": imp,
+             "activation": "General", "rules": texts}
+    spec = {"name": name, "inputs": ins, "outputs": outs, "rule_blocks": [block] if texts or rules else []}
+    return spec, lines
+
+
+def read_fis(path: str | Path, resolution: int | None = None):
+    """Read a MATLAB .fis file into a ``FuzzySystem``.
+
+    ``resolution``: samples of the integral defuzzifiers (a .fis carries none); default
+    :data:`DEFAULT_RESOLUTION`. Errors are ``FormatError`` naming the file and line.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as e:
+        raise FormatError(path, 1, f"not UTF-8 text ({e.reason} at byte {e.start})") from None
+    return loads_fis(text, path, resolution)
+
+
+def loads_fis(text: str, path: str | Path = "<string>", resolution: int | None = None):
+    """A ``FuzzySystem`` from .fis text (``path`` only names the source in errors)."""
+    spec, lines = parse_fis(text, path, resolution)
+    return build_system(spec, lines)
+
+
+# ---------------------------------------------------------------- writing
+
+_MF_BACK = {"Triangle": "trimf", "Trapezoid": "trapmf", "Gaussian": "gaussmf", "GaussianProduct": "gauss2mf",
+            "Bell": "gbellmf", "Sigmoid": "sigmf", "SigmoidDifference": "dsigmf", "SigmoidProduct": "psigmf",
+            "SShape": "smf", "ZShape": "zmf", "PiShape": "pimf", "Ramp": "linsmf", "Rectangle": "rectmf",
+            "Cosine": "cosinemf", "Spike": "spikemf", "Binary": "binarymf", "Concave": "concavemf",
+            "Discrete": "discretemf", "Constant": "constant", "Linear": "linear"}
+_COUNT = {"Triangle": 3, "Trapezoid": 4, "Gaussian": 2, "GaussianProduct": 4, "Bell": 3, "Sigmoid": 2,
+          "SigmoidDifference": 4, "SigmoidProduct": 4, "SShape": 2, "ZShape": 2, "PiShape": 4, "Ramp": 2,
+          "Rectangle": 2, "Cosine": 2, "Spike": 2, "Binary": 2, "Concave": 2, "Constant": 1}
+
+
+def _mf_text(t: dict) -> str:
+    kind = t["kind"]
+    if kind == "Function":
+        return f"'{t['name']}':'function',[{t['text']}]"
+    if kind not in _MF_BACK:
+        raise ValueError(f"term {t['name']!r}: {kind} has no .fis form")
+    p = list(t["params"])
+    mf = _MF_BACK[kind]
+    n = _COUNT.get(kind)
+    shape, height = (p[:n], p[n:]) if n is not None else (p, [])
+    if kind == "Ramp" and shape[0] > shape[1]:
+        mf, shape = "linzmf", [shape[1], shape[0]]
+    else:
+        order = _MF[mf][2]
+        if order is not None:
+            inv = [0] * len(order)
+            for i, j in enumerate(order):
+                inv[j] = i
+            shape = [shape[inv[i]] for i in range(len(order))]
+    return f"'{t['name']}':'{mf}',[{' '.join(fmt_number(v) for v in shape + height)}]"
+
+
+_PROP = re.compile(r"(\S+) is ((?:(?:not|very|somewhat|extremely|seldom|any) )*)(\S+)?$")
+
+
+def _codes(text: str, spec: dict) -> tuple[list[float], list[float], float, int]:
+    body = text.split("#", 1)[0].strip()
+    m = re.fullmatch(r"if (.*) then (.*?)(?: with (\S+))?", body)
+    if not m:
+        raise ValueError(f"rule {text!r} has no .fis form")
+    ante, cons, w = m.group(1), m.group(2), m.group(3)
+    if "(" in ante or ")" in ante:
+        raise ValueError(f"rule {text!r}: parentheses have no .fis form")
+    has_and, has_or = " and " in f" {ante} ", " or " in f" {ante} "
+    if has_and and has_or:
+        raise ValueError(f"rule {text!r}: mixing 'and' and 'or' has no .fis form")
+    conn = 2 if has_or else 1
+    parts = re.split(r" (?:and|or) ", ante)
+
+    def fill(props, variables):
+        codes = [0.0] * len(variables)
+        names = [v["name"] for v in variables]
+        for prop in props:
+            pm = _PROP.fullmatch(prop.strip())
+            if not pm or pm.group(1) not in names:
+                raise ValueError(f"rule {text!r}: proposition {prop!r} has no .fis form")
+            i = names.index(pm.group(1))
+            if codes[i] != 0.0:
+                raise ValueError(f"rule {text!r}: {pm.group(1)!r} appears twice, which has no .fis form")
+            hedges = pm.group(2).split()
+            neg = bool(hedges) and hedges[0] == "not"
+            if neg:
+                hedges = hedges[1:]
+            h = " ".join(hedges)
+            if h and h not in _HEDGE_CODES:
+                raise ValueError(f"rule {text!r}: hedges {h!r} have no .fis form")
+            if h == "any":
+                code = _HEDGE_CODES["any"]
+            else:
+                tnames = [t["name"] for t in variables[i]["terms"]]
+                if pm.group(3) not in tnames:
+                    raise ValueError(f"rule {text!r}: {pm.group(1)!r} has no term {pm.group(3)!r}")
+                code = tnames.index(pm.group(3)) + 1 + _HEDGE_CODES.get(h, 0.0)
+            codes[i] = -code if neg else code
+        return codes
+
+    return fill(parts, spec["inputs"]), fill(cons.split(" and "), spec["outputs"]), float(w) if w else 1.0, conn
+
+
+def dumps_fis(system) -> str:
+    """.fis text of a ``FuzzySystem`` (or its specification dict). ValueError when the system
+    has no .fis form (several rule blocks with different operators, parenthesised rules,
+    outputs of both kinds)."""
+    spec = system if isinstance(system, dict) else system.spec()
+    blocks = spec.get("rule_blocks", [])
+    ops = {(b.get("conjunction"), b.get("disjunction"), b.get("implication")) for b in blocks}
+    if len(ops) > 1:
+        raise ValueError("rule blocks with different operators have no .fis form")
+    conj, disj, imp = ops.pop() if ops else (None, None, None)
+    if any(b.get("activation", "General") != "General" for b in blocks):
+        raise ValueError("activation methods other than General have no .fis form")
+    defuzz = {(o.get("defuzzifier") or "").split()[0] if o.get("defuzzifier") else "" for o in spec["outputs"]}
+    aggs = {o.get("aggregation") for o in spec["outputs"]}
+    if len(defuzz) > 1 or len(aggs) > 1:
+        raise ValueError("outputs with different defuzzifiers or aggregations have no .fis form")
+    d = defuzz.pop() if defuzz else "Centroid"
+    agg = aggs.pop() if aggs else None
+    sugeno = d in ("WeightedAverage", "WeightedSum")
+    if any(not v.get("enabled", True) for v in spec["inputs"] + spec["outputs"]) or any(
+            v.get("fuzzifier", "singleton") != "singleton" for v in spec["inputs"]):
+        pass  # Enabled is written below; a non-singleton fuzzifier is not representable:
+    if any(v.get("fuzzifier", "singleton") != "singleton" for v in spec["inputs"]):
+        raise ValueError("non-singleton fuzzification has no .fis form")
+    rules = [r for b in blocks for r in b["rules"]]
+    out = ["[System]", f"Name='{spec.get('name', '')}'", f"Type='{'sugeno' if sugeno else 'mamdani'}'",
+           "Version=2.0", f"NumInputs={len(spec['inputs'])}", f"NumOutputs={len(spec['outputs'])}",
+           f"NumRules={len(rules)}", f"AndMethod='{_TNORM_BACK.get(conj, 'min')}'",
+           f"OrMethod='{_SNORM_BACK.get(disj, 'max')}'", f"ImpMethod='{_TNORM_BACK.get(imp, 'min')}'",
+           f"AggMethod='{_SNORM_BACK.get(agg, 'max')}'", f"DefuzzMethod='{_DEFUZZ_BACK.get(d, 'centroid')}'"]
+    if sugeno and (imp is not None or agg is not None):
+        raise ValueError("a weighted (Sugeno) system with an implication or aggregation has no .fis form")
+    if not sugeno and (imp is None or agg is None):
+        raise ValueError("a Mamdani system needs an implication and an aggregation in .fis")
+
+    def var(v, kind, i):
+        out.extend(["", f"[{kind}{i}]", f"Name='{v['name']}'",
+                    f"Range=[{fmt_number(v['range'][0])} {fmt_number(v['range'][1])}]",
+                    f"NumMFs={len(v['terms'])}"])
+        out.extend(f"MF{j + 1}={_mf_text(t)}" for j, t in enumerate(v["terms"]))
+        if not v.get("enabled", True):
+            out.append("Enabled=0")
+        if kind == "Output":
+            if not math.isnan(v.get("default", math.nan)):
+                out.append(f"Default={fmt_number(v['default'])}")
+            if v.get("lock_previous"):
+                out.append("LockPrevious=1")
+        if v.get("lock_range"):
+            out.append("LockRange=1")
+
+    for i, v in enumerate(spec["inputs"]):
+        var(v, "Input", i + 1)
+    for i, v in enumerate(spec["outputs"]):
+        var(v, "Output", i + 1)
+    out += ["", "[Rules]"]
+    for r in rules:
+        ic, oc, w, conn = _codes(r, spec)
+        out.append(f"{' '.join(fmt_number(c) for c in ic)}, {' '.join(fmt_number(c) for c in oc)} "
+                   f"({fmt_number(w)}) : {conn}")
+    if d not in ("WeightedAverage", "WeightedSum"):
+        res = {o.get("defuzzifier", "").split()[1] for o in spec["outputs"] if len(o.get("defuzzifier", "").split()) > 1}
+        if len(res) > 1:
+            raise ValueError("outputs with different resolutions have no .fis form")
+    return "\n".join(out) + "\n"
+
+
+def write_fis(system, path: str | Path) -> None:
+    """Write a ``FuzzySystem`` as a MATLAB .fis file. The resolution of integral defuzzifiers is
+    not part of the format: pass it again to ``read_fis``."""
+    Path(path).write_text(dumps_fis(system), encoding="utf-8")
