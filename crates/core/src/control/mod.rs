@@ -1,9 +1,11 @@
 //! Controllers and their adaptation laws.
 
 pub mod adaptive_fuzzy;
+pub mod adaptive_general;
 pub mod linalg;
 
 pub use adaptive_fuzzy::AdaptiveFuzzyController;
+pub use adaptive_general::AdaptiveGeneralController;
 
 use alloc::boxed::Box;
 

@@ -1,0 +1,231 @@
+//! Any constant-consequent fuzzy system made adaptive: its rule consequents become Theta-hat.
+//!
+//! The regressor is the vector of normalised firing strengths of the general engine,
+//! Psi-hat_l = w_l / sum_k w_k (eq. 13 for an arbitrary rule base), the output
+//! u = Psi-hat^T Theta-hat (eq. 14) and the adaptation law the paper's
+//! Theta-hat' = -Gamma Psi-hat E1 (eq. 16) with E1 = B^T P E, exactly as in
+//! [`AdaptiveFuzzyController`](super::AdaptiveFuzzyController). At Theta-hat(0) = the rule
+//! constants the controller's output equals the system's weighted-average output.
+//! Where no rule fires, Psi-hat = 0: u = 0 and Theta-hat does not move.
+
+use super::linalg::{check_spd, quad_form};
+use super::{Controller, StepInput};
+use crate::error::check;
+use crate::fuzzy::bridge::rule_constants;
+use crate::fuzzy::{Engine, Workspace};
+use crate::Error;
+use alloc::{boxed::Box, format, vec::Vec};
+
+#[derive(Clone, Debug)]
+pub struct AdaptiveGeneralController {
+    engine: Engine,
+    ws: Workspace,
+    p: Vec<f64>,
+    e1_weights: Vec<f64>,
+    gamma: Vec<f64>,
+    theta0: Vec<f64>,
+    theta: Vec<f64>,
+    psi: Vec<f64>,
+    last_e1: f64,
+    last_v: f64,
+}
+
+impl AdaptiveGeneralController {
+    /// `engine`: a single-output, constant-consequent system whose inputs are the tracking
+    /// errors e_1..e_n; `p` (n x n, row-major) and `b_hat` as in eq. (16); `gamma` one value or
+    /// one per rule; `theta0` None for the system's own rule constants.
+    pub fn new(engine: Engine, p: Vec<f64>, b_hat: f64, gamma: Vec<f64>, theta0: Option<Vec<f64>>) -> crate::Result<Self> {
+        let constants = rule_constants(&engine)?;
+        let n = engine.n_inputs();
+        let r = engine.n_rules();
+        if r == 0 {
+            return Err(Error::new("system", "has no rules"));
+        }
+        check_spd("p", &p, n)?;
+        check::positive("b_hat", b_hat)?;
+        let gamma = match gamma.len() {
+            1 => alloc::vec![gamma[0]; r],
+            k if k == r => gamma,
+            k => return Err(Error::new("gamma", format!("must have 1 or {r} (one per rule) values, got {k}"))),
+        };
+        if let Some(i) = gamma.iter().position(|g| !(g.is_finite() && *g > 0.0)) {
+            return Err(Error::new("gamma", format!("must be > 0, got {} (rule {i})", gamma[i])));
+        }
+        let theta0 = theta0.unwrap_or(constants);
+        check::len("theta0", &theta0, r)?;
+        check::all_finite("theta0", &theta0)?;
+        let e1_weights = (0..n).map(|j| b_hat * p[(n - 1) * n + j]).collect();
+        let ws = engine.workspace();
+        Ok(AdaptiveGeneralController { ws, p, e1_weights, gamma, theta: theta0.clone(), theta0, psi: alloc::vec![0.0; r], engine, last_e1: 0.0, last_v: 0.0 })
+    }
+
+    pub fn engine(&self) -> &Engine {
+        &self.engine
+    }
+    pub fn theta0(&self) -> &[f64] {
+        &self.theta0
+    }
+
+    /// Psi-hat at `e` into `out` (length n_rules).
+    pub fn regressor(&mut self, e: &[f64], out: &mut [f64]) -> crate::Result<()> {
+        self.update_psi(e)?;
+        out.copy_from_slice(&self.psi);
+        Ok(())
+    }
+
+    fn update_psi(&mut self, e: &[f64]) -> crate::Result<()> {
+        self.engine.firing(e, &mut self.ws, &mut self.psi)?;
+        let total: f64 = self.psi.iter().sum();
+        if total > 0.0 {
+            let inv = 1.0 / total;
+            self.psi.iter_mut().for_each(|v| *v *= inv);
+        }
+        Ok(())
+    }
+
+    fn monitors(&mut self, e: &[f64]) -> f64 {
+        let e1: f64 = self.e1_weights.iter().zip(e).map(|(a, b)| a * b).sum();
+        self.last_e1 = e1;
+        self.last_v = 0.5 * quad_form(&self.p, e);
+        e1
+    }
+}
+
+impl Controller for AdaptiveGeneralController {
+    fn params(&self) -> &[f64] {
+        &self.theta
+    }
+    fn params_mut(&mut self) -> &mut [f64] {
+        &mut self.theta
+    }
+    fn evaluate(&mut self, input: &StepInput<'_>, theta_dot: &mut [f64]) -> crate::Result<f64> {
+        self.update_psi(input.e)?;
+        let e1 = self.monitors(input.e);
+        let mut u = 0.0;
+        for l in 0..self.psi.len() {
+            u += self.psi[l] * self.theta[l];
+            theta_dot[l] = -self.gamma[l] * self.psi[l] * e1;
+        }
+        Ok(u)
+    }
+    fn step(&mut self, input: &StepInput<'_>, ts: f64) -> crate::Result<f64> {
+        self.update_psi(input.e)?;
+        let e1 = self.monitors(input.e);
+        let u: f64 = self.psi.iter().zip(&self.theta).map(|(a, b)| a * b).sum();
+        let s = -e1 * ts;
+        for l in 0..self.psi.len() {
+            self.theta[l] += self.gamma[l] * self.psi[l] * s;
+        }
+        Ok(u)
+    }
+    fn e1(&self) -> f64 {
+        self.last_e1
+    }
+    fn lyapunov(&self) -> f64 {
+        self.last_v
+    }
+    fn reset(&mut self) {
+        self.theta.copy_from_slice(&self.theta0);
+        self.ws = self.engine.workspace();
+        self.last_e1 = 0.0;
+        self.last_v = 0.0;
+    }
+    fn box_clone(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::AdaptiveFuzzyController;
+    use crate::fuzzy::bridge::to_grid;
+    use crate::fuzzy::defuzzifier::WeightedKind;
+    use crate::fuzzy::engine::{Activation, EngineSpec, InputSpec, OutputSpec, RuleBlockSpec, TermSpec};
+    use crate::fuzzy::{Defuzzifier, TNorm};
+    use alloc::{string::String, vec, vec::Vec};
+
+    fn paper_engine() -> Engine {
+        let labels = ["NL", "NS", "Z", "PS", "PL"];
+        let input = |name: &str, span: f64| {
+            let b: Vec<f64> = (0..5).map(|i| -span + span * 0.5 * i as f64).collect();
+            let terms = (0..5).map(|i| TermSpec::new(labels[i], "Triangle", &[if i == 0 { b[0] } else { b[i - 1] }, b[i], if i == 4 { b[4] } else { b[i + 1] }])).collect();
+            InputSpec::new(name, -span, span, terms)
+        };
+        let table = "e2\\e1 NL NS Z PS PL\nPL Z PL PL PL PL\nPS NL Z PS PL PL\nZ NL NS Z PS PL\nNS NL NL NS Z PL\nNL NL NL NL NL Z\n";
+        let rules = crate::fuzzy::rule::table_rules(table, "u").unwrap();
+        let out_terms = (0..5).map(|i| TermSpec::new(labels[i], "Constant", &[(i as f64 - 2.0) * 5.0])).collect();
+        Engine::new(EngineSpec {
+            name: "paper".into(),
+            inputs: vec![input("e1", 0.5), input("e2", 2.0)],
+            outputs: vec![OutputSpec::new("u", -10.0, 10.0, Defuzzifier::WeightedAverage(WeightedKind::TakagiSugeno), None, out_terms)],
+            blocks: vec![RuleBlockSpec { name: String::new(), enabled: true, conjunction: Some(TNorm::AlgebraicProduct), disjunction: None, implication: None, activation: Activation::General, rules }],
+        })
+        .unwrap()
+    }
+
+    /// On the paper's grid system the general adaptive controller follows the same trajectory
+    /// of Theta-hat as the grid controller (rules renumbered by the bridge).
+    #[test]
+    fn matches_the_grid_controller() {
+        let e = paper_engine();
+        let (grid, theta_grid) = to_grid(&e).unwrap();
+        let p = vec![2.0, 0.5, 0.5, 1.0];
+        let mut general = AdaptiveGeneralController::new(e.clone(), p.clone(), 1.5, vec![10.0], None).unwrap();
+        let mut fast = AdaptiveFuzzyController::new(grid.clone(), p, 1.5, vec![10.0], theta_grid).unwrap();
+        // map general rule index -> grid cell: evaluate one-hot regressors
+        let mut psi = vec![0.0; 25];
+        let mut map = vec![0usize; 25];
+        for l in 0..25 {
+            let r = &e.rules()[l];
+            let mut cell = 0;
+            for prop in &r.propositions {
+                let crate::fuzzy::rule::VarRef::Input(i) = prop.var else { unreachable!() };
+                cell += prop.term.unwrap() * if i == 0 { 5 } else { 1 };
+            }
+            map[l] = cell;
+        }
+        let mut rng_state = 7u64;
+        let mut next = || {
+            rng_state = rng_state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (rng_state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..200 {
+            let err = [0.5 * next(), 2.0 * next()];
+            let input = StepInput { t: 0.0, y: &[0.0, 0.0], reference: &[0.0; 3], e: &err };
+            let u1 = general.step(&input, 1e-2).unwrap();
+            let u2 = fast.step(&input, 1e-2).unwrap();
+            assert!((u1 - u2).abs() < 1e-9, "{u1} vs {u2}");
+        }
+        for l in 0..25 {
+            assert!((general.params()[l] - fast.params()[map[l]]).abs() < 1e-9);
+        }
+        general.regressor(&[0.1, -0.3], &mut psi).unwrap();
+        assert!((psi.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        let mut rate = vec![0.0; 25];
+        general.reset();
+        let input = StepInput { t: 0.0, y: &[0.0, 0.0], reference: &[0.0; 3], e: &[0.1, -0.3] };
+        general.evaluate(&input, &mut rate).unwrap();
+        let e1 = 1.5 * (0.5 * 0.1 + 1.0 * -0.3);
+        for l in 0..25 {
+            assert!((rate[l] + 10.0 * psi[l] * e1).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn initial_output_is_the_system_output_and_errors_are_named() {
+        let e = paper_engine();
+        let mut c = AdaptiveGeneralController::new(e.clone(), vec![1.0, 0.0, 0.0, 1.0], 1.0, vec![1.0], None).unwrap();
+        let mut ws = e.workspace();
+        let mut y = [0.0];
+        e.evaluate(&[0.2, -1.1], &mut y, &mut ws).unwrap();
+        let input = StepInput { t: 0.0, y: &[0.0, 0.0], reference: &[0.0; 3], e: &[0.2, -1.1] };
+        assert!((c.step(&input, 0.0).unwrap() - y[0]).abs() < 1e-12);
+        let err = AdaptiveGeneralController::new(e.clone(), vec![1.0], 1.0, vec![1.0], None).unwrap_err();
+        assert_eq!(err.to_string(), "p: must be 2x2 (4 values), got 1");
+        let err = AdaptiveGeneralController::new(e.clone(), vec![1.0, 0.0, 0.0, 1.0], 1.0, vec![1.0, 2.0], None).unwrap_err();
+        assert_eq!(err.to_string(), "gamma: must have 1 or 25 (one per rule) values, got 2");
+        let err = AdaptiveGeneralController::new(e, vec![1.0, 0.0, 0.0, 1.0], 1.0, vec![1.0], Some(vec![0.0; 3])).unwrap_err();
+        assert_eq!(err.to_string(), "theta0: must have 25 elements, got 3");
+    }
+}
