@@ -173,6 +173,8 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--out", default="runs/gamma-study")
     g.add_argument("--quiet", action="store_true")
     g.set_defaults(func=cmd_study_gamma)
+    from .cli_fis import add_fis_parser
+    add_fis_parser(sub)
     return p
 
 

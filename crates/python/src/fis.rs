@@ -19,6 +19,9 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::sync::Mutex;
 
+use crate::control::PyController;
+use adaptfuzz_core::control::AdaptiveGeneralController;
+
 fn get<'py>(d: &Bound<'py, PyDict>, key: &str, at: &str) -> PyResult<Bound<'py, PyAny>> {
     d.get_item(key)?.ok_or_else(|| value_error(at, format!("missing key {key:?}")))
 }
@@ -262,7 +265,8 @@ impl PyFuzzySystem {
     fn evaluate<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let (ni, no) = (self.inner.n_inputs(), self.inner.n_outputs());
         if let Ok(a) = x.extract::<PyReadonlyArray1<'_, f64>>() {
-            return self.one(py, a.as_slice().map_err(|_| value_error("X", "not contiguous"))?);
+            let v = a.as_array().to_vec();
+            return self.one(py, &v);
         }
         if let Ok(a) = x.extract::<PyReadonlyArray2<'_, f64>>() {
             if a.shape()[1] != ni {
@@ -270,9 +274,9 @@ impl PyFuzzySystem {
             }
             let rows = a.shape()[0];
             let owned;
-            let xs: &[f64] = match a.as_slice() {
-                Ok(s) => s,
-                Err(_) => {
+            let xs: &[f64] = match (a.is_c_contiguous(), a.as_slice()) {
+                (true, Ok(s)) => s,
+                _ => {
                     owned = a.as_array().iter().copied().collect::<Vec<f64>>();
                     &owned
                 }
@@ -316,6 +320,18 @@ impl PyFuzzySystem {
         }).collect()))
     }
 
+    /// The equivalent grid system and its consequents Theta-hat, for a complete grid of rules
+    /// with constant consequents on triangular partitions: `(GridFls, theta)`.
+    fn to_grid<'py>(&self, py: Python<'py>) -> PyResult<(crate::fuzzy::PyGridFls, Bound<'py, PyArray1<f64>>)> {
+        let (g, theta) = adaptfuzz_core::fuzzy::bridge::to_grid(&self.inner).map_err(err)?;
+        Ok((crate::fuzzy::PyGridFls { inner: g }, array1(py, theta)))
+    }
+
+    /// The constant consequent of each rule (Theta-hat(0) of the adaptive version).
+    fn rule_constants<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(array1(py, adaptfuzz_core::fuzzy::bridge::rule_constants(&self.inner).map_err(err)?))
+    }
+
     /// Forget lock-previous state.
     fn reset(&self) -> PyResult<()> {
         let mut ws = self.ws.lock().map_err(|_| value_error("system", "workspace poisoned"))?;
@@ -352,7 +368,39 @@ impl PyFuzzySystem {
     }
 }
 
+/// Any constant-consequent FuzzySystem made adaptive: its rule consequents are Theta-hat,
+/// the regressor its normalised firing strengths, the law eq. (16) Theta-hat' = -Gamma Psi-hat E1.
+#[pyclass(name = "AdaptiveGeneralController", module = "adaptfuzz._core", extends = PyController)]
+pub struct PyAdaptiveGeneralController {
+    #[pyo3(get)]
+    b_hat: f64,
+}
+
+#[pymethods]
+impl PyAdaptiveGeneralController {
+    /// `system`: FuzzySystem whose inputs are the tracking errors; `theta0` None for its rule constants.
+    #[new]
+    #[pyo3(signature = (*, system, p, b_hat, gamma, theta0 = None))]
+    fn new(system: &PyFuzzySystem, p: &Bound<'_, PyAny>, b_hat: f64, gamma: &Bound<'_, PyAny>, theta0: Option<&Bound<'_, PyAny>>) -> PyResult<PyClassInitializer<Self>> {
+        let (pv, rows, cols) = crate::mat2(p, "p")?;
+        if rows != cols {
+            return Err(value_error("p", format!("must be square, got {rows}x{cols}")));
+        }
+        let gamma = match gamma.extract::<f64>() {
+            Ok(g) => vec![g],
+            Err(_) => crate::vec1(gamma, "gamma")?,
+        };
+        let theta0 = match theta0 {
+            Some(t) => Some(crate::vec1(t, "theta0")?),
+            None => None,
+        };
+        let c = AdaptiveGeneralController::new(system.inner.clone(), pv, b_hat, gamma, theta0).map_err(err)?;
+        Ok(PyClassInitializer::from(PyController::new(Box::new(c))).add_subclass(Self { b_hat }))
+    }
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyAdaptiveGeneralController>()?;
     m.add_class::<PyFuzzySystem>()?;
     m.add_class::<PyVariable>()?;
     Ok(())

@@ -76,7 +76,7 @@ class Lines:
         m = re.match(r"(input|output|rule block) (\d+)", field or message)
         if m and (m.group(1), int(m.group(2))) in self.where:
             return self.where[(m.group(1), int(m.group(2)))]
-        m = re.search(r"blocks (\d+) and", message)
+        m = re.search(r"blocks (\d+)[^,]* and", message)
         if m and ("rule block", int(m.group(1))) in self.where:
             return self.where[("rule block", int(m.group(1)))]
         return self.first

@@ -13,6 +13,9 @@ use super::rule::VarRef;
 use super::term::Shape;
 use super::{Defuzzifier, GridFls, TNorm, TriangularPartition};
 use crate::Error;
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)]
+use num_traits::Float;
 use alloc::{format, vec, vec::Vec};
 
 /// Checks that `engine` is a single-output weighted-average system whose every rule has one

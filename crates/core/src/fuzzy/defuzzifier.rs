@@ -7,6 +7,9 @@
 //! An output no rule activated takes its default instead (see the engine).
 
 use crate::Error;
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)]
+use num_traits::Float;
 use alloc::format;
 
 /// Tolerance of fuzzylite's comparisons when looking for maxima (its `macheps`).

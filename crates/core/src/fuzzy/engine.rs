@@ -27,6 +27,9 @@ use super::rule::{Names, Op, Rule, VarRef};
 use super::term::Term;
 use super::{SNorm, TNorm};
 use crate::Error;
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)]
+use num_traits::Float;
 use alloc::{format, string::String, vec, vec::Vec};
 
 /// A term as a file writes it: fuzzylite class name, parameters (an extra last one is the
@@ -548,7 +551,10 @@ impl Engine {
         let reads = |b: &Block, o: usize| b.rules.iter().any(|&r| rules[r].reads().any(|v| v == VarRef::Output(o)));
         let nb = blocks.len();
         let order = topo(nb, |a, c| (0..outputs.len()).any(|o| writes(&blocks[a], o) && reads(&blocks[c], o)))
-            .map_err(|(a, c)| Error::new("rule blocks", format!("blocks {} and {} read each other's outputs (a cycle)", a + 1, c + 1)))?;
+            .map_err(|(a, c)| {
+                let label = |i: usize| if spec.blocks[i].name.is_empty() { format!("{}", i + 1) } else { format!("{} ({:?})", i + 1, spec.blocks[i].name) };
+                Error::new("rule blocks", format!("blocks {} and {} read each other's outputs (a cycle)", label(a), label(c)))
+            })?;
         Ok(Engine { spec, inputs, outputs, rules, slots, blocks, order, n_mu, n_acc, stack, n_acts })
     }
 
