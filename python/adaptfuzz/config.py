@@ -157,6 +157,11 @@ def call_core(fn, kwargs: dict, path: str, ctx: _Ctx):
         name = None
         if "argument '" in msg:
             name = msg.split("argument '", 1)[1].split("'", 1)[0]
+        if not name:
+            # the core names no argument: blame the first value whose Python type is not numeric
+            odd = [k for k, v in kwargs.items() if isinstance(v, (str, bool, dict))] or \
+                  [k for k, v in kwargs.items() if isinstance(v, list) and any(not isinstance(x, (int, float)) for x in v)]
+            name = odd[0] if odd else None
         if name and name in kwargs:
             raise ctx.error(f"{path}.{name}", f"wrong type: {kwargs[name]!r} ({msg.split(': ', 1)[-1]})") from None
         raise ctx.error(path, msg) from None

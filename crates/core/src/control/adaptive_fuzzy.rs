@@ -3,7 +3,7 @@
 use super::linalg::{check_spd, quad_form};
 use super::{Controller, StepInput};
 use crate::error::check;
-use crate::fuzzy::grid::{GridFls, MAX_INPUTS};
+use crate::fuzzy::grid::GridFls;
 use crate::Error;
 use alloc::{boxed::Box, format, vec::Vec};
 
@@ -24,6 +24,9 @@ pub struct AdaptiveFuzzyController {
     theta: Vec<f64>,
     last_e1: f64,
     last_v: f64,
+    /// Scratch for the firing rules (2^p entries), so that a step never allocates.
+    idx: Vec<usize>,
+    w: Vec<f64>,
 }
 
 impl AdaptiveFuzzyController {
@@ -45,7 +48,6 @@ impl AdaptiveFuzzyController {
         check::all_finite("theta0", &theta0)?;
         let e1_weights = (0..n).map(|j| b_hat * p[(n - 1) * n + j]).collect();
         Ok(AdaptiveFuzzyController {
-            fls,
             p,
             b_hat,
             e1_weights,
@@ -54,6 +56,9 @@ impl AdaptiveFuzzyController {
             theta0,
             last_e1: 0.0,
             last_v: 0.0,
+            idx: alloc::vec![0; fls.n_active()],
+            w: alloc::vec![0.0; fls.n_active()],
+            fls,
         })
     }
 
@@ -91,36 +96,29 @@ impl Controller for AdaptiveFuzzyController {
     }
 
     fn evaluate(&mut self, input: &StepInput<'_>, theta_dot: &mut [f64]) -> crate::Result<f64> {
-        let mut idx = [0usize; 1 << MAX_INPUTS];
-        let mut w = [0.0f64; 1 << MAX_INPUTS];
-        self.fls.active(input.e, &mut idx, &mut w)?;
+        self.fls.active(input.e, &mut self.idx, &mut self.w)?;
         let e1 = self.monitors(input.e);
         theta_dot.iter_mut().for_each(|v| *v = 0.0);
         let mut u = 0.0;
-        for c in 0..self.fls.n_active() {
-            let l = idx[c];
-            u += w[c] * self.theta[l];
-            theta_dot[l] -= self.gamma[l] * w[c] * e1;
+        for (&l, &w) in self.idx.iter().zip(&self.w) {
+            u += w * self.theta[l];
+            theta_dot[l] -= self.gamma[l] * w * e1;
         }
         Ok(u)
     }
 
     #[inline]
     fn step(&mut self, input: &StepInput<'_>, ts: f64) -> crate::Result<f64> {
-        let mut idx = [0usize; 1 << MAX_INPUTS];
-        let mut w = [0.0f64; 1 << MAX_INPUTS];
-        self.fls.active(input.e, &mut idx, &mut w)?;
+        self.fls.active(input.e, &mut self.idx, &mut self.w)?;
         let e1 = self.monitors(input.e);
-        let k = self.fls.n_active();
         let mut u = 0.0;
-        for c in 0..k {
-            u += w[c] * self.theta[idx[c]];
+        for (&l, &w) in self.idx.iter().zip(&self.w) {
+            u += w * self.theta[l];
         }
         // Algorithm 1, steps 5-6: Theta-hat += Ts * (-Gamma Psi-hat E1), after u (eq. 14).
         let s = -e1 * ts;
-        for c in 0..k {
-            let l = idx[c];
-            self.theta[l] += self.gamma[l] * w[c] * s;
+        for (&l, &w) in self.idx.iter().zip(&self.w) {
+            self.theta[l] += self.gamma[l] * w * s;
         }
         Ok(u)
     }

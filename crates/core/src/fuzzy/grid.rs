@@ -57,6 +57,19 @@ impl GridFls {
         self.tnorm
     }
 
+    /// The cell of each input: (index of the lower set, membership of the upper one).
+    #[inline]
+    fn cells(&self, x: &[f64]) -> crate::Result<[(usize, f64); MAX_INPUTS]> {
+        let mut cell = [(0usize, 0.0f64); MAX_INPUTS];
+        for (k, part) in self.partitions.iter().enumerate() {
+            if x[k].is_nan() {
+                return Err(Error::new("input", format!("input {k} is NaN")));
+            }
+            cell[k] = part.locate(x[k]);
+        }
+        Ok(cell)
+    }
+
     /// The firing rules at `x`: writes 2^p rule indices and their normalised weights
     /// (Psi-hat entries, eq. 13) into `idx` and `w` (each at least [`n_active`](Self::n_active)
     /// long). Entries may repeat an index with weight 0 on a shoulder; all other regressor
@@ -65,60 +78,64 @@ impl GridFls {
     pub fn active(&self, x: &[f64], idx: &mut [usize], w: &mut [f64]) -> crate::Result<()> {
         let p = self.partitions.len();
         debug_assert!(x.len() >= p);
-        let mut cell = [(0usize, 0.0f64); MAX_INPUTS];
-        for k in 0..p {
-            if x[k].is_nan() {
-                return Err(Error::new("input", format!("input {k} is NaN")));
-            }
-            cell[k] = self.partitions[k].locate(x[k]);
-        }
+        let cell = self.cells(x)?;
         let corners = 1usize << p;
-        match self.tnorm {
-            TNorm::AlgebraicProduct => {
-                // product of partitions of unity: the weights already sum to one.
-                for c in 0..corners {
-                    let mut l = 0;
-                    let mut m = 1.0;
-                    for (k, &(i, wk)) in cell[..p].iter().enumerate() {
-                        if c >> k & 1 == 1 {
-                            l += (i + 1) * self.strides[k];
-                            m *= wk;
-                        } else {
-                            l += i * self.strides[k];
-                            m *= 1.0 - wk;
-                        }
-                    }
-                    idx[c] = l;
-                    w[c] = m;
+        if p == 2 {
+            let ((i0, w0), (i1, w1)) = (cell[0], cell[1]);
+            let s0 = self.strides[0];
+            let base = i0 * s0 + i1;
+            idx[0] = base;
+            idx[1] = base + s0;
+            idx[2] = base + 1;
+            idx[3] = base + s0 + 1;
+            let (a0, a1, b0, b1) = (1.0 - w0, w0, 1.0 - w1, w1);
+            let m = [(a0, b0), (a1, b0), (a0, b1), (a1, b1)];
+            if self.tnorm == TNorm::AlgebraicProduct {
+                for c in 0..4 {
+                    w[c] = m[c].0 * m[c].1;
                 }
+                return Ok(());
             }
-            t => {
-                let mut total = 0.0;
-                for c in 0..corners {
-                    let mut l = 0;
-                    let mut m = 1.0;
-                    for (k, &(i, wk)) in cell[..p].iter().enumerate() {
-                        let (j, mk) = if c >> k & 1 == 1 { (i + 1, wk) } else { (i, 1.0 - wk) };
-                        l += j * self.strides[k];
-                        m = if k == 0 { mk } else { t.apply(m, mk) };
-                    }
-                    idx[c] = l;
-                    w[c] = m;
-                    total += m;
-                }
-                // Every input has a set at membership >= 1/2, so the corner made of those has
-                // T >= 0 and for the continuous t-norms > 0; guard the degenerate ones.
-                if total > 0.0 {
-                    let inv = 1.0 / total;
-                    w[..corners].iter_mut().for_each(|v| *v *= inv);
-                } else {
-                    // bounded difference / drastic product can zero every corner: fall back on
-                    // the product weights so that the regressor stays a partition of unity.
-                    return self.product_fallback(&cell[..p], idx, w);
-                }
+            let mut total = 0.0;
+            for c in 0..4 {
+                w[c] = self.tnorm.apply(m[c].0, m[c].1);
+                total += w[c];
             }
+            return self.normalise(&cell[..p], total, idx, w);
         }
-        Ok(())
+        let product = self.tnorm == TNorm::AlgebraicProduct;
+        let mut total = 0.0;
+        for c in 0..corners {
+            let mut l = 0;
+            let mut m = 1.0;
+            for (k, &(i, wk)) in cell[..p].iter().enumerate() {
+                let (j, mk) = if c >> k & 1 == 1 { (i + 1, wk) } else { (i, 1.0 - wk) };
+                l += j * self.strides[k];
+                m = if product || k == 0 { m * mk } else { self.tnorm.apply(m, mk) };
+            }
+            idx[c] = l;
+            w[c] = m;
+            total += m;
+        }
+        if product {
+            // a product of partitions of unity: the weights already sum to one.
+            return Ok(());
+        }
+        self.normalise(&cell[..p], total, idx, w)
+    }
+
+    #[inline]
+    fn normalise(&self, cell: &[(usize, f64)], total: f64, idx: &mut [usize], w: &mut [f64]) -> crate::Result<()> {
+        if total > 0.0 {
+            let inv = 1.0 / total;
+            w[..1usize << cell.len()].iter_mut().for_each(|v| *v *= inv);
+            Ok(())
+        } else {
+            // bounded difference, drastic product and nilpotent minimum can zero every
+            // corner: fall back on the product weights so that the regressor stays a
+            // partition of unity.
+            self.product_fallback(cell, idx, w)
+        }
     }
 
     fn product_fallback(&self, cell: &[(usize, f64)], idx: &mut [usize], w: &mut [f64]) -> crate::Result<()> {
@@ -151,10 +168,21 @@ impl GridFls {
     /// Output Psi-hat^T Theta-hat (eq. 12) for consequents `theta` (length n_rules).
     #[inline]
     pub fn output(&self, x: &[f64], theta: &[f64]) -> crate::Result<f64> {
+        if self.partitions.len() == 2 && self.tnorm == TNorm::AlgebraicProduct {
+            // the paper's case without scratch buffers: bilinear interpolation on the cell
+            let cell = self.cells(x)?;
+            let ((i0, w0), (i1, w1)) = (cell[0], cell[1]);
+            let s0 = self.strides[0];
+            let l = i0 * s0 + i1;
+            let lo = (1.0 - w1) * theta[l] + w1 * theta[l + 1];
+            let hi = (1.0 - w1) * theta[l + s0] + w1 * theta[l + s0 + 1];
+            return Ok((1.0 - w0) * lo + w0 * hi);
+        }
         let mut idx = [0usize; 1 << MAX_INPUTS];
         let mut w = [0.0f64; 1 << MAX_INPUTS];
-        self.active(x, &mut idx, &mut w)?;
-        Ok((0..self.n_active()).map(|c| w[c] * theta[idx[c]]).sum())
+        let k = self.n_active();
+        self.active(x, &mut idx[..k], &mut w[..k])?;
+        Ok((0..k).map(|c| w[c] * theta[idx[c]]).sum())
     }
 }
 

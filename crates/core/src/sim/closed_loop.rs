@@ -153,7 +153,8 @@ pub struct Logs {
     pub u_cmd: Vec<f64>,
     /// Force applied to the plant.
     pub u: Vec<f64>,
-    /// Theta-hat every `theta_every` rows (theta_rows x n_theta).
+    /// Theta-hat as used at t_k, before that period's update, every `theta_every` rows
+    /// (theta_rows x n_theta).
     pub theta: Vec<f64>,
     pub theta_t: Vec<f64>,
     /// E1 = B^T P E as the controller saw it.
@@ -276,6 +277,11 @@ pub fn simulate(
                 obs.noise[i] = if s > 0.0 { s * noise.normal() } else { 0.0 };
             }
         }
+        // Theta-hat as used at t_k (before this period's update)
+        if k % theta_every == 0 {
+            logs.theta_t.push(t);
+            logs.theta.extend_from_slice(controller.params());
+        }
         let (u_cmd, u) = if continuous {
             // u at the sample instant is the first stage's; the stage closure updates monitors.
             match stage(&mut obs, t, &z, &mut k1, controller, plant, disturbance, actuator.saturation) {
@@ -328,14 +334,6 @@ pub fn simulate(
         logs.u.push(u);
         logs.e1.push(controller.e1());
         logs.v.push(controller.lyapunov());
-        if k % theta_every == 0 {
-            logs.theta_t.push(t);
-            if continuous {
-                logs.theta.extend_from_slice(&z[nx..]);
-            } else {
-                logs.theta.extend_from_slice(controller.params());
-            }
-        }
         logs.rows += 1;
         if k == n_steps {
             break;
