@@ -124,11 +124,11 @@ def cmd_study_gamma(args) -> int:
     if args.set:
         exp = exp.with_overrides(args.set)
     gammas = np.geomspace(args.min, args.max, args.points)
-    study = studies.gamma_sweep(exp, gammas, theta0=args.theta0, progress=not args.quiet)
     out = Path(args.out)
+    study = studies.gamma_sweep(exp, gammas, theta0=args.theta0, progress=not args.quiet, csv_path=out / "gamma_sweep.csv")
     files = studies.write_gamma_study(study, out)
     print(f"smallest gamma that holds the pendulum (theta0 = {args.theta0}): {study['gamma_min']}")
-    for f in files:
+    for f in [out / "gamma_sweep.csv", *files]:
         print(f"  {f}")
     return 0
 
