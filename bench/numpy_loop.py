@@ -13,24 +13,32 @@ import math
 import numpy as np
 
 
-def run(experiment, t_end: float | None = None):
+def _params(experiment):
+    """Plant constants, E1 weights, Gamma, Theta-hat(0), breakpoints and timing of a built
+    paper-like experiment."""
     b = experiment.built
-    cfg = experiment.config
-    pl = cfg["plant"]
-    mc, mp, l, g = pl["mc"], pl["mp"], pl["l"], pl["g"]
+    pl = experiment.config["plant"]
     fr = pl.get("friction", {})
-    fc, fv, fs, vs = (fr.get(k, 0.0) for k in ("fc", "fv", "fs", "vs"))
-    vs = vs or 1.0
-    ctl = b.controller.controller
     meta = b.controller.meta
-    pb = np.asarray(meta["e1_weights"])
-    gamma = np.asarray(ctl.gamma)
-    theta = np.array(ctl.theta0, dtype=float)
-    c1, c2 = (np.asarray(p.breakpoints) for p in meta["fls"].partitions)
+    ctl = b.controller.controller
+    return dict(
+        mc=pl["mc"], mp=pl["mp"], l=pl["l"], g=pl["g"],
+        fc=fr.get("fc", 0.0), fv=fr.get("fv", 0.0), fs=fr.get("fs", 0.0), vs=fr.get("vs", 0.0) or 1.0,
+        pb=np.asarray(meta["e1_weights"]), gamma=np.asarray(ctl.gamma), theta=np.array(ctl.theta0, dtype=float),
+        parts=[np.asarray(p.breakpoints) for p in meta["fls"].partitions],
+        amp=b.reference.value(math.pi / 2)[0], ts=b.settings.ts, x0=[float(v) for v in b.x0],
+    )
+
+
+def run(experiment, t_end: float | None = None):
+    q = _params(experiment)
+    mc, mp, l, g = q["mc"], q["mp"], q["l"], q["g"]
+    fc, fv, fs, vs = q["fc"], q["fv"], q["fs"], q["vs"]
+    pb, gamma, theta = q["pb"], q["gamma"], q["theta"]
+    c1, c2 = q["parts"]
     n2 = len(c2)
-    amp = b.reference.value(math.pi / 2)[0]  # (pi/6) sin t
-    ts = b.settings.ts
-    t_end = b.settings.t_end if t_end is None else t_end
+    amp, ts = q["amp"], q["ts"]
+    t_end = experiment.built.settings.t_end if t_end is None else t_end
     n = int(round(t_end / ts))
 
     def dist(t):
@@ -52,7 +60,7 @@ def run(experiment, t_end: float | None = None):
         i = int(np.searchsorted(c, x, side="right")) - 1
         return i, (x - c[i]) / (c[i + 1] - c[i])
 
-    x1, x2 = (float(v) for v in b.x0)
+    x1, x2 = q["x0"]
     log_x = np.empty((n + 1, 2))
     log_u = np.empty(n + 1)
     for k in range(n + 1):
@@ -85,23 +93,12 @@ def run(experiment, t_end: float | None = None):
 def run_numpy(experiment, t_end: float | None = None):
     """The same loop written plainly with numpy arrays for the state, the regressor and the
     update (vector operations per step, as one first writes it in numpy)."""
-    b = experiment.built
-    cfg = experiment.config
-    pl = cfg["plant"]
-    mc, mp, l, g = pl["mc"], pl["mp"], pl["l"], pl["g"]
-    fr = pl.get("friction", {})
-    fc, fv, fs, vs = (fr.get(k, 0.0) for k in ("fc", "fv", "fs", "vs"))
-    vs = vs or 1.0
-    meta = b.controller.meta
-    pb = np.asarray(meta["e1_weights"])
-    ctl = b.controller.controller
-    gamma = np.asarray(ctl.gamma)
-    theta = np.array(ctl.theta0, dtype=float)
-    parts = [np.asarray(p.breakpoints) for p in meta["fls"].partitions]
-    n2 = len(parts[1])
-    amp = b.reference.value(np.pi / 2)[0]
-    ts = b.settings.ts
-    t_end = b.settings.t_end if t_end is None else t_end
+    q = _params(experiment)
+    mc, mp, l, g = q["mc"], q["mp"], q["l"], q["g"]
+    fc, fv, fs, vs = q["fc"], q["fv"], q["fs"], q["vs"]
+    pb, gamma, theta, parts = q["pb"], q["gamma"], q["theta"], q["parts"]
+    amp, ts = q["amp"], q["ts"]
+    t_end = experiment.built.settings.t_end if t_end is None else t_end
     n = int(round(t_end / ts))
 
     def f(x, u, d):
@@ -120,7 +117,7 @@ def run_numpy(experiment, t_end: float | None = None):
         mu[i], mu[i + 1] = 1 - w, w
         return mu
 
-    x = np.array(b.x0, dtype=float)
+    x = np.array(q["x0"])
     log_x = np.empty((n + 1, 2))
     log_u = np.empty(n + 1)
     for k in range(n + 1):

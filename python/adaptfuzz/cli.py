@@ -71,12 +71,16 @@ def _print_metrics(result) -> None:
             print(f"  {k:<20} {v:.6g}")
 
 
+def _experiment(args) -> Experiment:
+    """The experiment named on the command line, with its --set overrides."""
+    exp = Experiment.load(args.experiment)
+    return exp.with_overrides(args.set) if args.set else exp
+
+
 def cmd_run(args) -> int:
     from .simulation import simulate
 
-    exp = Experiment.load(args.experiment)
-    if args.set:
-        exp = exp.with_overrides(args.set)
+    exp = _experiment(args)
     t0 = time.perf_counter()
     result = simulate(exp)
     t_sim = time.perf_counter() - t0
@@ -110,9 +114,7 @@ def cmd_config_list(args) -> int:
 
 
 def cmd_config_check(args) -> int:
-    exp = Experiment.load(args.experiment)
-    if args.set:
-        exp = exp.with_overrides(args.set)
+    exp = _experiment(args)
     print(f"{exp.source}: ok")
     return 0
 
@@ -120,9 +122,7 @@ def cmd_config_check(args) -> int:
 def cmd_study_gamma(args) -> int:
     from . import studies
 
-    exp = Experiment.load(args.experiment)
-    if args.set:
-        exp = exp.with_overrides(args.set)
+    exp = _experiment(args)
     gammas = np.geomspace(args.min, args.max, args.points)
     out = Path(args.out)
     study = studies.gamma_sweep(exp, gammas, theta0=args.theta0, progress=not args.quiet, csv_path=out / "gamma_sweep.csv")
