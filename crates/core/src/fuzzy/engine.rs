@@ -277,6 +277,11 @@ pub struct Engine {
     rules: Vec<Rule>,
     /// Per rule, per proposition: index into the membership cache or the accumulator.
     slots: Vec<Vec<usize>>,
+    /// Per rule: the membership-cache slots when the antecedent is a plain conjunction of
+    /// enabled input propositions without hedges (the common case, evaluated as a fold).
+    conj: Vec<Option<Vec<usize>>>,
+    /// Whether some output samples its activated sets (integral defuzzifiers, centre of sums).
+    needs_acts: bool,
     blocks: Vec<Block>,
     /// Blocks in evaluation order.
     order: Vec<usize>,
@@ -555,7 +560,17 @@ impl Engine {
                 let label = |i: usize| if spec.blocks[i].name.is_empty() { format!("{}", i + 1) } else { format!("{} ({:?})", i + 1, spec.blocks[i].name) };
                 Error::new("rule blocks", format!("blocks {} and {} read each other's outputs (a cycle)", label(a), label(c)))
             })?;
-        Ok(Engine { spec, inputs, outputs, rules, slots, blocks, order, n_mu, n_acc, stack, n_acts })
+        let conj = rules
+            .iter()
+            .zip(&slots)
+            .map(|(r, s)| {
+                let plain = r.antecedent.iter().all(|op| matches!(op, Op::Prop(_) | Op::And))
+                    && r.propositions.iter().all(|p| p.hedges.is_empty() && matches!(p.var, VarRef::Input(i) if inputs[i].enabled) && p.term.is_some());
+                plain.then(|| r.antecedent.iter().filter_map(|op| if let Op::Prop(k) = op { Some(s[*k as usize]) } else { None }).collect())
+            })
+            .collect();
+        let needs_acts = outputs.iter().any(|o| o.defuzzifier.is_some_and(|d| d.samples_aggregate() || matches!(d, Defuzzifier::CenterOfSums(_))));
+        Ok(Engine { spec, inputs, outputs, rules, slots, conj, needs_acts, blocks, order, n_mu, n_acc, stack, n_acts })
     }
 
     /// The specification the engine was built from (what the file writers use).
@@ -635,7 +650,25 @@ impl Engine {
         self.outputs.iter().any(|o| o.lock_previous)
     }
 
+    #[inline]
     fn antecedent(&self, r: usize, conj: Option<TNorm>, disj: Option<SNorm>, ws: &mut Workspace) -> f64 {
+        if let Some(slots) = &self.conj[r] {
+            let mut v = ws.mu[slots[0]];
+            let mut nan = v.is_nan();
+            if slots.len() > 1 {
+                let t = conj.unwrap_or(TNorm::Minimum); // checked at construction
+                for &s in &slots[1..] {
+                    let m = ws.mu[s];
+                    nan |= m.is_nan();
+                    v = t.apply(v, m);
+                }
+            }
+            return if nan { f64::NAN } else { self.rules[r].weight * v };
+        }
+        self.antecedent_program(r, conj, disj, ws)
+    }
+
+    fn antecedent_program(&self, r: usize, conj: Option<TNorm>, disj: Option<SNorm>, ws: &mut Workspace) -> f64 {
         let rule = &self.rules[r];
         let slots = &self.slots[r];
         let mut sp = 0usize;
@@ -677,6 +710,7 @@ impl Engine {
         rule.weight * ws.stack[0]
     }
 
+    #[inline]
     fn fire(&self, r: usize, degree: f64, implication: Option<TNorm>, ws: &mut Workspace) {
         if !(degree > 0.0) {
             return;
@@ -698,7 +732,9 @@ impl Engine {
             };
             ws.hits[slot] += 1;
             ws.count[c.output] += 1;
-            ws.acts.push(Act { out: c.output, term: c.term, degree: d, implication });
+            if self.needs_acts {
+                ws.acts.push(Act { out: c.output, term: c.term, degree: d, implication });
+            }
         }
     }
 
