@@ -186,6 +186,32 @@ impl GridFls {
     }
 }
 
+impl GridFls {
+    /// Outputs (eq. 12) at every row of `x` (row-major, n x n_inputs) into `out` (length n), in
+    /// parallel over rows with the `std` feature.
+    pub fn output_rows(&self, x: &[f64], theta: &[f64], out: &mut [f64]) -> crate::Result<()> {
+        let p = self.n_inputs();
+        if x.len() != out.len() * p {
+            return Err(Error::new("x", format!("expected {} x {p} values, got {}", out.len(), x.len())));
+        }
+        if theta.len() != self.n_rules {
+            return Err(Error::new("theta", format!("must have {} elements (one per rule), got {}", self.n_rules, theta.len())));
+        }
+        #[cfg(feature = "std")]
+        if out.len() >= 4096 {
+            use rayon::prelude::*;
+            return out.par_iter_mut().zip(x.par_chunks(p)).with_min_len(1024).try_for_each(|(o, xi)| {
+                *o = self.output(xi, theta)?;
+                Ok(())
+            });
+        }
+        for (o, xi) in out.iter_mut().zip(x.chunks(p)) {
+            *o = self.output(xi, theta)?;
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -205,6 +231,19 @@ mod tests {
         let mut out = vec![0.0; 25];
         let e = paper().regressor(&[0.0, f64::NAN], &mut out).unwrap_err();
         assert_eq!(e.to_string(), "input: input 1 is NaN");
+    }
+
+    #[test]
+    fn rows_match_single_outputs() {
+        let g = paper();
+        let theta: alloc::vec::Vec<f64> = (0..25).map(|i| i as f64 * 0.1 - 1.0).collect();
+        let x: alloc::vec::Vec<f64> = (0..20000).map(|i| ((i * 37 % 101) as f64 / 50.0 - 1.0) * if i % 2 == 0 { 0.6 } else { 2.2 }).collect();
+        let mut out = vec![0.0; 10000];
+        g.output_rows(&x, &theta, &mut out).unwrap();
+        for i in 0..10000 {
+            assert_eq!(out[i], g.output(&x[2 * i..2 * i + 2], &theta).unwrap());
+        }
+        assert_eq!(g.output_rows(&x[..3], &theta, &mut out[..1]).unwrap_err().to_string(), "x: expected 1 x 2 values, got 3");
     }
 
     #[test]

@@ -1,0 +1,283 @@
+"""adaptfuzz's fuzzy systems against scikit-fuzzy, simpful and pyfuzzylite, side by side.
+
+The paper's 2-input, 25-rule system (Fig. 5 sets, Table 1 rules) in two forms:
+  ts      zero-order Takagi-Sugeno: triangles, product AND, weighted average of constants
+          (adaptfuzz GridFls, adaptfuzz FuzzySystem, pyfuzzylite, simpful)
+  mamdani min AND, min implication, max aggregation, centroid (adaptfuzz FuzzySystem and
+          pyfuzzylite at resolution 100, scikit-fuzzy on a 101-point universe, simpful with its
+          default 1000 subdivisions)
+Times: one evaluation (median of repeated single calls) and batch (rows per second). Outputs
+are compared with adaptfuzz's on the same rows (max |difference|).
+
+The peers' numpy pins differ from ours, so they run in a separate interpreter:
+    python3 -m venv /tmp/fuzzpeers
+    /tmp/fuzzpeers/bin/pip install scikit-fuzzy==0.5.0 simpful==2.12.0 pyfuzzylite==8.0.6 scipy networkx packaging
+    python3 bench/bench_fuzzy.py --peers-python /tmp/fuzzpeers/bin/python --out bench/RESULTS-fuzzy.md
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+LABELS = ["NL", "NS", "Z", "PS", "PL"]
+TABLE1 = {"PL": "Z PL PL PL PL", "PS": "NL Z PS PL PL", "Z": "NL NS Z PS PL", "NS": "NL NL NS Z PL", "NL": "NL NL NL NL Z"}
+SPANS = {"e1": 0.5, "e2": 2.0}
+
+
+def breakpoints(span):
+    return [-span + span * 0.5 * i for i in range(5)]
+
+
+def tri(span, i):
+    b = breakpoints(span)
+    return b[max(i - 1, 0)], b[i], b[min(i + 1, 4)]
+
+
+def out_tri(i):
+    c = (i - 2) * 5.0
+    return max(c - 5.0, -10.0), c, min(c + 5.0, 10.0)
+
+
+def rules():
+    for row, cells in TABLE1.items():
+        for col, cell in zip(LABELS, cells.split()):
+            yield col, row, cell
+
+
+def fll(kind: str) -> str:
+    lines = ["Engine: paper"]
+    for name, span in SPANS.items():
+        lines += [f"InputVariable: {name}", "  enabled: true", f"  range: {-span} {span}", "  lock-range: true"]
+        lines += [f"  term: {LABELS[i]} Triangle {' '.join(map(str, tri(span, i)))}" for i in range(5)]
+    lines += ["OutputVariable: u", "  enabled: true", "  range: -10 10", "  lock-range: false"]
+    if kind == "ts":
+        lines += ["  aggregation: none", "  defuzzifier: WeightedAverage TakagiSugeno", "  default: nan", "  lock-previous: false"]
+        lines += [f"  term: {LABELS[i]} Constant {(i - 2) * 5.0}" for i in range(5)]
+        ops = ["  conjunction: AlgebraicProduct", "  disjunction: none", "  implication: none"]
+    else:
+        lines += ["  aggregation: Maximum", "  defuzzifier: Centroid 100", "  default: nan", "  lock-previous: false"]
+        lines += [f"  term: {LABELS[i]} Triangle {' '.join(map(str, out_tri(i)))}" for i in range(5)]
+        ops = ["  conjunction: Minimum", "  disjunction: Maximum", "  implication: Minimum"]
+    lines += ["RuleBlock: rules", "  enabled: true"] + ops + ["  activation: General"]
+    lines += [f"  rule: if e1 is {c} and e2 is {r} then u is {o}" for c, r, o in rules()]
+    return "\n".join(lines) + "\n"
+
+
+def rows(n, seed=1):
+    rng = np.random.default_rng(seed)
+    return np.column_stack([rng.uniform(-0.5, 0.5, n), rng.uniform(-2.0, 2.0, n)])
+
+
+def timed_single(fn, X, budget=1.0, max_calls=200_000):
+    """Median over batches of single calls of fn(x) for x in X (seconds per call)."""
+    k = len(X)
+    per = []
+    calls = 0
+    start = time.perf_counter()
+    while time.perf_counter() - start < budget and calls < max_calls:
+        t0 = time.perf_counter()
+        for i in range(min(k, 200)):
+            fn(X[(calls + i) % k])
+        per.append((time.perf_counter() - t0) / min(k, 200))
+        calls += min(k, 200)
+    return float(np.median(per))
+
+
+def timed_batch(fn, X, repeats=3):
+    best = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn(X)
+        best.append(time.perf_counter() - t0)
+    return float(np.median(best)), len(X)
+
+
+# ---------------------------------------------------------------- peers (separate interpreter)
+
+def peers(n_compare, n_batch):
+    out = {}
+    X = rows(n_compare)
+    Xb = rows(n_batch, seed=2)
+    import fuzzylite as fl
+    for kind in ("ts", "mamdani"):
+        e = fl.FllImporter().from_string(fll(kind))
+        a, b, u = e.input_variable(0), e.input_variable(1), e.output_variable(0)
+
+        def one(x, e=e, a=a, b=b, u=u):
+            a.value, b.value = x[0], x[1]
+            e.process()
+            return float(np.asarray(u.value).ravel()[0])
+
+        def batch(M, e=e):
+            e.input_values = M
+            e.process()
+            return np.asarray(e.output_values)[:, 0]
+
+        single = timed_single(one, X, budget=1.0)
+        bt, bn = timed_batch(batch, Xb)
+        out[f"pyfuzzylite/{kind}"] = {"single": single, "batch_rows_per_s": bn / bt, "y": [one(x) for x in X]}
+    import simpful as sf
+    for kind in ("ts", "mamdani"):
+        FS = sf.FuzzySystem(operators=["AND_PRODUCT"] if kind == "ts" else None, show_banner=False, verbose=False)
+        for name, span in SPANS.items():
+            sets = []
+            for i in range(5):
+                p, q, r = tri(span, i)
+                pts = [[p, 1.0 if p == q else 0.0], [q, 1.0], [r, 1.0 if r == q else 0.0]]
+                pts = [pt for j, pt in enumerate(pts) if j == 0 or pt[0] != pts[j - 1][0]]
+                sets.append(sf.FuzzySet(points=pts, term=LABELS[i]))
+            FS.add_linguistic_variable(name, sf.LinguisticVariable(sets, universe_of_discourse=[-span, span]))
+        if kind == "ts":
+            for i in range(5):
+                FS.set_crisp_output_value(LABELS[i], (i - 2) * 5.0)
+        else:
+            sets = []
+            for i in range(5):
+                p, q, r = out_tri(i)
+                pts = [[p, 1.0 if p == q else 0.0], [q, 1.0], [r, 1.0 if r == q else 0.0]]
+                pts = [pt for j, pt in enumerate(pts) if j == 0 or pt[0] != pts[j - 1][0]]
+                sets.append(sf.FuzzySet(points=pts, term=LABELS[i]))
+            FS.add_linguistic_variable("u", sf.LinguisticVariable(sets, universe_of_discourse=[-10, 10]))
+        FS.add_rules([f"IF (e1 IS {c}) AND (e2 IS {r}) THEN (u IS {o})" for c, r, o in rules()])
+
+        def one(x, FS=FS, kind=kind):
+            FS.set_variable("e1", float(x[0]), verbose=False)
+            FS.set_variable("e2", float(x[1]), verbose=False)
+            r = FS.Sugeno_inference(["u"]) if kind == "ts" else FS.Mamdani_inference(["u"])
+            return float(r["u"])
+
+        single = timed_single(one, X, budget=1.0, max_calls=5000)
+        out[f"simpful/{kind}"] = {"single": single, "batch_rows_per_s": 1.0 / single, "y": [one(x) for x in X]}
+    import skfuzzy as fuzz
+    import skfuzzy.control as ctrl
+    ants = {}
+    for name, span in SPANS.items():
+        v = ctrl.Antecedent(np.linspace(-span, span, 101), name)
+        for i in range(5):
+            v[LABELS[i]] = fuzz.trimf(v.universe, list(tri(span, i)))
+        ants[name] = v
+    u = ctrl.Consequent(np.linspace(-10, 10, 101), "u")
+    for i in range(5):
+        u[LABELS[i]] = fuzz.trimf(u.universe, list(out_tri(i)))
+    sk_rules = [ctrl.Rule(ants["e1"][c] & ants["e2"][r], u[o]) for c, r, o in rules()]
+    sim = ctrl.ControlSystemSimulation(ctrl.ControlSystem(sk_rules), cache=False)
+
+    def one(x):
+        sim.input["e1"] = float(x[0])
+        sim.input["e2"] = float(x[1])
+        sim.compute()
+        return float(sim.output["u"])
+
+    single = timed_single(one, X, budget=1.0, max_calls=3000)
+    out["scikit-fuzzy/mamdani"] = {"single": single, "batch_rows_per_s": 1.0 / single, "y": [one(x) for x in X]}
+    return out
+
+
+# ---------------------------------------------------------------- ours
+
+def ours(n_compare, n_batch):
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
+    from adaptfuzz import io
+    out = {}
+    X = rows(n_compare)
+    Xb = rows(n_batch, seed=2)
+    for kind in ("ts", "mamdani"):
+        s = io.loads_fll(fll(kind), f"paper_{kind}.fll")
+        single = timed_single(lambda x, s=s: s.evaluate(x), [list(x) for x in X], budget=1.0)
+        bt, bn = timed_batch(s.evaluate, Xb)
+        out[f"adaptfuzz FuzzySystem/{kind}"] = {"single": single, "batch_rows_per_s": bn / bt, "y": s.evaluate(X)[:, 0].tolist()}
+        if kind == "ts":
+            grid, theta = s.to_grid()
+            single = timed_single(lambda x: grid.evaluate(x, theta), [np.array([x]) for x in X], budget=1.0)
+            bt, bn = timed_batch(lambda M: grid.evaluate(M, theta), Xb)
+            out["adaptfuzz GridFls/ts"] = {"single": single, "batch_rows_per_s": bn / bt, "y": grid.evaluate(X, theta).tolist()}
+    return out
+
+
+def core_bench(root: Path):
+    """Criterion figures of crates/core/benches/fuzzy_eval.rs (if cargo is available)."""
+    try:
+        r = subprocess.run(["cargo", "bench", "-p", "adaptfuzz-core", "--bench", "fuzzy_eval", "--", "--warm-up-time", "1",
+                            "--measurement-time", "3", "paper_25_rules/"], cwd=root, capture_output=True, text=True, timeout=900)
+    except (OSError, subprocess.TimeoutExpired):
+        return {}
+    res, name = {}, None
+    for line in r.stdout.splitlines():
+        if line.startswith("paper_25_rules/"):
+            name = line.split()[0]
+        if "time:" in line and name:
+            parts = line.split("[")[1].split("]")[0].split()
+            res[name] = f"{parts[2]} {parts[3]}"  # the median estimate
+            name = None
+    return res
+
+
+def fmt_time(s):
+    return f"{s * 1e9:.0f} ns" if s < 1e-6 else (f"{s * 1e6:.2f} us" if s < 1e-3 else f"{s * 1e3:.2f} ms")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--peers-python", help="interpreter with scikit-fuzzy, simpful, pyfuzzylite (skipped if absent)")
+    ap.add_argument("--out", default=None, help="markdown file for the results")
+    ap.add_argument("--compare", type=int, default=500, help="rows on which outputs are compared")
+    ap.add_argument("--batch", type=int, default=1_000_000, help="rows of the batch timings")
+    ap.add_argument("--no-core", action="store_true", help="skip the criterion bench")
+    ap.add_argument("--peer-mode", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--peer-out", help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.peer_mode:
+        Path(args.peer_out).write_text(json.dumps(peers(args.compare, min(args.batch, 100_000))))
+        return 0
+    root = Path(__file__).resolve().parents[1]
+    results = ours(args.compare, args.batch)
+    peer_note = ""
+    if args.peers_python:
+        import tempfile
+        tmp = Path(tempfile.mkdtemp()) / "peers.json"
+        r = subprocess.run([args.peers_python, __file__, "--peer-mode", "--peer-out", str(tmp), "--compare", str(args.compare),
+                            "--batch", str(args.batch)], capture_output=True, text=True)
+        if r.returncode == 0:
+            results.update(json.loads(tmp.read_text()))
+            vers = subprocess.run([args.peers_python, "-c", "import importlib.metadata as m;print(', '.join(f'{p} {m.version(p)}' for p in ['scikit-fuzzy','simpful','pyfuzzylite','numpy']))"],
+                                  capture_output=True, text=True).stdout.strip()
+            peer_note = f"Peers ({vers}) ran in a separate interpreter ({args.peers_python}); batch rows for pyfuzzylite: {min(args.batch, 100_000)} (its vectorised process()); simpful and scikit-fuzzy have no batch API: their batch figure is 1 / single."
+        else:
+            peer_note = f"peers failed: {r.stderr.strip()[-500:]}"
+    core = {} if args.no_core else core_bench(root)
+    lines = ["# Fuzzy systems: adaptfuzz against scikit-fuzzy, simpful and pyfuzzylite", "",
+             f"Machine: {platform.machine()}, {os.cpu_count()} cores, {platform.platform()}, Python {platform.python_version()}. "
+             f"Date: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}. Shared machine: figures are noisy, compare within one run.", "",
+             "System: the paper's 2 inputs x 5 triangles, 25 rules (Table 1). `ts`: product AND, weighted average of constants. "
+             "`mamdani`: min AND, min implication, max aggregation, centroid (resolution 100; scikit-fuzzy 101-point universe; simpful 1000 subdivisions).", "",
+             "Reproduce: `python3 bench/bench_fuzzy.py --peers-python /tmp/fuzzpeers/bin/python --out bench/RESULTS-fuzzy.md` (the docstring says how to make the venv).", ""]
+    if core:
+        lines += ["## Core (Rust, criterion, `cargo bench -p adaptfuzz-core --bench fuzzy_eval`)", "", "| benchmark | median per evaluation |", "|---|---|"]
+        lines += [f"| {k} | {v} |" for k, v in core.items()]
+        lines += [""]
+    ref = {"ts": np.array(results["adaptfuzz FuzzySystem/ts"]["y"]), "mamdani": np.array(results["adaptfuzz FuzzySystem/mamdani"]["y"])}
+    lines += ["## From Python", "", "| engine / system | one evaluation | batch (rows/s) | max abs diff vs adaptfuzz |", "|---|---|---|---|"]
+    for k, v in sorted(results.items(), key=lambda kv: (kv[0].split("/")[1], kv[1]["single"])):
+        kind = k.split("/")[1]
+        d = np.nanmax(np.abs(np.array(v["y"]) - ref[kind]))
+        lines.append(f"| {k} | {fmt_time(v['single'])} | {v['batch_rows_per_s']:.3g} | {d:.2g} |")
+    if peer_note:
+        lines += ["", peer_note]
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if args.out:
+        Path(args.out).write_text(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
