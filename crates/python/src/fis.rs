@@ -399,7 +399,15 @@ impl PyAdaptiveGeneralController {
     }
 }
 
+/// Rule texts of a 2-input grid from a table like the paper's Table 1.
+#[pyfunction]
+#[pyo3(signature = (table, output))]
+fn table_rules(table: &str, output: &str) -> PyResult<Vec<String>> {
+    adaptfuzz_core::fuzzy::rule::table_rules(table, output).map_err(err)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(table_rules, m)?)?;
     m.add_class::<PyAdaptiveGeneralController>()?;
     m.add_class::<PyFuzzySystem>()?;
     m.add_class::<PyVariable>()?;

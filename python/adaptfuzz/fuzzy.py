@@ -1,0 +1,56 @@
+"""General fuzzy systems: the core ``FuzzySystem`` and ``AdaptiveGeneralController``, and the
+spec-building sugar that turns a grid system into a general one.
+
+``FuzzySystem`` is the Rust class itself (``adaptfuzz._core.FuzzySystem``); read one from a file
+with :mod:`adaptfuzz.io`, or build it from a specification dict (see ``FuzzySystem.spec()``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._core import AdaptiveGeneralController, FuzzySystem
+
+__all__ = ["FuzzySystem", "AdaptiveGeneralController", "system_from_grid", "table_rules"]
+
+
+def system_from_grid(fls, theta, names=None, output: str = "u", name: str = "grid") -> FuzzySystem:
+    """The general system equal to grid system ``fls`` with consequents ``theta``: the same
+    triangular partitions (shoulders kept by lock-range inputs), one rule per grid cell in the
+    grid's rule order, each with its own Constant term (``c<l>``). ``FuzzySystem.to_grid()`` is
+    its inverse."""
+    parts = fls.partitions
+    names = list(names) if names is not None else [f"e{i + 1}" for i in range(len(parts))]
+    theta = np.asarray(theta, dtype=float)
+    if theta.shape != (fls.n_rules,):
+        raise ValueError(f"theta: must have {fls.n_rules} elements (one per rule), got {theta.size}")
+    if len(names) != len(parts):
+        raise ValueError(f"names: must have {len(parts)} entries (one per input), got {len(names)}")
+    inputs = []
+    for v, p in zip(names, parts):
+        b = [float(x) for x in p.breakpoints]
+        terms = [{"name": f"s{j}", "kind": "Triangle", "params": [b[max(j - 1, 0)], b[j], b[min(j + 1, len(b) - 1)]]}
+                 for j in range(len(b))]
+        inputs.append({"name": v, "range": (b[0], b[-1]), "lock_range": True, "terms": terms})
+    sizes = [len(p) for p in parts]
+    rules = []
+    for l, cell in enumerate(np.ndindex(*sizes)):
+        ante = " and ".join(f"{v} is s{j}" for v, j in zip(names, cell))
+        rules.append(f"if {ante} then {output} is c{l}")
+    lo, hi = float(theta.min()), float(theta.max())
+    spec = {
+        "name": name,
+        "inputs": inputs,
+        "outputs": [{"name": output, "range": (lo, hi if hi > lo else lo + 1.0), "defuzzifier": "WeightedAverage TakagiSugeno",
+                     "terms": [{"name": f"c{l}", "kind": "Constant", "params": [float(t)]} for l, t in enumerate(theta)]}],
+        "rule_blocks": [{"conjunction": {"product": "AlgebraicProduct", "minimum": "Minimum"}.get(fls.tnorm, fls.tnorm),
+                         "rules": rules}],
+    }
+    return FuzzySystem(spec)
+
+
+def table_rules(table: str, output: str) -> list[str]:
+    """Rule texts of a 2-input grid from a table like the paper's Table 1 (see the core's
+    ``rule::table_rules``): header ``row_var\\col_var T1 T2 ...``, then one line per row term."""
+    from ._core import table_rules as _t
+    return _t(table, output)

@@ -1,0 +1,42 @@
+"""Any constant-consequent system made adaptive runs in the paper's closed loop: built from the
+paper experiment's grid system, the general controller reproduces the grid controller's run."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from adaptfuzz import _core
+from adaptfuzz.config import Experiment
+from adaptfuzz.fuzzy import AdaptiveGeneralController, system_from_grid, table_rules
+
+
+def run(b, controller):
+    return _core.simulate(plant=b.plant.plant, controller=controller, reference=b.reference, x0=b.x0, settings=b.settings,
+                          disturbance=b.disturbance, sensor=b.sensor, actuator=b.actuator)
+
+
+def test_general_controller_reproduces_the_grid_controller():
+    exp = Experiment.load("paper").with_overrides({"simulation.t_end": 2.0, "metrics.steady_from": 1.0})
+    b = exp.built
+    grid_ctl = b.controller.controller
+    system = system_from_grid(grid_ctl.fls, grid_ctl.theta0)
+    g2, theta = system.to_grid()
+    np.testing.assert_array_equal(theta, grid_ctl.theta0)
+    general = AdaptiveGeneralController(system=system, p=grid_ctl.p, b_hat=grid_ctl.b_hat, gamma=grid_ctl.gamma)
+    a = run(b, grid_ctl)
+    c = run(b, general)
+    assert a["status"] == c["status"] == "ok"
+    np.testing.assert_allclose(c["u"], a["u"], rtol=0, atol=1e-9 * max(1.0, np.abs(a["u"]).max()))
+    np.testing.assert_allclose(c["theta_final"], a["theta_final"], rtol=0, atol=1e-9)
+
+
+def test_system_from_grid_validates_and_table_rules():
+    exp = Experiment.load("paper")
+    fls = exp.built.controller.controller.fls
+    with pytest.raises(ValueError, match="theta: must have 25 elements"):
+        system_from_grid(fls, [0.0])
+    rules = table_rules("e2\\e1 NL NS Z PS PL\nPL Z PL PL PL PL\n", "u")
+    assert rules[:2] == ["if e1 is NL and e2 is PL then u is Z", "if e1 is NS and e2 is PL then u is PL"]
+    with pytest.raises(_core.ParameterError, match="table: header must start with"):
+        table_rules("NL NS\nZ Z Z\n", "u")
