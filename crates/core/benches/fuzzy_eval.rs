@@ -42,6 +42,7 @@ fn paper_engine(mamdani: bool) -> Engine {
             activation: Activation::General,
             rules,
         }],
+        firing_threshold: 0.0,
     })
     .unwrap()
 }

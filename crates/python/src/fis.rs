@@ -132,7 +132,8 @@ fn spec_from(d: &Bound<'_, PyDict>) -> PyResult<EngineSpec> {
             });
         }
     }
-    Ok(EngineSpec { name, inputs, outputs, blocks })
+    let firing_threshold: f64 = opt(d, "firing_threshold", "system", 0.0)?;
+    Ok(EngineSpec { name, inputs, outputs, blocks, firing_threshold })
 }
 
 fn terms_to<'py>(py: Python<'py>, ts: &[TermSpec]) -> PyResult<Bound<'py, PyList>> {
@@ -191,6 +192,7 @@ fn spec_to<'py>(py: Python<'py>, s: &EngineSpec) -> PyResult<Bound<'py, PyDict>>
         blocks.append(e)?;
     }
     d.set_item("rule_blocks", blocks)?;
+    d.set_item("firing_threshold", s.firing_threshold)?;
     Ok(d)
 }
 

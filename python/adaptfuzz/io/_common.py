@@ -8,7 +8,10 @@ from pathlib import Path
 
 from .. import _core
 
-__all__ = ["FormatError", "Lines", "fmt_number", "parse_number", "build_system"]
+#: fuzzylite's tolerance: a rule whose degree is below it does not fire (the readers set it).
+FUZZYLITE_THRESHOLD = 1e-6
+
+__all__ = ["FUZZYLITE_THRESHOLD", "FormatError", "Lines", "fmt_number", "parse_number", "build_system"]
 
 
 class FormatError(ValueError):

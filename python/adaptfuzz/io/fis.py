@@ -11,7 +11,8 @@ fuzzylite's fractional codes add hedges (.01 seldom, .05 somewhat, .2 very, .3 e
 .4 very very, .99 any).
 
 A .fis file carries no resolution for the integral defuzzifiers: ``read_fis(path, resolution)``
-sets it and defaults to :data:`DEFAULT_RESOLUTION` (100, fuzzylite's default). Sugeno systems
+sets it and defaults to :data:`DEFAULT_RESOLUTION` (100, fuzzylite's default). As in fuzzylite, a
+rule fires only when its degree reaches 1e-6 (``firing_threshold`` of the spec). Sugeno systems
 get no aggregation and no implication (each rule's consequent counts once, as in MATLAB).
 """
 
@@ -21,7 +22,7 @@ import math
 import re
 from pathlib import Path
 
-from ._common import FormatError, Lines, build_system, fmt_number, parse_number
+from ._common import FUZZYLITE_THRESHOLD, FormatError, Lines, build_system, fmt_number, parse_number
 
 __all__ = ["read_fis", "write_fis", "loads_fis", "dumps_fis", "parse_fis", "DEFAULT_RESOLUTION"]
 
@@ -302,7 +303,8 @@ def parse_fis(text: str, path: str | Path = "<string>", resolution: int | None =
         lines.mark(("rule", text), ln)
     block = {"name": "", "enabled": True, "conjunction": conj, "disjunction": disj, "implication": imp,
              "activation": "General", "rules": texts}
-    spec = {"name": name, "inputs": ins, "outputs": outs, "rule_blocks": [block] if texts or rules else []}
+    spec = {"name": name, "inputs": ins, "outputs": outs, "rule_blocks": [block] if texts or rules else [],
+            "firing_threshold": FUZZYLITE_THRESHOLD}
     return spec, lines
 
 

@@ -1,7 +1,8 @@
 """fuzzylite's FuzzyLite Language (.fll): read and write.
 
 Sections ``Engine:``, ``InputVariable:``, ``OutputVariable:`` and ``RuleBlock:``, each followed by
-``key: value`` lines (indentation optional, ``#`` starts a comment). Keys of fuzzylite 5
+``key: value`` lines (indentation optional, ``#`` starts a comment). As in fuzzylite, a rule fires only when its degree reaches 1e-6
+(``firing_threshold`` of the spec). Keys of fuzzylite 5
 (``accumulation``, ``lock-valid``, an ``activation`` naming a t-norm) are read as their
 fuzzylite 6 counterparts (``aggregation``, ``lock-previous``, ``implication``).
 """
@@ -11,7 +12,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from ._common import FormatError, Lines, build_system, fmt_number, parse_number
+from ._common import FUZZYLITE_THRESHOLD, FormatError, Lines, build_system, fmt_number, parse_number
 
 __all__ = ["read_fll", "write_fll", "loads_fll", "dumps_fll", "parse_fll"]
 
@@ -44,7 +45,7 @@ def _none(text: str) -> str | None:
 def parse_fll(text: str, path: str | Path = "<string>"):
     """Parse FLL text into (specification dict, line registry)."""
     lines = Lines(path)
-    spec: dict = {"name": "", "inputs": [], "outputs": [], "rule_blocks": []}
+    spec: dict = {"name": "", "inputs": [], "outputs": [], "rule_blocks": [], "firing_threshold": FUZZYLITE_THRESHOLD}
     section = None
     current: dict | None = None
     seen_engine = False

@@ -160,6 +160,7 @@ mod tests {
             inputs: vec![input("e1", 0.5), input("e2", 2.0)],
             outputs: vec![OutputSpec::new("u", -10.0, 10.0, Defuzzifier::WeightedAverage(WeightedKind::TakagiSugeno), None, out_terms)],
             blocks: vec![RuleBlockSpec { name: String::new(), enabled: true, conjunction: Some(TNorm::AlgebraicProduct), disjunction: None, implication: None, activation: Activation::General, rules }],
+            firing_threshold: 0.0,
         })
         .unwrap()
     }

@@ -206,7 +206,14 @@ pub struct EngineSpec {
     pub inputs: Vec<InputSpec>,
     pub outputs: Vec<OutputSpec>,
     pub blocks: Vec<RuleBlockSpec>,
+    /// A rule fires when its degree is > 0 and >= this threshold. fuzzylite compares with a
+    /// tolerance of 1e-6 ([`FUZZYLITE_THRESHOLD`]; the file readers set it), 0 fires every
+    /// positive degree (exact, as the grid system does).
+    pub firing_threshold: f64,
 }
+
+/// fuzzylite's tolerance (macheps) below which a rule's degree counts as 0.
+pub const FUZZYLITE_THRESHOLD: f64 = 1e-6;
 
 impl InputSpec {
     pub fn new(name: &str, min: f64, max: f64, terms: Vec<TermSpec>) -> Self {
@@ -402,6 +409,9 @@ impl Engine {
                 return Err(Error::new(&f, "is defined twice"));
             }
             names.push(&v.name);
+        }
+        if !(spec.firing_threshold.is_finite() && (0.0..1.0).contains(&spec.firing_threshold)) {
+            return Err(Error::new("firing_threshold", format!("must be in [0, 1), got {}", spec.firing_threshold)));
         }
         if spec.inputs.is_empty() && spec.outputs.is_empty() {
             return Err(Error::new("engine", "has no variables"));
@@ -712,7 +722,7 @@ impl Engine {
 
     #[inline]
     fn fire(&self, r: usize, degree: f64, implication: Option<TNorm>, ws: &mut Workspace) {
-        if !(degree > 0.0) {
+        if !(degree > 0.0 && degree >= self.spec.firing_threshold) {
             return;
         }
         for c in &self.rules[r].consequents {
@@ -936,8 +946,9 @@ impl Engine {
         }
         self.set_inputs(x, ws);
         self.activate_blocks(ws);
+        let th = self.spec.firing_threshold;
         for (d, w) in degrees.iter_mut().zip(&ws.degrees) {
-            *d = if *w > 0.0 { *w } else { 0.0 };
+            *d = if *w > 0.0 && *w >= th { *w } else { 0.0 };
         }
         Ok(())
     }
@@ -993,7 +1004,7 @@ mod tests {
             OutputSpec::new("Power", 0.0, 1.0, Defuzzifier::Centroid(200), Some(SNorm::Maximum), vec![tri("LOW", 0.0, 0.25, 0.5), tri("MEDIUM", 0.25, 0.5, 0.75), tri("HIGH", 0.5, 0.75, 1.0)])
         };
         let rules = ["if Ambient is DARK then Power is HIGH", "if Ambient is MEDIUM then Power is MEDIUM", "if Ambient is BRIGHT then Power is LOW"];
-        EngineSpec { name: "SimpleDimmer".into(), inputs: vec![input], outputs: vec![output], blocks: vec![block(None, None, if sugeno { None } else { Some(TNorm::Minimum) }, &rules)] }
+        EngineSpec { name: "SimpleDimmer".into(), inputs: vec![input], outputs: vec![output], blocks: vec![block(None, None, if sugeno { None } else { Some(TNorm::Minimum) }, &rules)], firing_threshold: FUZZYLITE_THRESHOLD }
     }
 
     fn eval1(e: &Engine, x: &[f64]) -> f64 {
