@@ -40,3 +40,17 @@ def test_system_from_grid_validates_and_table_rules():
     assert rules[:2] == ["if e1 is NL and e2 is PL then u is Z", "if e1 is NS and e2 is PL then u is PL"]
     with pytest.raises(_core.ParameterError, match="table: header must start with"):
         table_rules("NL NS\nZ Z Z\n", "u")
+
+
+def test_exact_threshold_survives_round_trips(tmp_path):
+    from adaptfuzz import io
+    fls = Experiment.load("paper").built.controller.controller.fls
+    system = system_from_grid(fls, np.linspace(-1, 1, 25))
+    assert system.spec()["firing_threshold"] == 0.0
+    X = np.random.default_rng(3).uniform([-0.5, -2], [0.5, 2], (300, 2))
+    for ext in ("fll", "fis"):
+        p = tmp_path / f"g.{ext}"
+        io.write_system(system, p)
+        back = io.read_system(p)
+        assert back.spec()["firing_threshold"] == 0.0
+        np.testing.assert_array_equal(back.evaluate(X), system.evaluate(X))

@@ -138,7 +138,7 @@ def parse_fis(text: str, path: str | Path = "<string>", resolution: int | None =
             raise lines.error(n, f"expected Key=Value, got {line!r}")
         if section == "System":
             if key not in ("Name", "Type", "Version", "NumInputs", "NumOutputs", "NumRules", "AndMethod",
-                           "OrMethod", "ImpMethod", "AggMethod", "DefuzzMethod"):
+                           "OrMethod", "ImpMethod", "AggMethod", "DefuzzMethod", "FiringThreshold"):
                 raise lines.error(n, f"unknown key {key!r} in [System]")
             system[key] = (_unquote(value), n)
         elif key.startswith("MF") and key[2:].isdigit():
@@ -303,8 +303,15 @@ def parse_fis(text: str, path: str | Path = "<string>", resolution: int | None =
         lines.mark(("rule", text), ln)
     block = {"name": "", "enabled": True, "conjunction": conj, "disjunction": disj, "implication": imp,
              "activation": "General", "rules": texts}
+    threshold = FUZZYLITE_THRESHOLD
+    if "FiringThreshold" in system:  # adaptfuzz extension, written only when not fuzzylite's 1e-6
+        v, ln = system["FiringThreshold"]
+        try:
+            threshold = parse_number(v)
+        except ValueError as e:
+            raise lines.error(ln, f"FiringThreshold: {e}") from None
     spec = {"name": name, "inputs": ins, "outputs": outs, "rule_blocks": [block] if texts or rules else [],
-            "firing_threshold": FUZZYLITE_THRESHOLD}
+            "firing_threshold": threshold}
     return spec, lines
 
 
@@ -439,6 +446,8 @@ def dumps_fis(system) -> str:
            f"NumRules={len(rules)}", f"AndMethod='{_TNORM_BACK.get(conj, 'min')}'",
            f"OrMethod='{_SNORM_BACK.get(disj, 'max')}'", f"ImpMethod='{_TNORM_BACK.get(imp, 'min')}'",
            f"AggMethod='{_SNORM_BACK.get(agg, 'max')}'", f"DefuzzMethod='{_DEFUZZ_BACK.get(d, 'centroid')}'"]
+    if spec.get("firing_threshold", FUZZYLITE_THRESHOLD) != FUZZYLITE_THRESHOLD:
+        out.append(f"FiringThreshold={fmt_number(spec['firing_threshold'])}")
     if sugeno and (imp is not None or agg is not None):
         raise ValueError("a weighted (Sugeno) system with an implication or aggregation has no .fis form")
     if not sugeno and (imp is None or agg is None):

@@ -20,7 +20,7 @@ _TNORMS = {"Minimum", "AlgebraicProduct", "BoundedDifference", "DrasticProduct",
            "HamacherProduct", "NilpotentMinimum"}
 _SECTIONS = ("Engine", "InputVariable", "OutputVariable", "RuleBlock")
 _KEYS = {
-    "Engine": {"description"},
+    "Engine": {"description", "firing-threshold"},
     "InputVariable": {"description", "enabled", "range", "lock-range", "term", "fuzzifier"},
     "OutputVariable": {"description", "enabled", "range", "lock-range", "aggregation", "accumulation",
                        "defuzzifier", "default", "lock-previous", "lock-valid", "term"},
@@ -93,6 +93,12 @@ def parse_fll(text: str, path: str | Path = "<string>"):
             raise lines.error(n, f"unknown key {key!r} in {section} (expected one of "
                                  f"{', '.join(sorted(_KEYS[section]))})")
         if key == "description":
+            continue
+        if key == "firing-threshold":  # adaptfuzz extension, written only when not fuzzylite's 1e-6
+            try:
+                spec["firing_threshold"] = parse_number(value)
+            except ValueError as e:
+                raise lines.error(n, f"firing-threshold: {e}") from None
             continue
         v = value.strip()
         if key == "enabled":
@@ -176,6 +182,8 @@ def dumps_fll(system) -> str:
     """FLL text of a ``FuzzySystem`` (or of its specification dict)."""
     spec = system if isinstance(system, dict) else system.spec()
     out = [f"Engine: {spec.get('name', '')}"]
+    if spec.get("firing_threshold", FUZZYLITE_THRESHOLD) != FUZZYLITE_THRESHOLD:
+        out.append(f"  firing-threshold: {fmt_number(spec['firing_threshold'])}")
 
     def terms(v):
         for t in v["terms"]:
