@@ -1162,6 +1162,56 @@ mod tests {
     }
 
     #[test]
+    fn text_forms_parse_and_errors_name_the_field() {
+        for t in ["General", "Proportional", "First 2 0.5", "Last 1 0", "Highest 3", "Lowest 1", "Threshold >= 0.25"] {
+            let a = Activation::parse(t).unwrap();
+            assert_eq!(Activation::parse(&a.to_text()).unwrap(), a, "{t}");
+        }
+        assert!(Activation::parse("Sometimes").unwrap_err().to_string().starts_with("activation: unknown activation \"Sometimes\""));
+        assert!(Activation::parse("Highest x").unwrap_err().to_string().contains("expected a number"));
+        assert!(Activation::parse("Threshold ~ 1").unwrap_err().to_string().contains("unknown comparison"));
+        assert!(Activation::parse("Highest 1 2").unwrap_err().to_string().contains("too many parameters"));
+        for t in ["Centroid 200", "Bisector 10", "WeightedAverage TakagiSugeno", "WeightedSum Tsukamoto", "CenterOfSums 50"] {
+            assert_eq!(Defuzzifier::parse_text(t).unwrap().to_text(), t);
+        }
+        assert_eq!(Defuzzifier::parse_text("Centroid").unwrap(), Defuzzifier::Centroid(100));
+        assert!(Defuzzifier::parse_text("Centroid ten").unwrap_err().to_string().starts_with("resolution: must be a whole number"));
+        assert!(Defuzzifier::parse_text("").unwrap_err().to_string().contains("is empty"));
+        assert_eq!(Fuzzifier::parse("gaussian 0.2 AlgebraicProduct").unwrap(), Fuzzifier::Gaussian { sigma: 0.2, tnorm: TNorm::AlgebraicProduct });
+        assert_eq!(Fuzzifier::parse("singleton").unwrap(), Fuzzifier::Singleton);
+        assert!(Fuzzifier::parse("gaussian -1").unwrap_err().to_string().starts_with("sigma: must be > 0"));
+        assert!(Fuzzifier::parse("cauchy 1").unwrap_err().to_string().starts_with("fuzzifier: expected"));
+        let mut s = dimmer(true);
+        s.firing_threshold = 2.0;
+        assert!(Engine::new(s).unwrap_err().to_string().starts_with("firing_threshold: must be in [0, 1)"));
+    }
+
+    #[test]
+    fn non_singleton_disabled_and_consequent_hedges() {
+        // A Gaussian input set widens the support: at 0 (where no singleton rule fires) DARK now fires.
+        let mut spec = dimmer(true);
+        assert!(eval1(&Engine::new(spec.clone()).unwrap(), &[0.0]).is_nan());
+        spec.inputs[0].fuzzifier = Fuzzifier::gaussian(0.05, TNorm::Minimum).unwrap();
+        let y = eval1(&Engine::new(spec.clone()).unwrap(), &[0.0]);
+        assert!((y - 0.75).abs() < 1e-12, "{y}");
+        // a disabled input's propositions are 0: nothing fires, default
+        spec.inputs[0].enabled = false;
+        assert!(eval1(&Engine::new(spec).unwrap(), &[0.3]).is_nan());
+        // hedge on the consequent modifies the degree: weights 0.8^2 and 0.2 at 0.2
+        let mut spec = dimmer(true);
+        spec.blocks[0].rules = vec!["if Ambient is DARK then Power is very HIGH".into(), "if Ambient is MEDIUM then Power is LOW".into()];
+        let y = eval1(&Engine::new(spec).unwrap(), &[0.2]);
+        let (w1, w2) = (0.8f64 * 0.8, 0.0); // MEDIUM(0.2) = 0
+        assert!((y - (w1 * 0.75 + w2 * 0.25) / (w1 + w2)).abs() < 1e-12);
+        // centre of sets: the activated terms' centroids weighted by their degrees
+        let mut spec = dimmer(false);
+        spec.outputs[0].defuzzifier = Some(Defuzzifier::CenterOfSets(1000));
+        let y = eval1(&Engine::new(spec).unwrap(), &[0.3]);
+        let (d, m) = (0.8, 0.2); // DARK(0.3), MEDIUM(0.3)
+        assert!((y - (d * 0.75 + m * 0.5) / (d + m)).abs() < 1e-9, "{y}");
+    }
+
+    #[test]
     fn rows_agree_with_single_evaluations() {
         let e = Engine::new(dimmer(false)).unwrap();
         let x: Vec<f64> = (0..1000).map(|i| i as f64 / 999.0).collect();
