@@ -203,3 +203,10 @@ def test_binary_garbage_is_a_clean_error(tmp_path):
         io.read_fll(path)
     with pytest.raises(ValueError, match="unknown fuzzy-system format"):
         io.read_system(tmp_path / "x.txt")
+
+
+def test_fis_names_are_made_valid_as_fuzzylite_does():
+    text = FIS.replace("Name='a'", "Name='air temp'").replace("MF1='tri'", "MF1='too cold'")
+    s = io.loads_fis(text)
+    assert s.inputs[0].name == "airtemp" and s.inputs[0].terms[0] == "toocold"
+    assert s.rules[0].startswith("if airtemp is toocold and")

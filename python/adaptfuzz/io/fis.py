@@ -12,7 +12,8 @@ fuzzylite's fractional codes add hedges (.01 seldom, .05 somewhat, .2 very, .3 e
 
 A .fis file carries no resolution for the integral defuzzifiers: ``read_fis(path, resolution)``
 sets it and defaults to :data:`DEFAULT_RESOLUTION` (100, fuzzylite's default). As in fuzzylite, a
-rule fires only when its degree reaches 1e-6 (``firing_threshold`` of the spec). Sugeno systems
+rule fires only when its degree reaches 1e-6 (``firing_threshold`` of the spec). Names keep only letters, digits, ``_``
+and ``.`` (as fuzzylite's importer does: ``'too cold'`` becomes ``toocold``). Sugeno systems
 get no aggregation and no implication (each rule's consequent counts once, as in MATLAB).
 """
 
@@ -56,6 +57,12 @@ _HEDGES = {1: "seldom", 5: "somewhat", 20: "very", 30: "extremely", 40: "very ve
 _HEDGE_CODES = {"seldom": 0.01, "somewhat": 0.05, "very": 0.2, "extremely": 0.3, "very very": 0.4, "any": 0.99}
 
 
+def _valid_name(name: str) -> str:
+    """fuzzylite's rule for names read from .fis: keep letters, digits, '_' and '.'."""
+    kept = "".join(c for c in name if c.isalnum() or c in "_.")
+    return kept or "unnamed"
+
+
 def _unquote(v: str) -> str:
     v = v.strip()
     if len(v) >= 2 and v[0] == v[-1] == "'":
@@ -77,7 +84,7 @@ def _term(value: str, lines: Lines, n: int, key: str) -> dict:
     m = re.fullmatch(r"\s*'([^']*)'\s*:\s*'([^']*)'\s*,\s*(.*)", value)
     if not m:
         raise lines.error(n, f"{key}: expected 'name':'type',[parameters], got {value.strip()!r}")
-    name, mf, rest = m.group(1).strip(), m.group(2).strip(), m.group(3).strip()
+    name, mf, rest = _valid_name(m.group(1).strip()), m.group(2).strip(), m.group(3).strip()
     if mf == "function":
         if not (rest.startswith("[") and rest.endswith("]")):
             raise lines.error(n, f"{key}: expected 'name':'function',[expression], got {value.strip()!r}")
@@ -206,7 +213,7 @@ def parse_fis(text: str, path: str | Path = "<string>", resolution: int | None =
         keys = v["keys"]
         if "Name" not in keys:
             raise lines.error(v["_line"], f"[{kind.capitalize()}{i}] has no Name")
-        vname = _unquote(keys["Name"][0])
+        vname = _valid_name(_unquote(keys["Name"][0]))
         lines.mark((kind, vname), keys["Name"][1])
         lines.mark((kind, i), v["_line"])
         if "Range" in keys:
