@@ -1,10 +1,14 @@
 //! Plant models. A plant is a state-space system x' = f(t, x, u, d) with a scalar control u and
 //! a scalar disturbance d whose entry point each model documents.
 
+pub mod cartpole;
+pub mod dc_motor;
 pub mod friction;
 pub mod pendulum;
 
-pub use friction::StribeckFriction;
+pub use cartpole::CartPole;
+pub use dc_motor::DcMotor;
+pub use friction::{Friction, LuGreFriction, StribeckFriction, TanhFriction};
 pub use pendulum::Pendulum;
 
 use alloc::boxed::Box;

@@ -1,6 +1,6 @@
 //! Inverted pendulum on a cart, reduced to the pole's angle, eq. (24) (Wang 1994 form).
 
-use super::{Plant, StribeckFriction};
+use super::{Friction, Plant};
 use crate::error::check;
 use alloc::boxed::Box;
 #[cfg(not(feature = "std"))]
@@ -14,6 +14,7 @@ use num_traits::Float;
 ///
 /// with tau the hinge friction torque (eq. 25 at the hinge's angular velocity x2), entering as in
 /// Barto, Sutton & Anderson's cart-pole. L is the half-length of the pole. Table 2 defaults.
+/// A dynamic (LuGre) hinge friction appends its bristle state: x = [x1, x2, z].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Pendulum {
     /// Cart mass mc (kg).
@@ -25,7 +26,7 @@ pub struct Pendulum {
     /// Gravitational acceleration g (m/s^2).
     pub g: f64,
     /// Hinge friction (torque in N m against angular velocity in rad/s); None for none.
-    pub friction: Option<StribeckFriction>,
+    pub friction: Option<Friction>,
 }
 
 impl Default for Pendulum {
@@ -36,7 +37,7 @@ impl Default for Pendulum {
 }
 
 impl Pendulum {
-    pub fn new(mc: f64, mp: f64, l: f64, g: f64, friction: Option<StribeckFriction>) -> crate::Result<Self> {
+    pub fn new(mc: f64, mp: f64, l: f64, g: f64, friction: Option<Friction>) -> crate::Result<Self> {
         Ok(Pendulum {
             mc: check::positive("mc", mc)?,
             mp: check::positive("mp", mp)?,
@@ -56,7 +57,7 @@ impl Pendulum {
 
 impl Plant for Pendulum {
     fn dim(&self) -> usize {
-        2
+        2 + self.friction.as_ref().map_or(0, Friction::states)
     }
 
     #[inline]
@@ -65,13 +66,13 @@ impl Plant for Pendulum {
         let m = self.mc + self.mp;
         let (s, c) = x1.sin_cos();
         let den = self.l * (4.0 / 3.0 - self.mp * c * c / m);
-        let tau = match &self.friction {
-            Some(f) => f.force(x2),
-            None => 0.0,
-        };
+        let (tau, z_rate) = Friction::eval_opt(&self.friction, x2, x, 2);
         let num = self.g * s - self.mp * self.l * x2 * x2 * c * s / m - tau / (self.mp * self.l);
         dx[0] = x2;
         dx[1] = num / den + c / m / den * u + d;
+        if dx.len() > 2 {
+            dx[2] = z_rate;
+        }
     }
 
     fn box_clone(&self) -> Box<dyn Plant> {
