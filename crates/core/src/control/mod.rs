@@ -1,6 +1,7 @@
 //! Controllers and their adaptation laws.
 
 pub mod adaptive_fuzzy;
+pub mod baselines;
 pub mod linalg;
 
 pub use adaptive_fuzzy::AdaptiveFuzzyController;
