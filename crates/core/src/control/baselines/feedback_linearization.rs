@@ -6,8 +6,6 @@ use crate::control::{Controller, StepInput};
 use crate::plant::Plant;
 use crate::Error;
 use alloc::{boxed::Box, format, vec::Vec};
-#[cfg(not(feature = "std"))]
-use num_traits::Float;
 
 /// For a plant whose state `state` is the highest tracked derivative x_n (x_n' = f(x) + b(x) u):
 ///
