@@ -74,6 +74,13 @@ pub struct PyAdaptiveFuzzyController {
     theta0: Vec<f64>,
 }
 
+impl PyAdaptiveFuzzyController {
+    /// The constructor's arguments (fls, P, b_hat, gamma per rule, theta0), for wrappers.
+    pub(crate) fn parts(&self) -> (adaptfuzz_core::fuzzy::GridFls, Vec<f64>, f64, Vec<f64>, Vec<f64>) {
+        (self.fls.inner.clone(), self.p.0.clone(), self.b_hat, self.gamma.clone(), self.theta0.clone())
+    }
+}
+
 #[pymethods]
 impl PyAdaptiveFuzzyController {
     #[new]

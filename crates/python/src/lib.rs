@@ -7,6 +7,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+mod bench;
 mod control;
 mod fuzzy;
 mod plant;
@@ -62,5 +63,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     plant::register(m)?;
     control::register(m)?;
     sim::register(m)?;
+    bench::register(m)?;
     Ok(())
 }

@@ -82,8 +82,8 @@ pub struct PyPendulum {
 impl PyPendulum {
     #[new]
     #[pyo3(signature = (*, mc = 1.0, mp = 0.1, l = 0.5, g = 9.8, friction = None))]
-    fn new(mc: f64, mp: f64, l: f64, g: f64, friction: Option<PyStribeckFriction>) -> PyResult<PyClassInitializer<Self>> {
-        let p = Pendulum::new(mc, mp, l, g, friction.map(|f| f.inner)).map_err(err)?;
+    fn new(mc: f64, mp: f64, l: f64, g: f64, friction: Option<&Bound<'_, PyAny>>) -> PyResult<PyClassInitializer<Self>> {
+        let p = Pendulum::new(mc, mp, l, g, crate::bench::friction_arg(friction, "friction")?).map_err(err)?;
         Ok(PyClassInitializer::from(PyPlant { inner: Box::new(p.clone()) }).add_subclass(Self { inner: p }))
     }
     #[getter]
@@ -103,8 +103,8 @@ impl PyPendulum {
         self.inner.g
     }
     #[getter]
-    fn friction(&self) -> Option<PyStribeckFriction> {
-        self.inner.friction.map(|f| PyStribeckFriction { inner: f })
+    fn friction(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        crate::bench::friction_to_py(py, self.inner.friction)
     }
     /// Control gain b(x1) of eq. (24) at each angle.
     fn input_gain<'py>(&self, py: Python<'py>, x1: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
