@@ -173,6 +173,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--out", default="runs/gamma-study")
     g.add_argument("--quiet", action="store_true")
     g.set_defaults(func=cmd_study_gamma)
+
+    from . import compare
+    compare.add_subparser(sub)
     return p
 
 

@@ -467,3 +467,5 @@ def _parse_assignment(text: str, source: str | None) -> tuple[str, Any]:
     except tomllib.TOMLDecodeError:
         value = raw
     return key, value
+
+from . import bench as _bench  # noqa: E402,F401  (adds the bench plants, frictions and controllers to the registries)
