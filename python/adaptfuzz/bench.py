@@ -165,7 +165,6 @@ def _lqr(table, path, ctx, pb):
         a, b = _tracked_linearisation(model, pb)
         n = len(pb.tracked)
         q = _numbers(f"{path}.q", table.get("q", [1.0] * n), ctx, n)
-        kw = {"gains": None}
         ff = None
         chain = np.allclose(a[:-1], np.eye(n)[1:]) and np.allclose(b[:-1], 0.0)
         if table.get("feedforward", True) and chain and abs(b[-1, 0]) > 0:
@@ -176,8 +175,10 @@ def _lqr(table, path, ctx, pb):
     elif on == "state":
         n = model.dim
         setpoint = _numbers(f"{path}.setpoint", table.get("setpoint", [0.0] * n), ctx, n)
-        a, b = linearise(frictionless(model), setpoint)
-        q = _numbers(f"{path}.q", table.get("q", [1.0] * n), ctx, n)
+        smooth = frictionless(model)   # drops LuGre states too: their gains are 0
+        m = smooth.dim
+        a, b = linearise(smooth, setpoint[:m])
+        q = _numbers(f"{path}.q", table.get("q", [1.0] * m), ctx, m)
         angles = table.get("angles", [2] if isinstance(model, _core.CartPole) else [])
         ff = None
     else:
@@ -188,6 +189,8 @@ def _lqr(table, path, ctx, pb):
         gains = lqr(a, b, q, r)
     except (np.linalg.LinAlgError, ValueError) as exc:
         raise ctx.error(f"{path}.q", f"no stabilising Riccati solution on the linearisation: {exc}") from None
+    if on == "state" and len(gains) < len(setpoint):
+        gains = np.concatenate([gains, np.zeros(len(setpoint) - len(gains))])
     kw = {"gains": gains, "setpoint": setpoint, "angles": angles, "feedforward": ff}
     c = call_core(_core.Lqr, kw, path, ctx)
     return ControllerBuild(c, {"gains": gains, "A": a, "B": b})
