@@ -19,7 +19,7 @@ def build(**overrides):
     ({"plant.mp": -1.0}, r"paper.toml: plant.mp: must be > 0, got -1"),
     ({"plant.mass": 1.0}, r"plant.mass: unknown key; did you mean 'mc'\?|plant.mass: unknown key"),
     ({"plant.mc": "heavy"}, r"plant.mc: wrong type: 'heavy'"),
-    ({"plant.type": "segway"}, r"plant.type: unknown type 'segway'; expected one of pendulum"),
+    ({"plant.type": "segway"}, r"plant.type: unknown type 'segway'; expected one of cartpole, dc-motor, pendulum, python"),
     ({"plant.friction.vs": 0.0}, r"plant.friction.vs: must be > 0, got 0"),
     ({"plant.friction.colomb": 1.0}, r"plant.friction.colomb: unknown key"),
     ({"controller.gamma": -5.0}, r"controller.gamma: must be > 0, got -5"),
