@@ -13,7 +13,11 @@ def overlay(runs: dict, path, title: str = ""):
     for i, (name, r) in enumerate(runs.items()):
         lab = name if r.ok else f"{name} (diverged at {r.diverged_at:.2f} s)"
         ax[0].plot(r.t, r.e[:, 0], lw=1.0, label=lab, color=f"C{i}")
-        ax[1].plot(r.t, r.u, lw=0.8, label=name, color=f"C{i}")
+        ax[1].plot(r.t, r.u, lw=0.7, label=name, color=f"C{i}", alpha=0.8)
+    us = np.concatenate([r.u for r in runs.values()]) if runs else np.zeros(1)
+    lo, hi = np.percentile(us, [0.5, 99.5])
+    pad = 0.15 * max(hi - lo, 1e-9)
+    ax[1].set_ylim(lo - pad, hi + pad)   # the first transient may be cut: see max_abs_u in the table
     ax[0].set_ylabel("tracking error $e_1$")
     ax[1].set_ylabel("applied input $u$")
     ax[1].set_xlabel("time [s]")
@@ -26,10 +30,15 @@ def overlay(runs: dict, path, title: str = ""):
 
 
 def swingup_strip(result, path, frames: int = 12):
-    """The cart-pole drawn at `frames` evenly spaced instants, left to right."""
+    """The cart-pole drawn at `frames` instants, left to right: evenly spaced from the start to one
+    second after the pole first comes within 0.05 rad of upright, then the final instant."""
     plant = result.experiment.built.plant.plant
     l2 = 2.0 * plant.l
-    idx = np.linspace(0, len(result.t) - 1, frames).astype(int)
+    n = len(result.t)
+    angle = np.arctan2(np.sin(result.x[:, 2]), np.cos(result.x[:, 2]))
+    up = np.nonzero(np.abs(angle) < 0.05)[0]
+    last = n - 1 if up.size == 0 else min(n - 1, int(np.searchsorted(result.t, result.t[up[0]] + 1.0)))
+    idx = np.linspace(0, last, frames - 1).astype(int).tolist() + [n - 1]
     fig, axs = plt.subplots(1, frames, figsize=(1.6 * frames, 2.6))
     for a, k in zip(axs, idx):
         x, th = result.x[k, 0], result.x[k, 2]

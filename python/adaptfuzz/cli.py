@@ -58,6 +58,9 @@ def write_outputs(result, out: Path, figures: bool = True) -> list[Path]:
             written.append(plots.friction(b.friction, out / "friction.png"))
         if result.theta.shape[1] > 0:
             written.append(plots.theta(result, out / "theta.png"))
+        if b.state_names[:1] == ["cart position"]:
+            from . import bench_plots
+            written.append(bench_plots.swingup_strip(result, out / "frames.png"))
     return written
 
 

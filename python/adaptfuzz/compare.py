@@ -45,7 +45,7 @@ PRESETS: dict[str, dict] = {
     "pid": {"type": "pid", "kp": 400.0, "ki": 400.0, "kd": 40.0, "tt": 0.1},
     "lqr": {"type": "lqr", "q": [100.0, 1.0], "r": 0.01},
     "sliding-mode": {"type": "sliding-mode", "lambda": 5.0, "k": 30.0, "phi": 0.1},
-    "feedback-linearization": {"type": "feedback-linearization", "design": {"poles": [-5.0, -5.0]}},
+    "feedback-linearization": {"type": "feedback-linearization", "design": {"poles": [-20.0, -20.0]}},
     "wang": {"type": "wang", "sets": 7, "span": ["pi/4", "pi/4"], "gamma": 1000.0, "radius": 100.0, "f_upper": 16.0,
              "b_lower": 1.1, "v_bar": 1.0, "design": {"poles": [-1.0, -2.0], "q": [10.0, 10.0]}},
 }
