@@ -49,3 +49,10 @@ def test_swingup_from_rest_without_friction_and_with_lugre():
 def test_strip_of_frames(run, tmp_path):
     p = swingup_strip(run, tmp_path / "frames.png", frames=8)
     assert p.stat().st_size > 1000
+
+
+def test_angle_error_is_wrapped_by_the_loop(run):
+    # the pole ends one turn away from its start's branch; the loop wraps the angle error
+    assert np.all(np.abs(run.e[:, 0]) <= np.pi)
+    assert run.metrics["rms_e1_steady"] < 0.01     # measured 4.8e-4 rad over [10, 15] s
+    assert run.experiment.built.settings.wrap == [0]

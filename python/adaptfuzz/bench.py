@@ -88,7 +88,7 @@ def _cartpole(table, path, ctx) -> PlantBuild:
     units = ["m", "m/s", "rad", "rad/s"]
     extra = (["wheel bristle z"] if w is not None and isinstance(w, _core.LuGreFriction) else []) + \
             (["hinge bristle z"] if h is not None and isinstance(h, _core.LuGreFriction) else [])
-    return PlantBuild(plant, [2, 3], list(plant.bounds()), names + extra, units + ["m"] * len(extra), friction=h)
+    return PlantBuild(plant, [2, 3], list(plant.bounds()), names + extra, units + ["m"] * len(extra), friction=h, wrap=[0])
 
 
 def _dc_motor(table, path, ctx) -> PlantBuild:

@@ -193,6 +193,7 @@ class PlantBuild:
     input_name: str = "u"
     input_unit: str = "N"
     friction: Any = None
+    wrap: list[int] = field(default_factory=list)   # tracked positions whose error is an angle (wrapped)
 
 
 def _friction(table: dict, path: str, ctx: _Ctx):
@@ -440,7 +441,7 @@ class Experiment:
                 raise ctx.error("simulation.bounds", "must be a list of [state index, bound] pairs")
             bounds = [(int(b[0]), _num(f"simulation.bounds[{i}]", b[1], ctx)) for i, b in enumerate(bounds)]
         settings = construct(_core.Settings, {"ts": 1e-3, "t_end": 20.0, **st}, "simulation", ctx,
-                             extra={"tracked": pb.tracked, "bounds": bounds})
+                             extra={"tracked": pb.tracked, "bounds": bounds, "wrap": pb.wrap})
         sensor = construct(_core.Sensor, _table(cfg, "sensor", ctx), "sensor", ctx)
         actuator = construct(_core.Actuator, _table(cfg, "actuator", ctx), "actuator", ctx)
         for key, obj in (("sensor.noise_std", sensor.noise_std), ("sensor.quantum", sensor.quantum)):

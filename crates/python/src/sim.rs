@@ -75,9 +75,11 @@ pub struct PySettings {
 #[pymethods]
 impl PySettings {
     #[new]
-    #[pyo3(signature = (*, ts, t_end, tracked, substeps = 1, bounds = None, mode = "sampled", theta_every = 1))]
-    fn new(ts: f64, t_end: f64, tracked: Vec<usize>, substeps: usize, bounds: Option<Vec<(usize, f64)>>, mode: &str, theta_every: usize) -> PyResult<Self> {
+    #[pyo3(signature = (*, ts, t_end, tracked, substeps = 1, bounds = None, mode = "sampled", theta_every = 1, wrap = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(ts: f64, t_end: f64, tracked: Vec<usize>, substeps: usize, bounds: Option<Vec<(usize, f64)>>, mode: &str, theta_every: usize, wrap: Option<Vec<usize>>) -> PyResult<Self> {
         let mut s = Settings::new(ts, substeps, t_end, tracked).map_err(err)?;
+        s.wrap = wrap.unwrap_or_default();
         s.mode = match mode {
             "sampled" => TimeMode::SampledData,
             "continuous" => TimeMode::Continuous,
@@ -121,6 +123,11 @@ impl PySettings {
             TimeMode::SampledData => "sampled",
             TimeMode::Continuous => "continuous",
         }
+    }
+    /// Tracked positions whose error is an angle wrapped into (-pi, pi].
+    #[getter]
+    fn wrap(&self) -> Vec<usize> {
+        self.inner.wrap.clone()
     }
     #[getter]
     fn n_steps(&self) -> usize {

@@ -7,6 +7,7 @@
 //! law are evaluated at every RK4 stage and Theta-hat is integrated together with the plant
 //! state, so that Lyapunov arguments hold up to integration error.
 
+use crate::control::baselines::wrap_angle;
 use crate::control::{Controller, StepInput};
 use crate::error::check;
 use crate::plant::Plant;
@@ -36,6 +37,9 @@ pub struct Settings {
     pub t_end: f64,
     /// Plant state indices that form x_1 .. x_n of the tracking error (x_{i+1} = x_i').
     pub tracked: Vec<usize>,
+    /// Positions j in `tracked` whose error e_j is an angle, wrapped into (-pi, pi] (so that an
+    /// upright pole after one turn, theta = 2 pi, has zero error). Empty: none.
+    pub wrap: Vec<usize>,
     /// (state index, bound): the run diverges when |x[index]| exceeds the bound.
     pub bounds: Vec<(usize, f64)>,
     pub mode: TimeMode,
@@ -56,7 +60,7 @@ impl Settings {
         if t_end / ts > 1e9 {
             return Err(Error::new("t_end", format!("t_end / ts = {} control periods is too many", t_end / ts)));
         }
-        Ok(Settings { ts, substeps, t_end, tracked, bounds: Vec::new(), mode: TimeMode::SampledData, theta_every: 1 })
+        Ok(Settings { ts, substeps, t_end, tracked, wrap: Vec::new(), bounds: Vec::new(), mode: TimeMode::SampledData, theta_every: 1 })
     }
 
     pub fn n_steps(&self) -> usize {
@@ -204,6 +208,9 @@ pub fn simulate(
     if let Some(&i) = settings.tracked.iter().find(|&&i| i >= nx) {
         return Err(Error::new("tracked", format!("state index {i} is out of range for a plant of dimension {nx}")));
     }
+    if let Some(&j) = settings.wrap.iter().find(|&&j| j >= n) {
+        return Err(Error::new("wrap", format!("tracked position {j} is out of range for {n} tracked states")));
+    }
     if let Some(&(i, _)) = settings.bounds.iter().find(|(i, _)| *i >= nx) {
         return Err(Error::new("bounds", format!("state index {i} is out of range for a plant of dimension {nx}")));
     }
@@ -254,6 +261,7 @@ pub fn simulate(
         sensor,
         reference,
         tracked: &settings.tracked,
+        wrap: &settings.wrap,
         has_quant: sensor.quantum.iter().any(|&q| q > 0.0),
         noise: vec![0.0; nx],
         y: vec![0.0; nx],
@@ -328,7 +336,8 @@ pub fn simulate(
         logs.x.extend_from_slice(&z[..nx]);
         for j in 0..n {
             logs.x_ref.push(r[j]);
-            logs.e.push(z[settings.tracked[j]] - r[j]);
+            let e = z[settings.tracked[j]] - r[j];
+            logs.e.push(if settings.wrap.contains(&j) { wrap_angle(e) } else { e });
         }
         logs.u_cmd.push(u_cmd);
         logs.u.push(u);
@@ -401,6 +410,7 @@ struct Observer<'a> {
     sensor: &'a Sensor,
     reference: &'a Signal,
     tracked: &'a [usize],
+    wrap: &'a [usize],
     has_quant: bool,
     noise: Vec<f64>,
     y: Vec<f64>,
@@ -418,6 +428,9 @@ impl Observer<'_> {
         self.reference.derivatives(t, &mut self.r);
         for j in 0..self.e.len() {
             self.e[j] = self.y[self.tracked[j]] - self.r[j];
+        }
+        for &j in self.wrap {
+            self.e[j] = wrap_angle(self.e[j]);
         }
     }
 }
@@ -451,5 +464,31 @@ fn measure(sensor: &Sensor, has_quant: bool, v: f64, i: usize) -> f64 {
 fn axpy(out: &mut [f64], z: &[f64], a: f64, k: &[f64]) {
     for i in 0..out.len() {
         out[i] = z[i] + a * k[i];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::baselines::Lqr;
+    use crate::plant::CartPole;
+    use alloc::vec;
+
+    #[test]
+    fn wrapped_error_and_its_validation() {
+        let p = CartPole { track: f64::INFINITY, ..CartPole::default() };
+        let mut c = Lqr::new(vec![0.0, 0.0], vec![], vec![], 0.0, vec![]).unwrap();
+        let mut s = Settings::new(0.01, 1, 0.05, vec![2, 3]).unwrap();
+        let x0 = [0.0, 0.0, 2.0 * core::f64::consts::PI + 0.01, 0.0];
+        let act = Actuator::default();
+        let z = Signal::Constant(0.0);
+        let (logs, _) = simulate(&p, &mut c, &z, &z, &x0, &s, &Sensor::default(), &act).unwrap();
+        assert!((logs.e[0] - x0[2]).abs() < 1e-15);
+        s.wrap = vec![0];
+        let (logs, _) = simulate(&p, &mut c, &z, &z, &x0, &s, &Sensor::default(), &act).unwrap();
+        assert!((logs.e[0] - 0.01).abs() < 1e-12);
+        s.wrap = vec![2];
+        let e = simulate(&p, &mut c, &z, &z, &x0, &s, &Sensor::default(), &act).unwrap_err();
+        assert_eq!(e.to_string(), "wrap: tracked position 2 is out of range for 2 tracked states");
     }
 }
