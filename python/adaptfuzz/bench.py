@@ -65,10 +65,6 @@ def lqr(a, b, q, r: float):
 
 # ---------------------------------------------------------------- friction
 
-def _stribeck_keys(table, path, ctx, extra):
-    _check_keys(table, ["type", "fc", "fv", "fs", "vs", *extra], path, ctx)
-
-
 FRICTIONS["tanh"] = lambda table, path, ctx: construct(_core.TanhFriction, table, path, ctx)
 FRICTIONS["lugre"] = lambda table, path, ctx: construct(_core.LuGreFriction, table, path, ctx)
 

@@ -25,8 +25,6 @@ import csv
 import math
 from pathlib import Path
 
-import numpy as np
-
 from .config import ConfigError, Experiment
 from .metrics import KEYS
 
