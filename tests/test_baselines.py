@@ -100,3 +100,13 @@ def test_lqr_gains_come_from_the_riccati_equation():
     k = lqr(a, b, [100.0, 1.0], 0.01)
     np.testing.assert_allclose(k, [111.35936369, 15.88052677], rtol=1e-6)
     assert np.all(np.linalg.eigvals(a - b @ k[None, :]).real < 0)
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_each_baseline_runs_in_continuous_mode(name):
+    # continuous time mode: controller (and PID's integral, Wang's Theta-hat) evaluated at every RK4 stage
+    exp = Experiment.load("paper")
+    cfg = cmp.scenario_config(exp, "nominal", cmp.controller_table(exp, name))
+    cfg["simulation"] = {**cfg["simulation"], "mode": "continuous", "t_end": 10.0}
+    r = simulate(Experiment.from_dict(cfg))
+    assert r.ok and r.metrics["rms_e1_steady"] < 0.025
