@@ -101,7 +101,7 @@ mod tests {
     #[test]
     fn each_baseline_holds_the_nominal_pendulum() {
         for (name, mut c) in all() {
-            let Ok((rms, umax)) = rms_tail(&mut *c) else { std::println!("{name} FAILED"); continue };
+            let (rms, umax) = rms_tail(&mut *c).unwrap_or_else(|s| panic!("{name}: {s:?}"));
             std::println!("{name}: rms e1 over 10-20 s = {rms:.2e} rad, max |u| = {umax:.1} N");
             assert!(rms < 0.03, "{name}: rms {rms}");
         }
