@@ -49,7 +49,7 @@ def test_config_show_list_check(capsys):
     assert main(["config", "show", "nothing-here"]) == 2
 
 
-@pytest.mark.parametrize("args", [[], ["run"], ["config"], ["config", "show"], ["config", "list"], ["config", "check"], ["study"], ["study", "gamma"]])
+@pytest.mark.parametrize("args", [[], ["compare"], ["run"], ["config"], ["config", "show"], ["config", "list"], ["config", "check"], ["study"], ["study", "gamma"]])
 def test_help_everywhere(args):
     r = subprocess.run([sys.executable, "-m", "adaptfuzz", *args, "--help"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr

@@ -171,7 +171,7 @@ def add_subparser(sub) -> None:
     c.add_argument("experiment", help="packaged name (e.g. paper, wang) or TOML path")
     c.add_argument("--controllers", required=True,
                    help="comma-separated: adaptive-fuzzy, hybrid, pid, lqr, sliding-mode, feedback-linearization, wang")
-    c.add_argument("--scenarios", help=f"comma-separated subset of {','.join(SCENARIOS)} (default: all)")
+    c.add_argument("--scenarios", help="comma-separated subset of " + ",".join(SCENARIOS).replace("%", "%%") + " (default: all)")
     c.add_argument("--out", help="output folder (default: runs/compare-NAME)")
     c.add_argument("--no-figures", action="store_true")
     c.set_defaults(func=cmd_compare)
