@@ -2,6 +2,7 @@
 
 pub mod adaptive_fuzzy;
 pub mod adaptive_general;
+pub mod baselines;
 pub mod linalg;
 
 pub use adaptive_fuzzy::AdaptiveFuzzyController;
