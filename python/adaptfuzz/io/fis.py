@@ -442,9 +442,6 @@ def dumps_fis(system) -> str:
     d = defuzz.pop() if defuzz else "Centroid"
     agg = aggs.pop() if aggs else None
     sugeno = d in ("WeightedAverage", "WeightedSum")
-    if any(not v.get("enabled", True) for v in spec["inputs"] + spec["outputs"]) or any(
-            v.get("fuzzifier", "singleton") != "singleton" for v in spec["inputs"]):
-        pass  # Enabled is written below; a non-singleton fuzzifier is not representable:
     if any(v.get("fuzzifier", "singleton") != "singleton" for v in spec["inputs"]):
         raise ValueError("non-singleton fuzzification has no .fis form")
     rules = [r for b in blocks for r in b["rules"]]

@@ -1212,6 +1212,26 @@ mod tests {
     }
 
     #[test]
+    fn hybrid_and_larsen_kinds() {
+        let mut spec = dimmer(false);
+        let ts = dimmer(true);
+        let mut out2 = ts.outputs[0].clone();
+        out2.name = "Power2".into();
+        spec.outputs.push(out2);
+        spec.blocks.push(RuleBlockSpec { rules: vec!["if Ambient is DARK then Power2 is HIGH".into(), "if Ambient is BRIGHT then Power2 is LOW".into()], implication: None, ..ts.blocks[0].clone() });
+        let e = Engine::new(spec.clone()).unwrap();
+        assert_eq!(e.kind(), "Hybrid");
+        let mut ws = e.workspace();
+        let mut out = [0.0; 2];
+        e.evaluate(&[0.25], &mut out, &mut ws).unwrap();
+        assert!((out[0] - 0.75).abs() < 1e-12 && (out[1] - 0.75).abs() < 1e-12, "{out:?}");
+        spec.outputs.pop();
+        spec.blocks.pop();
+        spec.blocks[0].implication = Some(TNorm::AlgebraicProduct);
+        assert_eq!(Engine::new(spec).unwrap().kind(), "Larsen");
+    }
+
+    #[test]
     fn rows_agree_with_single_evaluations() {
         let e = Engine::new(dimmer(false)).unwrap();
         let x: Vec<f64> = (0..1000).map(|i| i as f64 / 999.0).collect();

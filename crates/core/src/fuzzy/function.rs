@@ -69,7 +69,7 @@ impl Function {
 
     /// Whether the expression reads the variable at `index`.
     pub fn uses(&self, index: usize) -> bool {
-        self.nodes.iter().any(|n| *n == Node::Var(index))
+        self.nodes.contains(&Node::Var(index))
     }
 
     /// Value at argument `x` with variable values `vars`.
