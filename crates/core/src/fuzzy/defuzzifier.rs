@@ -187,10 +187,10 @@ pub fn bisector(mu: impl Fn(f64) -> f64, min: f64, max: f64, resolution: usize) 
     }
     let dx = (max - min) / resolution as f64;
     let (mut left, mut right) = (0usize, 0usize);
-    let (mut la, mut ra) = (0.0, 0.0);
+    let (mut la, mut ra) = (0.0f64, 0.0f64);
     let (mut xl, mut xr) = (min, max);
     for _ in 0..resolution {
-        if la <= ra {
+        if la <= ra || (la - ra).abs() < MACHEPS {
             xl = min + (left as f64 + 0.5) * dx;
             la += mu(xl);
             left += 1;

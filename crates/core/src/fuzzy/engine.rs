@@ -873,7 +873,7 @@ impl Engine {
                     let w = ws.acc[out.acc + t];
                     let z = match out.z[t] {
                         ZMode::Crisp => term.membership(w, vars),
-                        ZMode::Tsukamoto => term.tsukamoto(w, lo, hi),
+                        ZMode::Tsukamoto => term.tsukamoto(w),
                     };
                     sum += w * z;
                     wsum += w;

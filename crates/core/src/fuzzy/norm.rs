@@ -115,7 +115,8 @@ impl SNorm {
             SNorm::NilpotentMaximum => {
                 if a + b < 1.0 { a.max(b) } else { 1.0 }
             }
-            SNorm::NormalizedSum => (a + b) / (a.max(b)).max(1.0),
+            // fuzzylite 7: (a + b) / max(1, a + b)
+            SNorm::NormalizedSum => (a + b) / (a + b).max(1.0),
             SNorm::UnboundedSum => a + b,
         }
     }
@@ -221,7 +222,7 @@ mod tests {
                 prop_assert!((s.apply(a, 0.0) - a).abs() < 1e-12, "{:?}: 0 is not the identity", s);
                 let hi = a.max(c);
                 prop_assert!(s.apply(hi, b) + 1e-12 >= ab, "{:?} not monotone", s);
-                if !matches!(s, SNorm::UnboundedSum | SNorm::NormalizedSum) {
+                if s != SNorm::UnboundedSum {
                     prop_assert!((0.0..=1.0).contains(&ab), "{:?}({a},{b}) = {ab}", s);
                     let l = s.apply(s.apply(a, b), c);
                     let r = s.apply(a, s.apply(b, c));

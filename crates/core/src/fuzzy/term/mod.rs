@@ -314,8 +314,9 @@ impl Term {
         self.height * m
     }
 
-    /// Tsukamoto: the x at which a monotonic term reaches `w` (clamped into [min, max]).
-    pub fn tsukamoto(&self, w: f64, min: f64, max: f64) -> f64 {
+    /// Tsukamoto: the x at which a monotonic term reaches `w` (not clamped, as fuzzylite: a
+    /// Concave term's x runs off to infinity as w -> 0).
+    pub fn tsukamoto(&self, w: f64) -> f64 {
         let h = self.height;
         let w = if h > 0.0 { w / h } else { w };
         let x = match self.shape {
@@ -334,7 +335,7 @@ impl Term {
             }
             _ => f64::NAN,
         };
-        if x.is_nan() { x } else { x.clamp(min, max) }
+        x
     }
 }
 
@@ -394,7 +395,7 @@ mod tests {
         for (k, p) in [("Ramp", vec![0.0, 2.0]), ("Ramp", vec![2.0, 0.0]), ("Sigmoid", vec![1.0, 4.0]), ("SShape", vec![0.0, 2.0]), ("ZShape", vec![0.0, 2.0]), ("Concave", vec![0.0, 2.0]), ("Concave", vec![2.0, 0.0])] {
             let term = t(k, &p);
             for w in [0.1, 0.3, 0.5, 0.7, 0.9] {
-                let x = term.tsukamoto(w, -100.0, 100.0);
+                let x = term.tsukamoto(w);
                 assert!((term.membership(x, &[]) - w).abs() < 1e-9, "{k} {p:?} at {w}: x {x}");
             }
         }
