@@ -435,7 +435,8 @@ impl Engine {
         let mut n_mu = 0;
         for v in &spec.inputs {
             let terms = build_terms("input", &v.name, &v.terms)?;
-            if let Some(t) = terms.iter().find(|t| t.is_crisp()) {
+            // a Function may serve as a membership function of x (fuzzylite allows it)
+            if let Some(t) = terms.iter().find(|t| t.is_crisp() && t.kind() != "Function") {
                 return Err(Error::new(&format!("input {:?} term {:?}", v.name, t.name), format!("{} is a consequent term, not a membership function", t.kind())));
             }
             let k = terms.len();
@@ -454,7 +455,7 @@ impl Engine {
                     if !(v.min.is_finite() && v.max.is_finite() && v.min < v.max) {
                         return Err(Error::new(&f, format!("{} needs a finite range with min < max, got [{}, {}]", d.name(), v.min, v.max)));
                     }
-                    if let Some(t) = terms.iter().find(|t| t.is_crisp()) {
+                    if let Some(t) = terms.iter().find(|t| t.is_crisp() && t.kind() != "Function") {
                         return Err(Error::new(&format!("{f} term {:?}", t.name), format!("{} needs membership functions, not {} terms (use WeightedAverage)", d.name(), t.kind())));
                     }
                 }
@@ -1209,6 +1210,18 @@ mod tests {
         let y = eval1(&Engine::new(spec).unwrap(), &[0.3]);
         let (d, m) = (0.8, 0.2); // DARK(0.3), MEDIUM(0.3)
         assert!((y - (d * 0.75 + m * 0.5) / (d + m)).abs() < 1e-9, "{y}");
+    }
+
+    #[test]
+    fn function_terms_as_membership_functions() {
+        let mut spec = dimmer(false);
+        spec.inputs[0].terms[0] = TermSpec { name: "DARK".into(), kind: "Function".into(), params: vec![], text: "max(0, 1 - 4 * abs(x - 0.25))".into() };
+        spec.outputs[0].terms[2] = TermSpec { name: "HIGH".into(), kind: "Function".into(), params: vec![], text: "max(0, 1 - 4 * abs(x - 0.75))".into() };
+        let e = Engine::new(spec).unwrap();
+        let m = Engine::new(dimmer(false)).unwrap();
+        for x in [0.1, 0.2, 0.3, 0.45] {
+            assert!((eval1(&e, &[x]) - eval1(&m, &[x])).abs() < 1e-12, "at {x}");
+        }
     }
 
     #[test]
