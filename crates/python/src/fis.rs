@@ -295,7 +295,8 @@ impl PyFuzzySystem {
         self.rows(py, &v, rows, no)
     }
 
-    /// Firing strength of each rule at one input (after the activation method).
+    /// Firing strength (weight x antecedent) of each rule at one input, 0 below the firing
+    /// threshold (before any activation method other than General).
     fn firing<'py>(&self, py: Python<'py>, x: Vec<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let mut ws = self.ws.lock().map_err(|_| value_error("system", "workspace poisoned"))?;
         let mut d = vec![0.0; self.inner.n_rules()];

@@ -262,6 +262,10 @@ struct Out {
     z: Vec<ZMode>,
     centers: Vec<f64>,
     acc: usize,
+    /// Some(implication) when the aggregated set can be sampled per term instead of per
+    /// activation: aggregation Maximum and one implication for every rule writing the output
+    /// (then max_i T(d_i, F(x)) = T(max_i d_i, F(x)), t-norms being monotone).
+    grouped: Option<Option<TNorm>>,
 }
 
 #[derive(Clone, Debug)]
@@ -500,6 +504,7 @@ impl Engine {
                 z,
                 centers,
                 acc: n_acc,
+                grouped: None,
             });
             n_acc += k;
         }
@@ -562,6 +567,17 @@ impl Engine {
                 members = ord.into_iter().map(|i| members[i]).collect();
             }
             blocks.push(Block { enabled: b.enabled, conjunction: b.conjunction, disjunction: b.disjunction, implication: b.implication, activation: b.activation, rules: members });
+        }
+        for (o, out) in outputs.iter_mut().enumerate() {
+            if out.aggregation != Some(SNorm::Maximum) {
+                continue;
+            }
+            let mut imps = blocks.iter().filter(|b| b.rules.iter().any(|&r| rules[r].consequents.iter().any(|c| c.output == o))).map(|b| b.implication);
+            if let Some(first) = imps.next() {
+                if imps.all(|i| i == first) {
+                    out.grouped = Some(first);
+                }
+            }
         }
         let writes = |b: &Block, o: usize| b.rules.iter().any(|&r| rules[r].consequents.iter().any(|c| c.output == o));
         let reads = |b: &Block, o: usize| b.rules.iter().any(|&r| rules[r].reads().any(|v| v == VarRef::Output(o)));
@@ -851,8 +867,17 @@ impl Engine {
         let vars = &ws.values;
         let acts = &ws.acts;
         let mu = |x: f64| {
+            let mut m = 0.0f64;
+            if let Some(imp) = out.grouped {
+                for (t, term) in out.terms.iter().enumerate() {
+                    if ws.hits[out.acc + t] > 0 {
+                        let y = term.membership(x, vars);
+                        m = m.max(imp.map_or(y, |i| i.apply(ws.acc[out.acc + t], y)));
+                    }
+                }
+                return m;
+            }
             let s = out.aggregation.unwrap_or(SNorm::Maximum);
-            let mut m = 0.0;
             for a in acts.iter().filter(|a| a.out == o) {
                 let y = out.terms[a.term].membership(x, vars);
                 m = s.apply(m, a.implication.map_or(y, |t| t.apply(a.degree, y)));
@@ -939,8 +964,9 @@ impl Engine {
         Ok(())
     }
 
-    /// Firing strength of every rule (in the order of [`rules`](Self::rules)) at `x`, as the
-    /// activation method leaves them; used by the regressor of adaptive systems.
+    /// Firing strength (weight x antecedent) of every rule, in the order of
+    /// [`rules`](Self::rules), at `x`; 0 below the firing threshold. The degrees before any
+    /// activation method other than General; used by the regressor of adaptive systems.
     pub fn firing(&self, x: &[f64], ws: &mut Workspace, degrees: &mut [f64]) -> crate::Result<()> {
         if x.len() != self.inputs.len() {
             return Err(Error::new("inputs", format!("expected {} values, got {}", self.inputs.len(), x.len())));
@@ -1221,6 +1247,31 @@ mod tests {
         let m = Engine::new(dimmer(false)).unwrap();
         for x in [0.1, 0.2, 0.3, 0.45] {
             assert!((eval1(&e, &[x]) - eval1(&m, &[x])).abs() < 1e-12, "at {x}");
+        }
+    }
+
+    #[test]
+    fn grouped_sampling_equals_per_activation_sampling() {
+        // three rules on the same output term: per-term sampling (aggregation Maximum) must give
+        // what sampling every activation gives
+        let mut spec = dimmer(false);
+        spec.blocks[0].rules = vec![
+            "if Ambient is DARK then Power is HIGH".into(),
+            "if Ambient is MEDIUM then Power is HIGH with 0.6".into(),
+            "if Ambient is BRIGHT then Power is LOW".into(),
+            "if Ambient is very MEDIUM then Power is MEDIUM".into(),
+        ];
+        for imp in TNorm::ALL {
+            spec.blocks[0].implication = Some(imp);
+            let e = Engine::new(spec.clone()).unwrap();
+            assert!(e.outputs[0].grouped.is_some());
+            let mut ungrouped = e.clone();
+            ungrouped.outputs[0].grouped = None;
+            for i in 0..50 {
+                let x = i as f64 / 49.0;
+                let (a, b) = (eval1(&e, &[x]), eval1(&ungrouped, &[x]));
+                assert!((a.is_nan() && b.is_nan()) || (a - b).abs() < 1e-12, "{imp:?} at {x}: {a} vs {b}");
+            }
         }
     }
 
