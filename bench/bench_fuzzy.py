@@ -270,6 +270,12 @@ def main(argv=None):
         kind = k.split("/")[1]
         d = np.nanmax(np.abs(np.array(v["y"]) - ref[kind]))
         lines.append(f"| {k} | {fmt_time(v['single'])} | {v['batch_rows_per_s']:.3g} | {d:.2g} |")
+    g, f = results["adaptfuzz GridFls/ts"], results["adaptfuzz FuzzySystem/ts"]
+    lines += ["", "## Targets of issue 3", "",
+              f"- core, grid system: {core.get('paper_25_rules/grid_fls', 'n/a')} per evaluation (target <= 30 ns)",
+              f"- core, general engine of the same size: {core.get('paper_25_rules/general_weighted_average', 'n/a')} (target <= 500 ns)",
+              f"- Python, one evaluation: FuzzySystem {fmt_time(f['single'])}, GridFls {fmt_time(g['single'])} (target <= 2 us)",
+              f"- Python, batch on the grid system: {g['batch_rows_per_s']:.3g} evaluations/s (target >= 1e7)"]
     if peer_note:
         lines += ["", peer_note]
     text = "\n".join(lines) + "\n"
