@@ -101,6 +101,11 @@ def test_every_matlab_mf_and_rule_code(tmp_path):
         np.testing.assert_array_equal(back.evaluate(X), y)
 
 
+def test_recent_matlab_system_keys_are_accepted():
+    s = io.loads_fis(FIS.replace("DefuzzMethod='bisector'", "DefuzzMethod='bisector'\nDisableStructuralChecks=0"))
+    assert s.n_rules == 4
+
+
 def test_sugeno_fis_has_no_aggregation_and_resolution_default():
     text = FIS.replace("Type='mamdani'", "Type='sugeno'").replace("DefuzzMethod='bisector'", "DefuzzMethod='wtaver'")
     text = text.replace("MF1='lo':'trimf',[0 0 1]", "MF1='lo':'constant',[0.2]").replace("MF2='hi':'trimf',[0 1 1]", "MF2='hi':'linear',[0.1 0 0.3]")

@@ -144,6 +144,8 @@ def parse_fis(text: str, path: str | Path = "<string>", resolution: int | None =
         if not sep:
             raise lines.error(n, f"expected Key=Value, got {line!r}")
         if section == "System":
+            if key == "DisableStructuralChecks":  # written by recent MATLAB releases; no effect here
+                continue
             if key not in ("Name", "Type", "Version", "NumInputs", "NumOutputs", "NumRules", "AndMethod",
                            "OrMethod", "ImpMethod", "AggMethod", "DefuzzMethod", "FiringThreshold"):
                 raise lines.error(n, f"unknown key {key!r} in [System]")

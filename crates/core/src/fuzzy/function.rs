@@ -380,6 +380,16 @@ mod tests {
         assert!(ev("sin(a)/a", 0.0, &[0.0, 0.0]).is_nan());
     }
 
+    proptest::proptest! {
+        #[test]
+        fn arbitrary_text_never_panics(text in "[a-z0-9().,+*/^%<>=!&| -]{0,40}", x in -10.0f64..10.0) {
+            if let Ok(f) = Function::parse(&text, &["a", "b"]) {
+                let _ = f.eval(x, &[1.0, 2.0]);
+                let _ = f.eval(x, &[]); // missing variables read as NaN
+            }
+        }
+    }
+
     #[test]
     fn errors_are_clean() {
         let names = ["a"];

@@ -352,6 +352,29 @@ mod tests {
         assert!(Rule::parse(&deep, &N).unwrap_err().to_string().contains("nested deeper"));
     }
 
+    proptest::proptest! {
+        #[test]
+        fn arbitrary_text_never_panics(words in proptest::collection::vec(proptest::sample::select(vec![
+            "if", "then", "with", "is", "and", "or", "not", "(", ")", "e1", "e2", "u", "NL", "Z", "PL", "very", "any",
+            "somewhat", "0.5", "-1", "nan", "#", "x", "", "((", "))",
+        ]), 0..24)) {
+            let text = words.join(" ");
+            if let Ok(r) = Rule::parse(&text, &N) {
+                // a parsed program is well formed: the stack never underflows and ends with one value
+                let mut d = 0i64;
+                for op in &r.antecedent {
+                    match op {
+                        Op::Prop(_) => d += 1,
+                        Op::And | Op::Or => { proptest::prop_assert!(d >= 2); d -= 1 }
+                        Op::Not => proptest::prop_assert!(d >= 1),
+                    }
+                }
+                proptest::prop_assert_eq!(d, 1);
+                proptest::prop_assert!(!r.consequents.is_empty());
+            }
+        }
+    }
+
     #[test]
     fn table_one() {
         let t = "e2\\e1 NL NS Z PS PL\nPL Z PL PL PL PL\nPS NL Z PS PL PL\n";
