@@ -52,6 +52,10 @@ pub mod check {
             Some(i) => Err(Error::new(field, format!("element {i} must be finite, got {}", v[i]))),
         }
     }
+    /// A length check with a word on what the length must match.
+    pub fn len_of(field: &str, got: usize, n: usize, why: &str) -> crate::Result<()> {
+        if got == n { Ok(()) } else { Err(Error::new(field, format!("must have {n} elements ({why}), got {got}"))) }
+    }
     pub fn len(field: &str, v: &[f64], n: usize) -> crate::Result<()> {
         if v.len() == n { Ok(()) } else { Err(Error::new(field, format!("must have {n} elements, got {}", v.len()))) }
     }

@@ -1,11 +1,11 @@
 //! The paper's adaptive fuzzy logic controller (Section 3, Theorem 3, Algorithm 1).
 
+use super::adaptation::{check_gamma, Adaptation, Modification};
 use super::linalg::{check_spd, quad_form};
 use super::{Controller, StepInput};
 use crate::error::check;
 use crate::fuzzy::grid::{GridFls, MAX_INPUTS};
-use crate::Error;
-use alloc::{boxed::Box, format, vec::Vec};
+use alloc::{boxed::Box, vec::Vec};
 
 /// u = Psi-hat(E)^T Theta-hat (eq. 14) with Theta-hat' = -Gamma Psi-hat E1 (eq. 16),
 /// E1 = B^T P E, B = [0 .. 0 b-hat]^T; the fuzzy system's inputs are the tracking errors
@@ -22,6 +22,8 @@ pub struct AdaptiveFuzzyController {
     gamma: Vec<f64>,
     theta0: Vec<f64>,
     theta: Vec<f64>,
+    /// The adaptation law's robust modification (pure gradient by default).
+    adaptation: Adaptation,
     last_e1: f64,
     last_v: f64,
 }
@@ -33,14 +35,7 @@ impl AdaptiveFuzzyController {
         let r = fls.n_rules();
         check_spd("p", &p, n)?;
         check::positive("b_hat", b_hat)?;
-        let gamma = match gamma.len() {
-            1 => alloc::vec![gamma[0]; r],
-            k if k == r => gamma,
-            k => return Err(Error::new("gamma", format!("must have 1 or {r} (one per rule) values, got {k}"))),
-        };
-        if let Some(i) = gamma.iter().position(|g| !(g.is_finite() && *g > 0.0)) {
-            return Err(Error::new("gamma", format!("must be > 0, got {} (rule {i})", gamma[i])));
-        }
+        let gamma = check_gamma(gamma, r, "rule")?;
         check::len("theta0", &theta0, r)?;
         check::all_finite("theta0", &theta0)?;
         let e1_weights = (0..n).map(|j| b_hat * p[(n - 1) * n + j]).collect();
@@ -52,9 +47,21 @@ impl AdaptiveFuzzyController {
             gamma,
             theta: theta0.clone(),
             theta0,
+            adaptation: Adaptation::pure(),
             last_e1: 0.0,
             last_v: 0.0,
         })
+    }
+
+    /// A robust modification of eq. (16) (validated against Theta-hat(0)); see
+    /// [`Modification`].
+    pub fn with_modification(mut self, m: Modification) -> crate::Result<Self> {
+        self.adaptation = Adaptation::new(m, self.theta.len(), &self.theta0)?;
+        Ok(self)
+    }
+
+    pub fn modification(&self) -> &Modification {
+        self.adaptation.modification()
     }
 
     pub fn fls(&self) -> &GridFls {
@@ -95,12 +102,16 @@ impl Controller for AdaptiveFuzzyController {
         let mut w = [0.0f64; 1 << MAX_INPUTS];
         self.fls.active(input.e, &mut idx, &mut w)?;
         let e1 = self.monitors(input.e);
+        let g = self.adaptation.gradient_e1(e1);
         theta_dot.iter_mut().for_each(|v| *v = 0.0);
         let mut u = 0.0;
         for c in 0..self.fls.n_active() {
             let l = idx[c];
             u += w[c] * self.theta[l];
-            theta_dot[l] -= self.gamma[l] * w[c] * e1;
+            theta_dot[l] -= self.gamma[l] * w[c] * g;
+        }
+        if !self.adaptation.is_pure() {
+            self.adaptation.modify_rate(&self.theta, &self.gamma, e1, theta_dot);
         }
         Ok(u)
     }
@@ -117,10 +128,21 @@ impl Controller for AdaptiveFuzzyController {
             u += w[c] * self.theta[idx[c]];
         }
         // Algorithm 1, steps 5-6: Theta-hat += Ts * (-Gamma Psi-hat E1), after u (eq. 14).
-        let s = -e1 * ts;
-        for c in 0..k {
-            let l = idx[c];
-            self.theta[l] += self.gamma[l] * w[c] * s;
+        if self.adaptation.is_pure() {
+            let s = -e1 * ts;
+            for c in 0..k {
+                let l = idx[c];
+                self.theta[l] += self.gamma[l] * w[c] * s;
+            }
+        } else {
+            // leakage at the current Theta-hat, the (sparse) gradient step, then projection.
+            self.adaptation.leak(&mut self.theta, &self.gamma, e1, ts);
+            let s = -self.adaptation.gradient_e1(e1) * ts;
+            for c in 0..k {
+                let l = idx[c];
+                self.theta[l] += self.gamma[l] * w[c] * s;
+            }
+            self.adaptation.project(&mut self.theta);
         }
         Ok(u)
     }

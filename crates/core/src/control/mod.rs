@@ -1,9 +1,13 @@
 //! Controllers and their adaptation laws.
 
+pub mod adaptation;
 pub mod adaptive_fuzzy;
 pub mod linalg;
+pub mod regressor_adaptive;
 
+pub use adaptation::{Adaptation, Modification};
 pub use adaptive_fuzzy::AdaptiveFuzzyController;
+pub use regressor_adaptive::RegressorAdaptiveController;
 
 use alloc::boxed::Box;
 
@@ -37,6 +41,11 @@ pub trait Controller: Send {
     fn e1(&self) -> f64;
     /// The controller's Lyapunov monitor at the last evaluation.
     fn lyapunov(&self) -> f64;
+    /// The regressor Psi at the last evaluation, for the persistent-excitation monitor (Remark 1);
+    /// empty for controllers that do not expose one (the loop then logs none).
+    fn regressor(&self) -> &[f64] {
+        &[]
+    }
     /// Back to the initial parameters.
     fn reset(&mut self);
     fn box_clone(&self) -> Box<dyn Controller>;

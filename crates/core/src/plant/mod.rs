@@ -1,9 +1,11 @@
 //! Plant models. A plant is a state-space system x' = f(t, x, u, d) with a scalar control u and
 //! a scalar disturbance d whose entry point each model documents.
 
+pub mod companion;
 pub mod friction;
 pub mod pendulum;
 
+pub use companion::{CompanionPlant, Nonlinearity};
 pub use friction::StribeckFriction;
 pub use pendulum::Pendulum;
 

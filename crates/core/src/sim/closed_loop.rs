@@ -160,6 +160,11 @@ pub struct Logs {
     pub e1: Vec<f64>,
     /// The controller's Lyapunov monitor.
     pub v: Vec<f64>,
+    /// Length of the controller's exposed regressor (0: none logged).
+    pub n_psi: usize,
+    /// The controller's regressor Psi at each row (rows x n_psi), for the persistent-excitation
+    /// measure of Remark 1.
+    pub regressor: Vec<f64>,
 }
 
 struct Noise {
@@ -216,6 +221,7 @@ pub fn simulate(
         return Err(Error::new("mode", "continuous mode takes neither a transport delay nor a rate limit (they are sampled-data effects)"));
     }
     let theta_every = settings.theta_every.max(1);
+    let n_psi = controller.regressor().len();
 
     let n_steps = settings.n_steps();
     let rows = n_steps + 1;
@@ -235,6 +241,8 @@ pub fn simulate(
         theta_t: Vec::with_capacity(theta_rows),
         e1: Vec::with_capacity(rows),
         v: Vec::with_capacity(rows),
+        n_psi,
+        regressor: Vec::with_capacity(rows * n_psi),
     };
 
     // Scratch, allocated once: the integrated state z = [x, theta (continuous mode)].
@@ -328,6 +336,9 @@ pub fn simulate(
         logs.u.push(u);
         logs.e1.push(controller.e1());
         logs.v.push(controller.lyapunov());
+        if n_psi > 0 {
+            logs.regressor.extend_from_slice(controller.regressor());
+        }
         if k % theta_every == 0 {
             logs.theta_t.push(t);
             if continuous {

@@ -1,0 +1,342 @@
+//! Robust modifications of the gradient adaptation laws (7) and (16), shared by the Theorem 1
+//! controller and the adaptive fuzzy controller. docs/theory.md gives each formula and why.
+//!
+//! The pure law is Theta-hat' = tau with tau = -Gamma Psi E1. A modification changes it to:
+//! - ball projection (radius M): tau - Gamma Theta (Theta^T tau) / (Theta^T Gamma Theta) when
+//!   ||Theta|| >= M and Theta^T tau > 0, tau otherwise; sampled-data: Euler step, then radial
+//!   scaling back onto the ball.
+//! - box projection [lower, upper]: tau_i set to 0 where Theta_i sits on a face and tau_i points
+//!   out; sampled-data: Euler step, then clamping.
+//! - sigma-modification: tau - sigma Gamma Theta.
+//! - switching sigma: tau - sigma_s(||Theta||) Gamma Theta, sigma_s = 0 below M0, rising linearly
+//!   to sigma at 2 M0, sigma above.
+//! - e-modification: tau - nu |E1| Gamma Theta.
+//! - dead zone of width e0 on E1: tau computed with E1 replaced by sign(E1) max(|E1| - e0, 0)
+//!   (the continuous dead zone, so that RK4 integrates a continuous right-hand side).
+
+use crate::error::check;
+use crate::Error;
+use alloc::{format, vec::Vec};
+#[cfg(not(feature = "std"))]
+use num_traits::Float;
+
+/// Which modification of the gradient law, with its settings (as the user gives them).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Modification {
+    /// The pure gradient law (the paper's).
+    None,
+    /// Projection onto the ball ||Theta-hat|| <= radius (M).
+    BallProjection { radius: f64 },
+    /// Projection onto the box lower <= Theta-hat <= upper; one bound for every parameter or one
+    /// per parameter.
+    BoxProjection { lower: Vec<f64>, upper: Vec<f64> },
+    /// Fixed leakage sigma >= 0 (Ioannou & Kokotovic).
+    Sigma { sigma: f64 },
+    /// Leakage switched on above ||Theta-hat|| = threshold (M0), full sigma from 2 M0 (Ioannou & Tsakalis).
+    SwitchingSigma { sigma: f64, threshold: f64 },
+    /// Leakage proportional to |E1| (Narendra & Annaswamy).
+    EModification { nu: f64 },
+    /// No adaptation while |E1| <= width (e0).
+    DeadZone { width: f64 },
+}
+
+impl Default for Modification {
+    fn default() -> Self {
+        Modification::None
+    }
+}
+
+/// A validated modification for a parameter vector of known length (the box expanded).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Adaptation {
+    modification: Modification,
+}
+
+impl Adaptation {
+    /// The pure gradient law.
+    pub fn pure() -> Self {
+        Adaptation { modification: Modification::None }
+    }
+
+    /// Validate `modification` for `n_params` parameters starting at `theta0`. Errors name the
+    /// setting: "radius: must be > 0, got 0".
+    pub fn new(modification: Modification, n_params: usize, theta0: &[f64]) -> crate::Result<Self> {
+        let modification = match modification {
+            Modification::None => Modification::None,
+            Modification::BallProjection { radius } => {
+                check::positive("radius", radius)?;
+                let norm = norm2(theta0).sqrt();
+                if norm > radius {
+                    return Err(Error::new("theta0", format!("lies outside the projection ball: ||theta0|| = {norm} > radius = {radius}")));
+                }
+                Modification::BallProjection { radius }
+            }
+            Modification::BoxProjection { lower, upper } => {
+                let expand = |field: &str, v: Vec<f64>| -> crate::Result<Vec<f64>> {
+                    match v.len() {
+                        1 => Ok(alloc::vec![v[0]; n_params]),
+                        k if k == n_params => Ok(v),
+                        k => Err(Error::new(field, format!("must have 1 or {n_params} (one per parameter) values, got {k}"))),
+                    }
+                };
+                let lower = expand("lower", lower)?;
+                let upper = expand("upper", upper)?;
+                for i in 0..n_params {
+                    if lower[i].is_nan() || upper[i].is_nan() || !(lower[i] < upper[i]) {
+                        return Err(Error::new("upper", format!("must be > lower, got upper = {} and lower = {} (parameter {i})", upper[i], lower[i])));
+                    }
+                    if !(lower[i] <= theta0[i] && theta0[i] <= upper[i]) {
+                        return Err(Error::new("theta0", format!("lies outside the projection box: theta0[{i}] = {} not in [{}, {}]", theta0[i], lower[i], upper[i])));
+                    }
+                }
+                Modification::BoxProjection { lower, upper }
+            }
+            Modification::Sigma { sigma } => Modification::Sigma { sigma: check::non_negative("sigma", sigma)? },
+            Modification::SwitchingSigma { sigma, threshold } => Modification::SwitchingSigma {
+                sigma: check::non_negative("sigma", sigma)?,
+                threshold: check::positive("threshold", threshold)?,
+            },
+            Modification::EModification { nu } => Modification::EModification { nu: check::non_negative("nu", nu)? },
+            Modification::DeadZone { width } => Modification::DeadZone { width: check::non_negative("width", width)? },
+        };
+        Ok(Adaptation { modification })
+    }
+
+    pub fn modification(&self) -> &Modification {
+        &self.modification
+    }
+
+    #[inline]
+    pub fn is_pure(&self) -> bool {
+        matches!(self.modification, Modification::None)
+    }
+
+    /// The E1 that drives the gradient term: the dead zone's output, E1 itself otherwise.
+    #[inline]
+    pub fn gradient_e1(&self, e1: f64) -> f64 {
+        match self.modification {
+            Modification::DeadZone { width } => {
+                let a = e1.abs() - width;
+                if a > 0.0 { a.copysign(e1) } else { 0.0 }
+            }
+            _ => e1,
+        }
+    }
+
+    /// The leakage coefficient at `theta` (the factor of -Gamma Theta-hat), 0 without leakage.
+    #[inline]
+    fn leakage(&self, theta: &[f64], e1: f64) -> f64 {
+        match self.modification {
+            Modification::Sigma { sigma } => sigma,
+            Modification::SwitchingSigma { sigma, threshold } => {
+                let r = norm2(theta).sqrt() / threshold;
+                if r <= 1.0 {
+                    0.0
+                } else if r <= 2.0 {
+                    sigma * (r - 1.0)
+                } else {
+                    sigma
+                }
+            }
+            Modification::EModification { nu } => nu * e1.abs(),
+            _ => 0.0,
+        }
+    }
+
+    /// Continuous-time law: `rate` holds the gradient term -Gamma Psi gradient_e1(E1); add the
+    /// leakage or apply the projection operator, in place.
+    pub fn modify_rate(&self, theta: &[f64], gamma: &[f64], e1: f64, rate: &mut [f64]) {
+        match &self.modification {
+            Modification::None | Modification::DeadZone { .. } => {}
+            Modification::BallProjection { radius } => {
+                let n2 = norm2(theta);
+                if n2 >= radius * radius {
+                    let dot: f64 = theta.iter().zip(rate.iter()).map(|(a, b)| a * b).sum();
+                    if dot > 0.0 {
+                        let tgt: f64 = theta.iter().zip(gamma).map(|(t, g)| g * t * t).sum();
+                        let c = dot / tgt;
+                        for i in 0..rate.len() {
+                            rate[i] -= c * gamma[i] * theta[i];
+                        }
+                    }
+                }
+            }
+            Modification::BoxProjection { lower, upper } => {
+                for i in 0..rate.len() {
+                    if (theta[i] >= upper[i] && rate[i] > 0.0) || (theta[i] <= lower[i] && rate[i] < 0.0) {
+                        rate[i] = 0.0;
+                    }
+                }
+            }
+            _ => {
+                let s = self.leakage(theta, e1);
+                if s != 0.0 {
+                    for i in 0..rate.len() {
+                        rate[i] -= s * gamma[i] * theta[i];
+                    }
+                }
+            }
+        }
+    }
+
+    /// Sampled-data law, first half: the leakage part of Theta-hat += Ts Theta-hat', evaluated at
+    /// the current Theta-hat (call before adding Ts times the gradient term).
+    pub fn leak(&self, theta: &mut [f64], gamma: &[f64], e1: f64, ts: f64) {
+        let s = self.leakage(theta, e1);
+        if s != 0.0 {
+            let c = s * ts;
+            for i in 0..theta.len() {
+                theta[i] -= c * gamma[i] * theta[i];
+            }
+        }
+    }
+
+    /// Sampled-data law, second half: after the Euler step, back onto the projection set.
+    pub fn project(&self, theta: &mut [f64]) {
+        match &self.modification {
+            Modification::BallProjection { radius } => {
+                let n = norm2(theta).sqrt();
+                if n > *radius {
+                    let c = radius / n;
+                    theta.iter_mut().for_each(|v| *v *= c);
+                }
+            }
+            Modification::BoxProjection { lower, upper } => {
+                for i in 0..theta.len() {
+                    theta[i] = theta[i].clamp(lower[i], upper[i]);
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// One sampled-data update Theta-hat <- P(Theta-hat + Ts Theta-hat') from the dense
+    /// gradient term `gradient` = -Gamma Psi gradient_e1(E1).
+    pub fn euler_step(&self, theta: &mut [f64], gradient: &[f64], gamma: &[f64], e1: f64, ts: f64) {
+        self.leak(theta, gamma, e1, ts);
+        for i in 0..theta.len() {
+            theta[i] += ts * gradient[i];
+        }
+        self.project(theta);
+    }
+}
+
+#[inline]
+fn norm2(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum()
+}
+
+/// Validate Gamma: one value for every parameter or one per parameter, each > 0.
+pub fn check_gamma(gamma: Vec<f64>, n_params: usize, what: &str) -> crate::Result<Vec<f64>> {
+    let gamma = match gamma.len() {
+        1 => alloc::vec![gamma[0]; n_params],
+        k if k == n_params => gamma,
+        k => return Err(Error::new("gamma", format!("must have 1 or {n_params} (one per {what}) values, got {k}"))),
+    };
+    if let Some(i) = gamma.iter().position(|g| !(g.is_finite() && *g > 0.0)) {
+        return Err(Error::new("gamma", format!("must be > 0, got {} ({what} {i})", gamma[i])));
+    }
+    Ok(gamma)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use alloc::{string::ToString, vec};
+
+    fn ad(m: Modification) -> Adaptation {
+        Adaptation::new(m, 3, &[0.0; 3]).unwrap()
+    }
+
+    #[test]
+    fn validation_names_the_key() {
+        let z = [0.0; 3];
+        let cases: [(Modification, &str); 8] = [
+            (Modification::BallProjection { radius: 0.0 }, "radius: must be > 0, got 0"),
+            (Modification::BallProjection { radius: -1.0 }, "radius: must be > 0, got -1"),
+            (Modification::Sigma { sigma: -0.1 }, "sigma: must be >= 0, got -0.1"),
+            (Modification::SwitchingSigma { sigma: -1.0, threshold: 1.0 }, "sigma: must be >= 0, got -1"),
+            (Modification::SwitchingSigma { sigma: 1.0, threshold: 0.0 }, "threshold: must be > 0, got 0"),
+            (Modification::EModification { nu: -2.0 }, "nu: must be >= 0, got -2"),
+            (Modification::DeadZone { width: f64::NAN }, "width: must be >= 0, got NaN"),
+            (Modification::BoxProjection { lower: vec![1.0], upper: vec![0.0] }, "upper: must be > lower, got upper = 0 and lower = 1 (parameter 0)"),
+        ];
+        for (m, msg) in cases {
+            assert_eq!(Adaptation::new(m, 3, &z).unwrap_err().to_string(), msg);
+        }
+        let e = Adaptation::new(Modification::BoxProjection { lower: vec![0.0; 2], upper: vec![1.0] }, 3, &z).unwrap_err();
+        assert_eq!(e.to_string(), "lower: must have 1 or 3 (one per parameter) values, got 2");
+        let e = Adaptation::new(Modification::BallProjection { radius: 1.0 }, 3, &[1.0, 1.0, 0.0]).unwrap_err();
+        assert!(e.to_string().starts_with("theta0: lies outside the projection ball"), "{e}");
+        let e = Adaptation::new(Modification::BoxProjection { lower: vec![-1.0], upper: vec![1.0] }, 3, &[0.0, 2.0, 0.0]).unwrap_err();
+        assert_eq!(e.to_string(), "theta0: lies outside the projection box: theta0[1] = 2 not in [-1, 1]");
+        assert_eq!(check_gamma(vec![1.0, -1.0, 1.0], 3, "parameter").unwrap_err().to_string(), "gamma: must be > 0, got -1 (parameter 1)");
+        assert_eq!(check_gamma(vec![1.0, 1.0], 3, "parameter").unwrap_err().to_string(), "gamma: must have 1 or 3 (one per parameter) values, got 2");
+    }
+
+    #[test]
+    fn ball_projection_keeps_the_norm_on_the_boundary() {
+        let a = ad(Modification::BallProjection { radius: 1.0 });
+        let theta = [0.6, 0.8, 0.0];
+        let gamma = [1.0, 2.0, 3.0];
+        let mut rate = [1.0, 1.0, 1.0];
+        a.modify_rate(&theta, &gamma, 0.0, &mut rate);
+        let d: f64 = theta.iter().zip(&rate).map(|(a, b)| a * b).sum();
+        assert!(d.abs() < 1e-15, "d||theta||^2/dt = {d}");
+        // pointing inwards: untouched
+        let mut rate = [-1.0, -1.0, 0.5];
+        a.modify_rate(&theta, &gamma, 0.0, &mut rate);
+        assert_eq!(rate, [-1.0, -1.0, 0.5]);
+        // discrete: radial scaling
+        let mut th = [0.6, 0.8, 0.0];
+        a.euler_step(&mut th, &[3.0, 4.0, 0.0], &gamma, 0.0, 1.0);
+        assert!((norm2(&th) - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn box_projection_and_leakages() {
+        let a = Adaptation::new(Modification::BoxProjection { lower: vec![-1.0], upper: vec![1.0, 2.0, 1.0] }, 3, &[0.0; 3]).unwrap();
+        let mut rate = [1.0, 1.0, -1.0];
+        a.modify_rate(&[1.0, 1.0, -1.0], &[1.0; 3], 0.0, &mut rate);
+        assert_eq!(rate, [0.0, 1.0, 0.0]);
+        let mut th = [0.9, 0.0, 0.0];
+        a.euler_step(&mut th, &[1.0, 5.0, -5.0], &[1.0; 3], 0.0, 1.0);
+        assert_eq!(th, [1.0, 2.0, -1.0]);
+
+        let gamma = [2.0, 1.0, 1.0];
+        let theta = [1.0, -2.0, 0.5];
+        let mut rate = [0.0; 3];
+        ad(Modification::Sigma { sigma: 0.1 }).modify_rate(&theta, &gamma, 5.0, &mut rate);
+        assert_eq!(rate, [-0.2, 0.2, -0.05]);
+        let mut rate = [0.0; 3];
+        ad(Modification::EModification { nu: 0.1 }).modify_rate(&theta, &gamma, -3.0, &mut rate);
+        for (r, w) in rate.iter().zip([-0.6, 0.6, -0.15]) {
+            assert!((r - w).abs() < 1e-15);
+        }
+        // switching sigma: ||theta|| = 1.5 M0 -> half of sigma
+        let s = ad(Modification::SwitchingSigma { sigma: 0.4, threshold: 1.0 });
+        let mut rate = [0.0; 3];
+        s.modify_rate(&[1.5, 0.0, 0.0], &[1.0; 3], 0.0, &mut rate);
+        assert!((rate[0] + 0.2 * 1.5).abs() < 1e-15);
+        let mut rate = [0.0; 3];
+        s.modify_rate(&[0.9, 0.0, 0.0], &[1.0; 3], 0.0, &mut rate);
+        assert_eq!(rate[0], 0.0);
+        let mut rate = [0.0; 3];
+        s.modify_rate(&[3.0, 0.0, 0.0], &[1.0; 3], 0.0, &mut rate);
+        assert!((rate[0] + 0.4 * 3.0).abs() < 1e-15);
+        // sampled-data leakage uses the current theta
+        let mut th = [1.0, -2.0, 0.5];
+        ad(Modification::Sigma { sigma: 0.1 }).euler_step(&mut th, &[1.0, 0.0, 0.0], &gamma, 0.0, 0.5);
+        assert_eq!(th, [1.0 - 0.5 * 0.2 + 0.5, -2.0 + 0.5 * 0.2, 0.5 - 0.5 * 0.05]);
+    }
+
+    #[test]
+    fn dead_zone_is_continuous() {
+        let a = ad(Modification::DeadZone { width: 0.5 });
+        assert_eq!(a.gradient_e1(0.3), 0.0);
+        assert_eq!(a.gradient_e1(-0.5), 0.0);
+        assert!((a.gradient_e1(0.75) - 0.25).abs() < 1e-15);
+        assert!((a.gradient_e1(-2.0) + 1.5).abs() < 1e-15);
+        assert_eq!(Adaptation::pure().gradient_e1(0.3), 0.3);
+    }
+}
