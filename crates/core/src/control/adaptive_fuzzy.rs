@@ -158,6 +158,9 @@ impl Controller for AdaptiveFuzzyController {
         self.last_e1 = 0.0;
         self.last_v = 0.0;
     }
+    fn constrain(&self, theta: &mut [f64]) {
+        self.adaptation.project(theta);
+    }
     fn box_clone(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
     }

@@ -46,6 +46,10 @@ pub trait Controller: Send {
     fn regressor(&self) -> &[f64] {
         &[]
     }
+    /// Continuous mode: bring integrated parameters back onto the adaptation law's constraint set
+    /// after each RK4 step (projection modifications; a no-op otherwise). The projected rate keeps
+    /// Theta-hat on the set in exact arithmetic; this removes the integration error.
+    fn constrain(&self, _theta: &mut [f64]) {}
     /// Back to the initial parameters.
     fn reset(&mut self);
     fn box_clone(&self) -> Box<dyn Controller>;

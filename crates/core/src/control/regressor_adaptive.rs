@@ -16,8 +16,6 @@ use crate::error::check;
 use crate::plant::Nonlinearity;
 use crate::Error;
 use alloc::{boxed::Box, format, vec::Vec};
-#[cfg(not(feature = "std"))]
-use num_traits::Float;
 
 #[derive(Clone, Debug)]
 pub struct RegressorAdaptiveController {
@@ -228,6 +226,9 @@ impl Controller for RegressorAdaptiveController {
         self.psi.iter_mut().for_each(|v| *v = 0.0);
         self.last_e1 = 0.0;
         self.last_v = 0.0;
+    }
+    fn constrain(&self, theta: &mut [f64]) {
+        self.adaptation.project(theta);
     }
     fn box_clone(&self) -> Box<dyn Controller> {
         Box::new(self.clone())

@@ -386,6 +386,9 @@ pub fn simulate(
             for i in 0..nz {
                 z[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
             }
+            if continuous {
+                controller.constrain(&mut z[nx..]);
+            }
         }
         if continuous && failed.is_none() {
             controller.params_mut().copy_from_slice(&z[nx..]);
