@@ -10,6 +10,7 @@ from ._core import ParameterError
 from .config import ConfigError, Experiment
 from .simulation import Result, simulate
 from . import plants, controllers, signals
+from . import theory  # registers the companion plant and the Theorem 1 controller
 
 __version__ = "0.1.0"
 __all__ = ["ConfigError", "Experiment", "ParameterError", "Result", "simulate", "design", "metrics", "plants", "controllers", "signals"]

@@ -26,7 +26,7 @@ import numpy as np
 
 from . import _core, design
 
-__all__ = ["ConfigError", "Experiment", "Built", "PLANTS", "CONTROLLERS", "SIGNALS", "packaged_experiments"]
+__all__ = ["ConfigError", "Experiment", "Built", "PLANTS", "CONTROLLERS", "SIGNALS", "MODIFICATIONS", "packaged_experiments"]
 
 
 class ConfigError(ValueError):
@@ -285,8 +285,36 @@ def grid_fls(table: dict, path: str, ctx: _Ctx, n: int):
     return call_core(_core.GridFls, {"partitions": parts, "tnorm": table.get("tnorm", "product")}, path, ctx)
 
 
+def _box_projection(table: dict, path: str, ctx: _Ctx):
+    _check_keys(table, ["type", "lower", "upper"], path, ctx)
+    for k in ("lower", "upper"):
+        if k not in table:
+            raise ctx.error(f"{path}.{k}", "missing")
+    kw = {k: (_numbers(f"{path}.{k}", table[k], ctx) if isinstance(table[k], list) else _num(f"{path}.{k}", table[k], ctx)) for k in ("lower", "upper")}
+    return call_core(_core.Modification.box_projection, kw, path, ctx)
+
+
+# Robust modifications of the adaptation laws (docs/theory.md), the [controller.modification] table.
+MODIFICATIONS: dict[str, Callable] = {
+    "none": lambda table, path, ctx: construct(_core.Modification.none, table, path, ctx),
+    "projection": lambda table, path, ctx: construct(_core.Modification.ball_projection, table, path, ctx),
+    "box": _box_projection,
+    "sigma": lambda table, path, ctx: construct(_core.Modification.sigma, table, path, ctx),
+    "switching-sigma": lambda table, path, ctx: construct(_core.Modification.switching_sigma, table, path, ctx),
+    "e-modification": lambda table, path, ctx: construct(_core.Modification.e_modification, table, path, ctx),
+    "dead-zone": lambda table, path, ctx: construct(_core.Modification.dead_zone, table, path, ctx),
+}
+
+
+def modification(table: dict, path: str, ctx: _Ctx):
+    """The [controller.modification] table (absent: the pure gradient law)."""
+    if not table:
+        return None
+    return MODIFICATIONS[_type_of(table, path, MODIFICATIONS, ctx)](table, path, ctx)
+
+
 def _adaptive_fuzzy(table: dict, path: str, ctx: _Ctx, pb: PlantBuild) -> ControllerBuild:
-    _check_keys(table, ["type", "gamma", "b_hat", "theta0", "theta0_scale", "seed", "table", "table_scale", "design", "fuzzy"], path, ctx)
+    _check_keys(table, ["type", "gamma", "b_hat", "theta0", "theta0_scale", "seed", "table", "table_scale", "design", "fuzzy", "modification"], path, ctx)
     n = len(pb.tracked)
     b_hat = _num(f"{path}.b_hat", table.get("b_hat", 1.0), ctx)
     if not b_hat > 0:
@@ -319,7 +347,8 @@ def _adaptive_fuzzy(table: dict, path: str, ctx: _Ctx, pb: PlantBuild) -> Contro
         raise ctx.error(f"{path}.theta0", f"must be 'zeros', 'random', 'table' or a list of {r} numbers, got {init!r}")
     gamma = table.get("gamma", 1000.0)
     gamma = _numbers(f"{path}.gamma", gamma, ctx) if isinstance(gamma, list) else _num(f"{path}.gamma", gamma, ctx)
-    c = call_core(_core.AdaptiveFuzzyController, {"fls": fls, "p": dyn.p, "b_hat": b_hat, "gamma": gamma, "theta0": theta0}, path, ctx)
+    mod = modification(_table(table, f"{path}.modification", ctx), f"{path}.modification", ctx)
+    c = call_core(_core.AdaptiveFuzzyController, {"fls": fls, "p": dyn.p, "b_hat": b_hat, "gamma": gamma, "theta0": theta0, "modification": mod}, path, ctx)
     return ControllerBuild(c, {"gains": dyn.gains, "P": dyn.p, "Q": dyn.q, "A": dyn.a, "e1_weights": dyn.e1_weights, "fls": fls})
 
 

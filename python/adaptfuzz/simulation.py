@@ -19,7 +19,11 @@ class Result:
     t: (N,) s; x: (N, nx) true plant state; x_ref: (N, n) reference of the tracked states;
     e: (N, n) tracking error x - x*; u: (N,) applied input; u_cmd: (N,) controller output before
     the actuator; theta: (M, rules) Theta-hat; E1: (N,) filtered error B^T P E; V: (N,) the
-    controller's Lyapunov monitor (1/2 E^T P E for the adaptive fuzzy controller, eq. 17).
+    controller's Lyapunov monitor (1/2 E^T P E for the adaptive fuzzy controller, eq. 17;
+    E^T P E + (|b|/|b_hat|) Theta-tilde^T Gamma^-1 Theta-tilde for the Theorem 1 controller when
+    the true parameters are known, eq. 9, its E part otherwise). theta_true: the true parameters
+    beside ``theta`` where known (matched plants), else None; regressor: (N, p) the controller's
+    regressor Psi where it exposes one (Theorem 1), else (0, 0).
     status: "ok" or "diverged" (then ``diverged_at`` in s and ``reason``).
     """
 
@@ -38,6 +42,8 @@ class Result:
     diverged_at: float | None
     reason: str
     metrics: dict[str, float]
+    theta_true: np.ndarray | None = None
+    regressor: np.ndarray | None = None
     experiment: Experiment | None = None
     meta: dict[str, Any] = field(default_factory=dict)
 
@@ -65,5 +71,5 @@ def simulate(experiment: Experiment | str, **overrides) -> Result:
         t=out["t"], x=out["x"], x_ref=out["x_ref"], e=out["e"], u=out["u"], u_cmd=out["u_cmd"], theta=out["theta"],
         theta_t=out["theta_t"], E1=out["E1"], V=out["V"], theta_final=out["theta_final"], status=out["status"],
         diverged_at=out["diverged_at"], reason=out["reason"], metrics=m, experiment=experiment,
-        meta=dict(b.controller.meta),
+        meta=dict(b.controller.meta), theta_true=b.controller.meta.get("theta_true"), regressor=out.get("regressor"),
     )

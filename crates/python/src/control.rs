@@ -77,8 +77,8 @@ pub struct PyAdaptiveFuzzyController {
 #[pymethods]
 impl PyAdaptiveFuzzyController {
     #[new]
-    #[pyo3(signature = (*, fls, p, b_hat, gamma, theta0))]
-    fn new(fls: PyGridFls, p: &Bound<'_, PyAny>, b_hat: f64, gamma: &Bound<'_, PyAny>, theta0: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<Self>> {
+    #[pyo3(signature = (*, fls, p, b_hat, gamma, theta0, modification = None))]
+    fn new(fls: PyGridFls, p: &Bound<'_, PyAny>, b_hat: f64, gamma: &Bound<'_, PyAny>, theta0: &Bound<'_, PyAny>, modification: Option<crate::theory::PyModification>) -> PyResult<PyClassInitializer<Self>> {
         let (pv, rows, cols) = mat2(p, "p")?;
         if rows != cols {
             return Err(value_error("p", format!("must be square, got {rows}x{cols}")));
@@ -88,7 +88,10 @@ impl PyAdaptiveFuzzyController {
             Err(_) => vec1(gamma, "gamma")?,
         };
         let theta0 = vec1(theta0, "theta0")?;
-        let c = AdaptiveFuzzyController::new(fls.inner.clone(), pv.clone(), b_hat, gamma, theta0.clone()).map_err(err)?;
+        let mut c = AdaptiveFuzzyController::new(fls.inner.clone(), pv.clone(), b_hat, gamma, theta0.clone()).map_err(err)?;
+        if let Some(m) = modification {
+            c = c.with_modification(m.inner).map_err(err)?;
+        }
         let gamma = c.gamma().to_vec();
         Ok(PyClassInitializer::from(PyController::new(Box::new(c))).add_subclass(Self { fls, p: (pv, rows), b_hat, gamma, theta0 }))
     }

@@ -11,6 +11,7 @@ mod control;
 mod fuzzy;
 mod plant;
 mod sim;
+mod theory;
 
 pyo3::create_exception!(_core, ParameterError, PyValueError, "A parameter failed the core's validation. args: (message, field, reason).");
 
@@ -62,5 +63,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     plant::register(m)?;
     control::register(m)?;
     sim::register(m)?;
+    theory::register(m)?;
     Ok(())
 }

@@ -225,6 +225,7 @@ fn simulate<'py>(
     d.set_item("theta_t", array1(py, logs.theta_t))?;
     d.set_item("E1", array1(py, logs.e1))?;
     d.set_item("V", array1(py, logs.v))?;
+    d.set_item("regressor", array2(py, logs.regressor, if logs.n_psi > 0 { rows } else { 0 }, logs.n_psi)?)?;
     d.set_item("theta_final", array1(py, ctl.params().to_vec()))?;
     match status {
         Status::Ok => {

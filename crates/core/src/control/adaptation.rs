@@ -40,6 +40,43 @@ pub enum Modification {
     DeadZone { width: f64 },
 }
 
+impl Modification {
+    /// The checks that need no parameter vector: signs and finiteness of the settings. The
+    /// lengths of a box and Theta-hat(0) are checked by [`Adaptation::new`].
+    pub fn validate(&self) -> crate::Result<()> {
+        match self {
+            Modification::None => {}
+            Modification::BallProjection { radius } => {
+                check::positive("radius", *radius)?;
+            }
+            Modification::BoxProjection { lower, upper } => {
+                for (field, v) in [("lower", lower), ("upper", upper)] {
+                    if v.is_empty() {
+                        return Err(Error::new(field, "must have at least one value"));
+                    }
+                    if let Some(i) = v.iter().position(|x| x.is_nan()) {
+                        return Err(Error::new(field, format!("element {i} is NaN")));
+                    }
+                }
+            }
+            Modification::Sigma { sigma } => {
+                check::non_negative("sigma", *sigma)?;
+            }
+            Modification::SwitchingSigma { sigma, threshold } => {
+                check::non_negative("sigma", *sigma)?;
+                check::positive("threshold", *threshold)?;
+            }
+            Modification::EModification { nu } => {
+                check::non_negative("nu", *nu)?;
+            }
+            Modification::DeadZone { width } => {
+                check::non_negative("width", *width)?;
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Default for Modification {
     fn default() -> Self {
         Modification::None
@@ -61,6 +98,7 @@ impl Adaptation {
     /// Validate `modification` for `n_params` parameters starting at `theta0`. Errors name the
     /// setting: "radius: must be > 0, got 0".
     pub fn new(modification: Modification, n_params: usize, theta0: &[f64]) -> crate::Result<Self> {
+        modification.validate()?;
         let modification = match modification {
             Modification::None => Modification::None,
             Modification::BallProjection { radius } => {
