@@ -58,6 +58,9 @@ def write_outputs(result, out: Path, figures: bool = True) -> list[Path]:
             written.append(plots.friction(b.friction, out / "friction.png"))
         if result.theta.shape[1] > 0:
             written.append(plots.theta(result, out / "theta.png"))
+        from . import stability_plots
+
+        written += stability_plots.write(result, out)
     return written
 
 
@@ -83,6 +86,10 @@ def cmd_run(args) -> int:
     out = Path(args.out) if args.out else Path("runs") / exp.name
     files = write_outputs(result, out, figures=not args.no_figures)
     _print_metrics(result)
+    if exp.config.get("compare"):
+        from . import stability_plots
+
+        files += stability_plots.compare(exp, out, figures=not args.no_figures)
     print(f"simulated {result.t[-1]:.3g} s of plant time in {t_sim * 1e3:.1f} ms; wrote {len(files)} files to {out}/")
     for f in files:
         print(f"  {f}")

@@ -357,7 +357,8 @@ CONTROLLERS: dict[str, Callable[[dict, str, _Ctx, PlantBuild], ControllerBuild]]
 
 # ---------------------------------------------------------------- experiment
 
-TOP_LEVEL = ["name", "description", "plant", "reference", "disturbance", "initial", "controller", "simulation", "sensor", "actuator", "metrics"]
+TOP_LEVEL = ["name", "description", "plant", "reference", "disturbance", "initial", "controller", "simulation", "sensor", "actuator", "metrics",
+             "compare"]  # compare: [[compare]] variants run side by side (adaptfuzz.theory.variants)
 
 
 @dataclass

@@ -113,3 +113,33 @@ def excitation(t, regressor, window: float, every: int = 1):
 def theta_norm(theta) -> np.ndarray:
     """||Theta-hat|| per logged row."""
     return np.linalg.norm(np.asarray(theta, dtype=float), axis=1)
+
+
+def variants(experiment) -> list[tuple[str, "config.Experiment"]]:
+    """The ``[[compare]]`` variants of an experiment, each an Experiment: the base with the
+    variant's ``set`` table of dotted keys applied (``{"controller.modification" = {...}}``).
+    The base itself comes first, labelled "base".
+
+    [[compare]]
+    label = "projection M = 60"
+    set = { "controller.modification" = { type = "projection", radius = 60.0 } }
+    """
+    cfg = experiment.config
+    entries = cfg.get("compare", [])
+    ctx = _Ctx(experiment.source)
+    if not isinstance(entries, list) or not all(isinstance(c, dict) for c in entries):
+        raise ctx.error("compare", "must be an array of tables ([[compare]])")
+    base_cfg = {k: v for k, v in cfg.items() if k != "compare"}
+    base = config.Experiment.from_dict(base_cfg, source=experiment.source)
+    out = [("base", base)]
+    for i, c in enumerate(entries):
+        _check_keys(c, ["label", "set"], f"compare[{i}]", ctx)
+        label = c.get("label", f"variant {i + 1}")
+        sets = c.get("set", {})
+        if not isinstance(sets, dict):
+            raise ctx.error(f"compare[{i}].set", "must be a table of dotted keys and values")
+        try:
+            out.append((str(label), base.with_overrides(sets)))
+        except config.ConfigError as exc:
+            raise ctx.error(f"compare[{i}].set.{exc.key}" if exc.key else f"compare[{i}].set", exc.reason) from None
+    return out

@@ -1,0 +1,129 @@
+"""Figures of the stability monitors: V(t), estimates against the true parameters, the
+persistent-excitation eigenvalues (Remark 1) and ||Theta-hat|| over time (drift)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .plots import _save, plt
+from .theory import excitation, theta_norm
+
+
+def lyapunov(result, path):
+    """V(t) on a log scale, with its largest rise between samples, beside ||Theta-hat||(t)."""
+    fig, ax = plt.subplots(1, 2, figsize=(11, 3.8))
+    v = np.asarray(result.V)
+    pos = v > 0
+    ax[0].semilogy(result.t[pos], v[pos], lw=1.2)
+    rise = float(np.max(np.diff(v))) if v.size > 1 else 0.0
+    full = result.theta_true is not None
+    label = "E^T P E + (|b|/|b_hat|) Θ̃^T Γ^-1 Θ̃" if full else "E part of V"
+    ax[0].set_title(f"V(t): {label}\nlargest rise between samples {rise:.2e} ({rise / v[0]:.1e} of V(0))" if v.size and v[0] > 0 else "V(t)", fontsize=9)
+    ax[0].set_xlabel("time [s]")
+    ax[0].set_ylabel("V")
+    ax[0].grid(alpha=0.3, which="both")
+    ax[1].plot(result.theta_t, theta_norm(result.theta), lw=1.2, color="C2")
+    ax[1].set_title("||Θ̂||")
+    ax[1].set_xlabel("time [s]")
+    ax[1].grid(alpha=0.3)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def estimates(result, path):
+    """Theta-hat against the true parameters (matched plants)."""
+    truth = np.asarray(result.theta_true)
+    fig, ax = plt.subplots(figsize=(8, 4))
+    names = ["h = 1/b"] + [f"h a_{i}" for i in range(1, truth.size)]
+    for i in range(truth.size):
+        ax.plot(result.theta_t, result.theta[:, i], lw=1.2, color=f"C{i}", label=f"{names[i]} estimate")
+        ax.axhline(truth[i], ls="--", lw=1.0, color=f"C{i}")
+    err = np.max(np.abs(result.theta_final - truth) / np.maximum(np.abs(truth), 1e-300))
+    ax.set_title(f"estimates (solid) against the true parameters (dashed); final largest relative error {err:.1e}", fontsize=9)
+    ax.set_xlabel("time [s]")
+    ax.legend(fontsize=8, ncol=2)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def pe(result, path, window: float | None = None):
+    """Remark 1: extreme eigenvalues of the windowed Gram matrix of the regressor."""
+    t = result.t
+    window = window or min(10.0, 0.25 * (t[-1] - t[0]))
+    every = max(1, t.size // 400)
+    t0, lo, hi = excitation(t, result.regressor, window, every=every)
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.semilogy(t0, np.maximum(lo, 1e-300), label="α0 = λ_min", lw=1.2)
+    ax.semilogy(t0, hi, label="α1 = λ_max", lw=1.2)
+    ax.set_title(f"persistent excitation (Remark 1): eigenvalues of ∫ Ψ Ψ^T dt over windows of {window:g} s", fontsize=9)
+    ax.set_xlabel("window start t0 [s]")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def theta_norms(runs, path, radius: float | None = None):
+    """||Theta-hat||(t) of several labelled runs on one axis (the drift comparison)."""
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.2))
+    for label, r in runs:
+        n = theta_norm(r.theta)
+        status = "" if r.ok else f" (lost at {r.diverged_at:.0f} s)"
+        ax[0].semilogy(r.theta_t, np.maximum(n, 1e-12), lw=1.1, label=label + status)
+        rms = r.metrics.get("rms_e1_steady", np.nan)
+        ax[1].bar(label, rms if np.isfinite(rms) else 0.0)
+    ax[0].set_xlabel("time [s]")
+    ax[0].set_title("||Θ̂|| under measurement noise")
+    ax[0].grid(alpha=0.3, which="both")
+    ax[0].legend(fontsize=7)
+    ax[1].set_yscale("log")
+    ax[1].set_title("steady RMS |e1| [rad] (0: lost)")
+    ax[1].tick_params(axis="x", labelrotation=60, labelsize=7)
+    ax[1].grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def write(result, out: Path) -> list[Path]:
+    """The monitor figures a run supports, into ``out``."""
+    out = Path(out)
+    written = []
+    if result.V is not None and len(result.V) > 1 and result.theta.shape[1] > 0:
+        written.append(lyapunov(result, out / "lyapunov.png"))
+    if result.theta_true is not None:
+        written.append(estimates(result, out / "estimates.png"))
+    if result.regressor is not None and result.regressor.size and result.t[-1] > 0:
+        written.append(pe(result, out / "excitation.png"))
+    return written
+
+
+def compare(experiment, out: Path, figures: bool = True) -> list[Path]:
+    """Run the base and every ``[[compare]]`` variant of ``experiment``; write compare.json
+    (status, steady RMS error, largest and final ||Theta-hat|| per variant) and theta_norms.png."""
+    import json
+
+    from .simulation import simulate
+    from .theory import variants
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    runs = [(label, simulate(v)) for label, v in variants(experiment)]
+    rows = []
+    for label, r in runs:
+        n = theta_norm(r.theta)
+        rms = r.metrics.get("rms_e1_steady")
+        rows.append({"label": label, "status": r.status, "diverged_at": r.diverged_at,
+                     "rms_e1_steady": rms if rms is not None and np.isfinite(rms) else None,
+                     "max_theta_norm": float(n.max()), "final_theta_norm": float(n[-1])})
+    p = out / "compare.json"
+    p.write_text(json.dumps(rows, indent=2) + "\n")
+    written = [p]
+    if figures:
+        written.append(theta_norms(runs, out / "theta_norms.png"))
+    for row in rows:
+        rms = "lost" if row["rms_e1_steady"] is None else f"{row['rms_e1_steady']:.3e}"
+        print(f"  {row['label']:<36} {row['status']:<9} steady RMS |e1| {rms:<10} max ||theta|| {row['max_theta_norm']:.4g}")
+    return written
