@@ -153,7 +153,8 @@ pub struct Logs {
     pub u_cmd: Vec<f64>,
     /// Force applied to the plant.
     pub u: Vec<f64>,
-    /// Theta-hat every `theta_every` rows (theta_rows x n_theta).
+    /// Theta-hat as used at t_k, before that period's update, every `theta_every` rows
+    /// (theta_rows x n_theta).
     pub theta: Vec<f64>,
     pub theta_t: Vec<f64>,
     /// E1 = B^T P E as the controller saw it.
@@ -284,6 +285,11 @@ pub fn simulate(
                 obs.noise[i] = if s > 0.0 { s * noise.normal() } else { 0.0 };
             }
         }
+        // Theta-hat as used at t_k (before this period's update)
+        if k % theta_every == 0 {
+            logs.theta_t.push(t);
+            logs.theta.extend_from_slice(controller.params());
+        }
         let (u_cmd, u) = if continuous {
             // u at the sample instant is the first stage's; the stage closure updates monitors.
             match stage(&mut obs, t, &z, &mut k1, controller, plant, disturbance, actuator.saturation) {
@@ -338,14 +344,6 @@ pub fn simulate(
         logs.v.push(controller.lyapunov());
         if n_psi > 0 {
             logs.regressor.extend_from_slice(controller.regressor());
-        }
-        if k % theta_every == 0 {
-            logs.theta_t.push(t);
-            if continuous {
-                logs.theta.extend_from_slice(&z[nx..]);
-            } else {
-                logs.theta.extend_from_slice(controller.params());
-            }
         }
         logs.rows += 1;
         if k == n_steps {
