@@ -104,7 +104,7 @@ def excitation(t, regressor, window: float, every: int = 1):
     starts = np.arange(0, t.size, max(1, int(every)))
     starts = starts[ends[starts] < t.size]
     if starts.size == 0:
-        raise ValueError(f"window: {window} s is longer than the run ({t[-1] - t[0]:g} s)")
+        raise ValueError(f"window: {window:g} s is longer than the run ({t[-1] - t[0]:g} s)")
     gram = cum[ends[starts]] - cum[starts]
     ev = np.linalg.eigvalsh(gram)
     return t[starts], ev[:, 0], ev[:, -1]

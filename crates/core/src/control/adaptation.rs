@@ -58,6 +58,15 @@ impl Modification {
                         return Err(Error::new(field, format!("element {i} is NaN")));
                     }
                 }
+                let n = lower.len().max(upper.len());
+                if lower.len() == 1 || upper.len() == 1 || lower.len() == upper.len() {
+                    for i in 0..n {
+                        let (lo, hi) = (lower[i.min(lower.len() - 1)], upper[i.min(upper.len() - 1)]);
+                        if !(lo < hi) {
+                            return Err(Error::new("upper", format!("must be > lower, got upper = {hi} and lower = {lo} (parameter {i})")));
+                        }
+                    }
+                }
             }
             Modification::Sigma { sigma } => {
                 check::non_negative("sigma", *sigma)?;

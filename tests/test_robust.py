@@ -1,0 +1,106 @@
+"""Parameter drift of the pure gradient law (eq. 16) under measurement noise, and the robust
+modifications that stop it (docs/theory.md). The runs are the packaged experiment `drift`: the
+paper's adaptive fuzzy controller on the pendulum, noise std 0.01 rad and 0.05 rad/s, 1000 s
+(1e6 control steps each, ~0.4 s of core time)."""
+
+import numpy as np
+import pytest
+
+import adaptfuzz
+from adaptfuzz import theory
+
+T_END = 1000.0
+
+
+@pytest.fixture(scope="module")
+def drift():
+    exp = adaptfuzz.Experiment.load("drift").with_overrides({"simulation.theta_every": 10})
+    assert exp.built.settings.t_end == T_END
+    return {label: adaptfuzz.simulate(v) for label, v in theory.variants(exp)}
+
+
+def norms_at(r, times):
+    n = theory.theta_norm(r.theta)
+    return np.array([n[np.searchsorted(r.theta_t, s)] for s in times])
+
+
+def window_max(r, a, b):
+    n = theory.theta_norm(r.theta)
+    m = (r.theta_t >= a) & (r.theta_t <= b)
+    return float(n[m].max())
+
+
+def test_pure_law_keeps_growing():
+    r = adaptfuzz.simulate("drift", controller__gamma=1000.0, simulation__theta_every=100)
+    assert r.ok
+    q = norms_at(r, [100.0, 250.0, 500.0, 750.0, 1000.0 - 0.1])
+    n = theory.theta_norm(r.theta)
+    late = r.theta_t >= 100.0
+    slope = np.polyfit(r.theta_t[late], n[late], 1)[0]
+    print(f"pure law, gamma = 1000, noisy: ||theta|| at 100/250/500/750/1000 s = {np.round(q, 1)}, trend {slope:.3f} per s")
+    assert np.all(np.diff(q) > 0)
+    assert q[-1] > 3 * q[1]
+    assert slope > 0.5
+
+
+def test_pure_law_loses_the_pendulum(drift):
+    base = drift["base"]  # the paper's gamma = 3000
+    high = adaptfuzz.simulate("drift", controller__gamma=30000.0)
+    print(f"pure law, noisy: gamma = 3000 lost at t = {base.diverged_at} s, gamma = 30000 at t = {high.diverged_at} s ({high.reason})")
+    assert base.status == "diverged" and base.diverged_at > 100.0
+    assert high.status == "diverged" and high.diverged_at < base.diverged_at
+    assert drift["pure law, no noise"].ok
+
+
+def test_projection_never_exceeds_m(drift):
+    r = drift["projection, M = 60"]
+    n = theory.theta_norm(r.theta)
+    print(f"projection M = 60: max ||theta|| = {n.max():.12f}")
+    assert r.ok
+    assert n.max() <= 60.0 * (1 + 1e-12)
+
+
+@pytest.mark.parametrize("label", ["sigma = 1e-5", "e-modification, nu = 1e-3", "switching sigma = 0.01, M0 = 50"])
+def test_leakage_keeps_theta_bounded(drift, label):
+    r = drift[label]
+    assert r.ok
+    early, late = window_max(r, 100.0, 500.0), window_max(r, 500.0, T_END)
+    print(f"{label}: max ||theta|| over [100, 500] s = {early:.2f}, over [500, 1000] s = {late:.2f}")
+    assert late <= 1.05 * early
+    assert late < 2.0 * theory.theta_norm(drift["pure law, no noise"].theta).max()
+
+
+@pytest.mark.parametrize("label", ["projection, M = 60", "sigma = 1e-5", "switching sigma = 0.01, M0 = 50", "e-modification, nu = 1e-3"])
+def test_modifications_keep_tracking_within_twice_the_noise_free_pure_law(drift, label):
+    ref = drift["pure law, no noise"].metrics["rms_e1_steady"]
+    rms = drift[label].metrics["rms_e1_steady"]
+    print(f"{label}: noisy steady RMS |e1| = {rms:.3e} rad, {rms / ref:.2f} x the noise-free pure law's {ref:.3e}")
+    assert rms <= 2.0 * ref
+
+
+def test_dead_zone_bounds_theta_but_not_within_twice(drift):
+    """The dead zone must be wider than the noise on E1 (std ~0.024 here) to stop the drift, and
+    then tolerates |E1| up to its width: bounded, but no accurate tracking (docs/theory.md)."""
+    r = drift["dead zone, |E1| <= 0.3"]
+    ref = drift["pure law, no noise"].metrics["rms_e1_steady"]
+    early, late = window_max(r, 100.0, 500.0), window_max(r, 500.0, T_END)
+    rms = r.metrics["rms_e1_steady"]
+    print(f"dead zone 0.3: max ||theta|| [100, 500] s = {early:.2f}, [500, 1000] s = {late:.2f}; RMS |e1| = {rms:.2e} = {rms / ref:.0f} x")
+    assert r.ok
+    assert late <= 1.05 * early
+    assert rms > 2.0 * ref
+
+
+def test_modified_law_in_continuous_mode_matches_the_rate():
+    """evaluate() gives the modified rate: sigma-modification adds -sigma Gamma Theta-hat."""
+    from adaptfuzz import _core, design
+
+    fls = _core.GridFls([_core.TriangularPartition.uniform(5, 0.5), _core.TriangularPartition.uniform(5, 2.0)])
+    dyn = design.error_dynamics(2, poles=[-5, -5], q=[100, 1])
+    theta0 = np.random.default_rng(2).uniform(-1, 1, 25)
+    pure = _core.AdaptiveFuzzyController(fls=fls, p=dyn.p, b_hat=1.0, gamma=50.0, theta0=theta0)
+    sig = _core.AdaptiveFuzzyController(fls=fls, p=dyn.p, b_hat=1.0, gamma=50.0, theta0=theta0, modification=_core.Modification.sigma(sigma=0.2))
+    e = np.array([0.1, -0.3])
+    pure.step(e, ts=1e-3)
+    sig.step(e, ts=1e-3)
+    np.testing.assert_allclose(sig.theta - pure.theta, -1e-3 * 0.2 * 50.0 * theta0, rtol=0, atol=1e-14)
