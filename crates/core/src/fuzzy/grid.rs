@@ -103,6 +103,32 @@ impl GridFls {
             }
             return self.normalise(&cell[..p], total, idx, w);
         }
+        if p == 3 && self.tnorm == TNorm::AlgebraicProduct {
+            // 3 inputs (3rd-order plants, 125 rules with 5 sets): trilinear weights, unrolled in
+            // the corner order of the general loop (bit k of the corner selects input k's upper set).
+            let ((i0, w0), (i1, w1), (i2, w2)) = (cell[0], cell[1], cell[2]);
+            let (s0, s1) = (self.strides[0], self.strides[1]);
+            let base = i0 * s0 + i1 * s1 + i2;
+            let (a0, a1, b0, b1, c0, c1) = (1.0 - w0, w0, 1.0 - w1, w1, 1.0 - w2, w2);
+            let (ab00, ab10, ab01, ab11) = (a0 * b0, a1 * b0, a0 * b1, a1 * b1);
+            idx[0] = base;
+            idx[1] = base + s0;
+            idx[2] = base + s1;
+            idx[3] = base + s0 + s1;
+            idx[4] = base + 1;
+            idx[5] = base + s0 + 1;
+            idx[6] = base + s1 + 1;
+            idx[7] = base + s0 + s1 + 1;
+            w[0] = ab00 * c0;
+            w[1] = ab10 * c0;
+            w[2] = ab01 * c0;
+            w[3] = ab11 * c0;
+            w[4] = ab00 * c1;
+            w[5] = ab10 * c1;
+            w[6] = ab01 * c1;
+            w[7] = ab11 * c1;
+            return Ok(());
+        }
         let product = self.tnorm == TNorm::AlgebraicProduct;
         let mut total = 0.0;
         for c in 0..corners {
@@ -189,6 +215,33 @@ impl GridFls {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn three_input_fast_path_matches_the_general_corner_loop() {
+        let g = GridFls::new(
+            vec![TriangularPartition::uniform(5, 0.5).unwrap(), TriangularPartition::uniform(4, 2.0).unwrap(), TriangularPartition::uniform(5, 8.0).unwrap()],
+            TNorm::AlgebraicProduct,
+        )
+        .unwrap();
+        for (a, b, c) in [(0.13, -0.7, 3.1), (-0.6, 2.5, -9.0), (0.0, 0.0, 0.0), (0.49, -1.99, 7.99)] {
+            let x = [a, b, c];
+            let (mut idx, mut w) = ([0usize; 8], [0.0; 8]);
+            g.active(&x, &mut idx, &mut w).unwrap();
+            let cell = g.cells(&x).unwrap();
+            for corner in 0..8 {
+                let mut l = 0;
+                let mut m = 1.0;
+                for (k, &(i, wk)) in cell[..3].iter().enumerate() {
+                    let (j, mk) = if corner >> k & 1 == 1 { (i + 1, wk) } else { (i, 1.0 - wk) };
+                    l += j * g.strides[k];
+                    m *= mk;
+                }
+                assert_eq!(idx[corner], l, "corner {corner} at {x:?}");
+                assert!((w[corner] - m).abs() < 1e-15, "corner {corner} at {x:?}");
+            }
+            assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-14);
+        }
+    }
     use alloc::vec;
     use proptest::prelude::*;
 
