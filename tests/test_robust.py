@@ -91,8 +91,8 @@ def test_dead_zone_bounds_theta_but_not_within_twice(drift):
     assert rms > 2.0 * ref
 
 
-def test_modified_law_in_continuous_mode_matches_the_rate():
-    """evaluate() gives the modified rate: sigma-modification adds -sigma Gamma Theta-hat."""
+def test_sigma_modified_step_adds_the_leak():
+    """The sampled-data sigma-modification: Theta-hat moves by Ts (tau - sigma Gamma Theta-hat)."""
     from adaptfuzz import _core, design
 
     fls = _core.GridFls([_core.TriangularPartition.uniform(5, 0.5), _core.TriangularPartition.uniform(5, 2.0)])

@@ -160,3 +160,26 @@ def test_cli_run_theorem1_writes_the_figures(tmp_path):
     assert main(["run", "theorem1", "--out", str(tmp_path)]) == 0
     for f in ("lyapunov.png", "estimates.png", "excitation.png", "fig6.png", "metrics.json"):
         assert (tmp_path / f).stat().st_size > 0, f
+
+
+def test_adaptive_fls_of_order3_on_the_grid():
+    """Inputs e1..e3, 5 sets each: 125 rules, 8 firing per step (Theorem 3 on a 3rd-order plant)."""
+    exp = adaptfuzz.Experiment.load("theorem1-order3").with_overrides({
+        "controller": {"type": "adaptive-fuzzy", "gamma": 1000.0, "b_hat": 1.0, "theta0": "zeros",
+                       "design": {"poles": [-2.0, -2.0, -2.0], "q": [1.0, 1.0, 1.0]},
+                       "fuzzy": {"sets": 5, "spans": [0.5, 1.0, 2.0]}},
+        "reference": {"type": "sine", "amplitude": 0.3, "omega": 1.0},
+        "simulation.mode": "sampled", "simulation.t_end": 40.0, "metrics.steady_from": 20.0})
+    assert exp.built.controller.meta["fls"].n_rules == 125
+    r = adaptfuzz.simulate(exp)
+    low = adaptfuzz.simulate(exp.with_overrides({"controller.gamma": 10.0}))
+    print(f"adaptive FLS, order 3, 125 rules: steady RMS |e1| = {r.metrics['rms_e1_steady']:.2e} at gamma = 1000, "
+          f"{low.metrics['rms_e1_steady']:.2e} at gamma = 10")
+    assert r.ok and r.theta.shape[1] == 125
+    assert r.metrics["rms_e1_steady"] < 5e-3
+    assert r.metrics["rms_e1_steady"] < 0.1 * low.metrics["rms_e1_steady"]
+    assert r.theta_true is None and r.regressor.shape == (0, 0)
+    # V is the E part, 1/2 E^T P E, for the adaptive FLS
+    p = exp.built.controller.meta["P"]
+    e = r.e[-1]
+    assert r.V[-1] == pytest.approx(0.5 * e @ p @ e, rel=1e-9, abs=1e-15)

@@ -203,6 +203,39 @@ mod tests {
     }
 
     #[test]
+    fn modifications_change_rate_and_step_as_documented() {
+        let e = [0.13, -0.4];
+        let input = StepInput { t: 0.0, y: &[0.0, 0.0], reference: &[0.0; 3], e: &e };
+        let mut pure_rate = vec![0.0; 25];
+        ctl().evaluate(&input, &mut pure_rate).unwrap();
+        // sigma: rate - sigma gamma theta (theta = 0.1 everywhere, gamma = 10)
+        let mut c = ctl().with_modification(Modification::Sigma { sigma: 0.5 }).unwrap();
+        let mut rate = vec![0.0; 25];
+        c.evaluate(&input, &mut rate).unwrap();
+        for l in 0..25 {
+            assert!((rate[l] - (pure_rate[l] - 0.5 * 10.0 * 0.1)).abs() < 1e-14, "rule {l}");
+        }
+        // pure step = theta + ts * pure rate; sigma step adds the leak at the old theta
+        let mut p = ctl();
+        p.step(&input, 1e-3).unwrap();
+        c.step(&input, 1e-3).unwrap();
+        for l in 0..25 {
+            assert!((c.params()[l] - (p.params()[l] - 1e-3 * 0.5 * 10.0 * 0.1)).abs() < 1e-15);
+        }
+        // ball projection: one huge step lands on the sphere
+        let mut b = ctl().with_modification(Modification::BallProjection { radius: 1.0 }).unwrap();
+        b.step(&input, 10.0).unwrap();
+        let n: f64 = b.params().iter().map(|v| v * v).sum::<f64>().sqrt();
+        assert!((n - 1.0).abs() < 1e-12, "{n}");
+        // dead zone wider than |E1|: no adaptation at all
+        let mut d = ctl().with_modification(Modification::DeadZone { width: 10.0 }).unwrap();
+        d.step(&input, 1e-3).unwrap();
+        assert!(d.params().iter().all(|&v| v == 0.1));
+        let err = ctl().with_modification(Modification::BallProjection { radius: 0.1 }).unwrap_err().to_string();
+        assert!(err.starts_with("theta0: lies outside the projection ball: ||theta0|| = 0.5") && err.ends_with("> radius = 0.1"), "{err}");
+    }
+
+    #[test]
     fn validation() {
         let fls = ctl().fls().clone();
         let e = AdaptiveFuzzyController::new(fls.clone(), vec![1.0, 2.0, 2.0, 1.0], 1.0, vec![1.0], vec![0.0; 25]).unwrap_err();
