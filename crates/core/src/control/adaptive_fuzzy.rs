@@ -123,16 +123,21 @@ impl Controller for AdaptiveFuzzyController {
         self.fls.active(input.e, &mut self.idx, &mut self.w)?;
         let e1 = self.monitors(input.e);
         let mut u = 0.0;
-        for (&l, &w) in self.idx.iter().zip(&self.w) {
-            u += w * self.theta[l];
-        }
         // Algorithm 1, steps 5-6: Theta-hat += Ts * (-Gamma Psi-hat E1), after u (eq. 14).
         if self.adaptation.is_pure() {
+            // One pass: each firing rule's consequent enters u, then moves. The firing rules are
+            // distinct cells of the grid (a repeated index can only carry weight 0), so u sees
+            // every consequent before its update.
             let s = -e1 * ts;
             for (&l, &w) in self.idx.iter().zip(&self.w) {
-                self.theta[l] += self.gamma[l] * w * s;
+                let th = self.theta[l];
+                u += w * th;
+                self.theta[l] = th + self.gamma[l] * w * s;
             }
         } else {
+            for (&l, &w) in self.idx.iter().zip(&self.w) {
+                u += w * self.theta[l];
+            }
             // leakage at the current Theta-hat, the (sparse) gradient step, then projection.
             self.adaptation.leak(&mut self.theta, &self.gamma, e1, ts);
             let s = -self.adaptation.gradient_e1(e1) * ts;
