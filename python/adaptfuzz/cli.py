@@ -58,6 +58,9 @@ def write_outputs(result, out: Path, figures: bool = True) -> list[Path]:
             written.append(plots.friction(b.friction, out / "friction.png"))
         if result.theta.shape[1] > 0:
             written.append(plots.theta(result, out / "theta.png"))
+        if b.state_names[:1] == ["cart position"]:
+            from . import bench_plots
+            written.append(bench_plots.swingup_strip(result, out / "frames.png"))
         from . import stability_plots
 
         written += stability_plots.write(result, out)
@@ -74,12 +77,16 @@ def _print_metrics(result) -> None:
             print(f"  {k:<20} {v:.6g}")
 
 
+def _experiment(args) -> Experiment:
+    """The experiment named on the command line, with its --set overrides."""
+    exp = Experiment.load(args.experiment)
+    return exp.with_overrides(args.set) if args.set else exp
+
+
 def cmd_run(args) -> int:
     from .simulation import simulate
 
-    exp = Experiment.load(args.experiment)
-    if args.set:
-        exp = exp.with_overrides(args.set)
+    exp = _experiment(args)
     t0 = time.perf_counter()
     result = simulate(exp)
     t_sim = time.perf_counter() - t0
@@ -117,9 +124,7 @@ def cmd_config_list(args) -> int:
 
 
 def cmd_config_check(args) -> int:
-    exp = Experiment.load(args.experiment)
-    if args.set:
-        exp = exp.with_overrides(args.set)
+    exp = _experiment(args)
     print(f"{exp.source}: ok")
     return 0
 
@@ -127,15 +132,13 @@ def cmd_config_check(args) -> int:
 def cmd_study_gamma(args) -> int:
     from . import studies
 
-    exp = Experiment.load(args.experiment)
-    if args.set:
-        exp = exp.with_overrides(args.set)
+    exp = _experiment(args)
     gammas = np.geomspace(args.min, args.max, args.points)
-    study = studies.gamma_sweep(exp, gammas, theta0=args.theta0, progress=not args.quiet)
     out = Path(args.out)
+    study = studies.gamma_sweep(exp, gammas, theta0=args.theta0, progress=not args.quiet, csv_path=out / "gamma_sweep.csv")
     files = studies.write_gamma_study(study, out)
     print(f"smallest gamma that holds the pendulum (theta0 = {args.theta0}): {study['gamma_min']}")
-    for f in files:
+    for f in [out / "gamma_sweep.csv", *files]:
         print(f"  {f}")
     return 0
 
@@ -180,6 +183,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--out", default="runs/gamma-study")
     g.add_argument("--quiet", action="store_true")
     g.set_defaults(func=cmd_study_gamma)
+
+    from . import compare
+    compare.add_subparser(sub)
     return p
 
 

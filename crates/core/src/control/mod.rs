@@ -2,6 +2,7 @@
 
 pub mod adaptation;
 pub mod adaptive_fuzzy;
+pub mod baselines;
 pub mod linalg;
 pub mod regressor_adaptive;
 
