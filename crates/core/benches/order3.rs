@@ -6,7 +6,8 @@ use adaptfuzz_core::control::{AdaptiveFuzzyController, Controller, StepInput};
 use adaptfuzz_core::fuzzy::{GridFls, TNorm, TriangularPartition};
 use adaptfuzz_core::plant::{CompanionPlant, Nonlinearity};
 use adaptfuzz_core::sim::{simulate, Actuator, Sensor, Settings, Signal};
-use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{criterion_group, BenchmarkId, Criterion, Throughput};
+use std::hint::black_box;
 
 fn controller(n: usize) -> AdaptiveFuzzyController {
     let spans = [0.5, 2.0, 8.0];
@@ -70,5 +71,58 @@ fn bench_loop(c: &mut Criterion) {
     g.finish();
 }
 
+/// The ratio on a shared, noisy machine: order-2 and order-3 batches alternate, and the median of
+/// the per-round ratios is printed (load changes between rounds cancel).
+fn interleaved_ratio() {
+    use std::time::Instant;
+    const K: usize = 1024;
+    let es: Vec<[f64; 3]> = (0..K)
+        .map(|i| [((i * 37) % 100) as f64 / 100.0 - 0.5, ((i * 53) % 100) as f64 / 25.0 - 2.0, ((i * 71) % 100) as f64 / 6.0 - 8.0])
+        .collect();
+    let mut ctls = [controller(2), controller(3)];
+    let (y, r) = ([0.0; 3], [0.0; 4]);
+    let batch = |n: usize, ctl: &mut AdaptiveFuzzyController| -> f64 {
+        let t0 = Instant::now();
+        let mut s = 0.0;
+        for _ in 0..20 {
+            for e in &es {
+                let input = StepInput { t: 0.0, y: &y[..n], reference: &r[..n + 1], e: &e[..n] };
+                s += ctl.step(black_box(&input), 1e-3).unwrap();
+            }
+            ctl.reset();
+        }
+        black_box(s);
+        t0.elapsed().as_secs_f64() / (20 * K) as f64
+    };
+    let (mut t2, mut t3, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
+    for round in 0..301 {
+        let (a, b) = if round % 2 == 0 {
+            let a = batch(2, &mut ctls[0]);
+            (a, batch(3, &mut ctls[1]))
+        } else {
+            let b = batch(3, &mut ctls[1]);
+            (batch(2, &mut ctls[0]), b)
+        };
+        t2.push(a);
+        t3.push(b);
+        ratio.push(b / a);
+    }
+    let med = |v: &mut Vec<f64>| {
+        v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        v[v.len() / 2]
+    };
+    println!(
+        "interleaved controller step, median of 301 rounds: order 2 (25 rules) {:.1} ns, order 3 (125 rules) {:.1} ns, ratio {:.3}",
+        med(&mut t2) * 1e9,
+        med(&mut t3) * 1e9,
+        med(&mut ratio)
+    );
+}
+
 criterion_group!(benches, bench_step, bench_loop);
-criterion_main!(benches);
+
+fn main() {
+    benches();
+    interleaved_ratio();
+    Criterion::default().configure_from_args().final_summary();
+}

@@ -111,6 +111,7 @@ impl GridFls {
             let base = i0 * s0 + i1 * s1 + i2;
             let (a0, a1, b0, b1, c0, c1) = (1.0 - w0, w0, 1.0 - w1, w1, 1.0 - w2, w2);
             let (ab00, ab10, ab01, ab11) = (a0 * b0, a1 * b0, a0 * b1, a1 * b1);
+            let (idx, w) = (&mut idx[..8], &mut w[..8]);
             idx[0] = base;
             idx[1] = base + s0;
             idx[2] = base + s1;
