@@ -21,9 +21,10 @@ use alloc::{format, vec::Vec};
 use num_traits::Float;
 
 /// Which modification of the gradient law, with its settings (as the user gives them).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Default)]
 pub enum Modification {
     /// The pure gradient law (the paper's).
+    #[default]
     None,
     /// Projection onto the ball ||Theta-hat|| <= radius (M).
     BallProjection { radius: f64 },
@@ -83,12 +84,6 @@ impl Modification {
             }
         }
         Ok(())
-    }
-}
-
-impl Default for Modification {
-    fn default() -> Self {
-        Modification::None
     }
 }
 
