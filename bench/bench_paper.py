@@ -103,8 +103,6 @@ def main():
     except OSError:
         pass
     lines = [
-        "# Benchmarks",
-        "",
         f"Machine: {cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, numpy {__import__('numpy').__version__}. "
         f"Date: {date.today().isoformat()}. Shared, noisy machine: read the ratios.",
         "",
@@ -123,12 +121,17 @@ def main():
         "```",
         "",
     ]
-    extra = HERE / "RESULTS.extra.md"
-    text = "\n".join(lines)
-    if extra.exists():
-        text += "\n" + extra.read_text()
-    (HERE / "RESULTS.md").write_text(text)
-    print(text)
+    # RESULTS.md holds one section per benchmark script; this one rewrites its own section only.
+    begin, end = "<!-- bench_paper: begin -->", "<!-- bench_paper: end -->"
+    section = begin + "\n" + "\n".join(lines) + "\n" + end
+    path = HERE / "RESULTS.md"
+    old = path.read_text() if path.exists() else ""
+    if begin in old and end in old:
+        text = old[: old.index(begin)] + section + old[old.index(end) + len(end):]
+    else:
+        text = section + "\n\n" + old
+    path.write_text(text)
+    print(section)
 
 
 if __name__ == "__main__":

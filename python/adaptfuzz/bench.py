@@ -20,9 +20,9 @@ import importlib
 import math
 
 import numpy as np
-import scipy.linalg
 
 from . import _core, config
+from .design import linearise, lqr  # noqa: F401  (re-exported)
 from .config import (CONTROLLERS, FRICTIONS, PLANTS, ControllerBuild, PlantBuild, _check_keys, _design, _num, _numbers,
                      _table, _type_of, call_core, construct)
 
@@ -39,28 +39,6 @@ def frictionless(plant):
     if isinstance(plant, _core.CartPole):
         return _core.CartPole(mc=plant.mc, mp=plant.mp, l=plant.l, g=plant.g, track=plant.track)
     return plant
-
-
-def linearise(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6):
-    """A, B of x' ~ A (x - x_eq) + B (u - u_eq) by central differences of the plant's derivative."""
-    n = plant.dim
-    x_eq = np.zeros(n) if x_eq is None else np.asarray(x_eq, dtype=float)
-    a = np.zeros((n, n))
-    for i in range(n):
-        d = np.zeros(n)
-        d[i] = h
-        a[:, i] = (plant.derivative(x_eq + d, u_eq) - plant.derivative(x_eq - d, u_eq)) / (2 * h)
-    b = (plant.derivative(x_eq, u_eq + h) - plant.derivative(x_eq, u_eq - h)) / (2 * h)
-    return a, b.reshape(n, 1)
-
-
-def lqr(a, b, q, r: float):
-    """K = R^-1 B^T X with X from scipy.linalg.solve_continuous_are (u = -K x)."""
-    q = np.asarray(q, dtype=float)
-    q = np.diag(q) if q.ndim == 1 else q
-    rm = np.array([[float(r)]])
-    x = scipy.linalg.solve_continuous_are(a, b, q, rm)
-    return np.linalg.solve(rm, b.T @ x).ravel()
 
 
 # ---------------------------------------------------------------- friction
@@ -256,7 +234,7 @@ def _wang(table, path, ctx, pb):
     return ControllerBuild(c, {"gains": dyn.gains, "P": dyn.p, "Q": dyn.q})
 
 
-_AFC_KEYS = ["type", "gamma", "b_hat", "theta0", "theta0_scale", "seed", "table", "table_scale", "design", "fuzzy"]
+_AFC_KEYS = ["type", "gamma", "b_hat", "theta0", "theta0_scale", "seed", "table", "table_scale", "design", "fuzzy", "modification"]
 
 
 def _hybrid(table, path, ctx, pb):

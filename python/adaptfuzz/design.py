@@ -12,7 +12,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
 
 class DesignError(ValueError):
@@ -56,6 +55,31 @@ def gains_from_poles(poles) -> np.ndarray:
     return c[1:][::-1].copy()
 
 
+def lqr(a, b, q, r: float) -> np.ndarray:
+    """State-feedback gains K = R^-1 B^T X of the Riccati equation (u = -K x); ``q`` diagonal
+    (a list) or full."""
+    import scipy.linalg
+
+    qm = np.asarray(q, dtype=float)
+    qm = np.diag(qm) if qm.ndim == 1 else qm
+    rm = np.array([[float(r)]])
+    x = scipy.linalg.solve_continuous_are(np.asarray(a, dtype=float), np.asarray(b, dtype=float), qm, rm)
+    return np.linalg.solve(rm, np.asarray(b, dtype=float).T @ x).ravel()
+
+
+def linearise(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6):
+    """A, B of x' ~ A (x - x_eq) + B (u - u_eq) by central differences of the plant's derivative."""
+    n = plant.dim
+    x_eq = np.zeros(n) if x_eq is None else np.asarray(x_eq, dtype=float)
+    a = np.zeros((n, n))
+    for i in range(n):
+        d = np.zeros(n)
+        d[i] = h
+        a[:, i] = (plant.derivative(x_eq + d, u_eq) - plant.derivative(x_eq - d, u_eq)) / (2 * h)
+    b = (plant.derivative(x_eq, u_eq + h) - plant.derivative(x_eq, u_eq - h)) / (2 * h)
+    return a, b.reshape(n, 1)
+
+
 def lqr_gains(q, r: float = 1.0) -> np.ndarray:
     """Gains from the Riccati equation of the chain of integrators E' = A0 E + B0 v (LQR), which
     makes A = A0 - B0 K Hurwitz. ``q``: diagonal (length n) or full (n, n) state weight."""
@@ -63,16 +87,15 @@ def lqr_gains(q, r: float = 1.0) -> np.ndarray:
     n = qm.shape[0]
     if not (np.isfinite(r) and r > 0):
         raise DesignError("r", f"must be > 0, got {r}")
-    a0 = companion_matrix(np.zeros(n))
-    b0 = input_matrix(n)
-    x = scipy.linalg.solve_continuous_are(a0, b0, qm, np.array([[r]]))
-    return (b0.T @ x / r).ravel()
+    return lqr(companion_matrix(np.zeros(n)), input_matrix(n), qm, r)
 
 
 def lyapunov_p(a: np.ndarray, q, field: str = "q") -> np.ndarray:
     """P = P^T > 0 with A^T P + P A = -Q (eq. 8); checks A Hurwitz and Q, P positive definite."""
     a = np.asarray(a, dtype=float)
     check_hurwitz(a)
+    import scipy.linalg
+
     qm = _weight(field, q, a.shape[0])
     p = scipy.linalg.solve_continuous_lyapunov(a.T, -qm)
     p = 0.5 * (p + p.T)
