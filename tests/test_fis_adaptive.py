@@ -54,3 +54,15 @@ def test_exact_threshold_survives_round_trips(tmp_path):
         back = io.read_system(p)
         assert back.spec()["firing_threshold"] == 0.0
         np.testing.assert_array_equal(back.evaluate(X), system.evaluate(X))
+
+
+def test_modifications_apply_to_the_general_controller():
+    fls = Experiment.load("paper").built.controller.controller.fls
+    system = system_from_grid(fls, np.ones(25))
+    ctl = AdaptiveGeneralController(system=system, p=[[1.0, 0.0], [0.0, 1.0]], b_hat=1.0, gamma=2.0,
+                                    modification=_core.Modification.sigma(sigma=0.5))
+    ctl.step([0.0, 0.0], ts=0.1)  # E1 = 0: only the leakage acts
+    np.testing.assert_allclose(ctl.theta, np.ones(25) * (1 - 0.5 * 2.0 * 0.1), atol=1e-15)
+    box = _core.Modification.box_projection(lower=[-0.5], upper=[0.5])
+    with pytest.raises(_core.ParameterError, match="theta0"):
+        AdaptiveGeneralController(system=system, p=np.eye(2), b_hat=1.0, gamma=1.0, modification=box)

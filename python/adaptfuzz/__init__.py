@@ -10,6 +10,7 @@ from ._core import ParameterError
 from .config import ConfigError, Experiment
 from .simulation import Result, simulate
 from . import plants, controllers, signals
+from . import theory  # registers the companion plant and the Theorem 1 controller
 from . import io  # fuzzy-system files: read_fis, read_fll, write_fis, write_fll
 from ._core import FuzzySystem
 

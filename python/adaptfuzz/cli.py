@@ -61,6 +61,9 @@ def write_outputs(result, out: Path, figures: bool = True) -> list[Path]:
         if b.state_names[:1] == ["cart position"]:
             from . import bench_plots
             written.append(bench_plots.swingup_strip(result, out / "frames.png"))
+        from . import stability_plots
+
+        written += stability_plots.write(result, out)
     return written
 
 
@@ -90,6 +93,10 @@ def cmd_run(args) -> int:
     out = Path(args.out) if args.out else Path("runs") / exp.name
     files = write_outputs(result, out, figures=not args.no_figures)
     _print_metrics(result)
+    if exp.config.get("compare"):
+        from . import stability_plots
+
+        files += stability_plots.compare(exp, out, figures=not args.no_figures)
     print(f"simulated {result.t[-1]:.3g} s of plant time in {t_sim * 1e3:.1f} ms; wrote {len(files)} files to {out}/")
     for f in files:
         print(f"  {f}")

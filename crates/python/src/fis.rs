@@ -383,8 +383,8 @@ pub struct PyAdaptiveGeneralController {
 impl PyAdaptiveGeneralController {
     /// `system`: FuzzySystem whose inputs are the tracking errors; `theta0` None for its rule constants.
     #[new]
-    #[pyo3(signature = (*, system, p, b_hat, gamma, theta0 = None))]
-    fn new(system: &PyFuzzySystem, p: &Bound<'_, PyAny>, b_hat: f64, gamma: &Bound<'_, PyAny>, theta0: Option<&Bound<'_, PyAny>>) -> PyResult<PyClassInitializer<Self>> {
+    #[pyo3(signature = (*, system, p, b_hat, gamma, theta0 = None, modification = None))]
+    fn new(system: &PyFuzzySystem, p: &Bound<'_, PyAny>, b_hat: f64, gamma: &Bound<'_, PyAny>, theta0: Option<&Bound<'_, PyAny>>, modification: Option<crate::theory::PyModification>) -> PyResult<PyClassInitializer<Self>> {
         let (pv, rows, cols) = crate::mat2(p, "p")?;
         if rows != cols {
             return Err(value_error("p", format!("must be square, got {rows}x{cols}")));
@@ -397,7 +397,10 @@ impl PyAdaptiveGeneralController {
             Some(t) => Some(crate::vec1(t, "theta0")?),
             None => None,
         };
-        let c = AdaptiveGeneralController::new(system.inner.clone(), pv, b_hat, gamma, theta0).map_err(err)?;
+        let mut c = AdaptiveGeneralController::new(system.inner.clone(), pv, b_hat, gamma, theta0).map_err(err)?;
+        if let Some(m) = modification {
+            c = c.with_modification(m.inner).map_err(err)?;
+        }
         Ok(PyClassInitializer::from(PyController::new(Box::new(c))).add_subclass(Self { b_hat }))
     }
 }

@@ -13,6 +13,7 @@ mod fis;
 mod fuzzy;
 mod plant;
 mod sim;
+mod theory;
 
 pyo3::create_exception!(_core, ParameterError, PyValueError, "A parameter failed the core's validation. args: (message, field, reason).");
 
@@ -66,5 +67,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     control::register(m)?;
     sim::register(m)?;
     bench::register(m)?;
+    theory::register(m)?;
     Ok(())
 }

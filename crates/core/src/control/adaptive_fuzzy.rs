@@ -1,11 +1,11 @@
 //! The paper's adaptive fuzzy logic controller (Section 3, Theorem 3, Algorithm 1).
 
+use super::adaptation::{check_gamma, Adaptation, Modification};
 use super::linalg::{check_spd, quad_form};
 use super::{Controller, StepInput};
 use crate::error::check;
 use crate::fuzzy::grid::GridFls;
-use crate::Error;
-use alloc::{boxed::Box, format, vec::Vec};
+use alloc::{boxed::Box, vec::Vec};
 
 /// u = Psi-hat(E)^T Theta-hat (eq. 14) with Theta-hat' = -Gamma Psi-hat E1 (eq. 16),
 /// E1 = B^T P E, B = [0 .. 0 b-hat]^T; the fuzzy system's inputs are the tracking errors
@@ -22,6 +22,8 @@ pub struct AdaptiveFuzzyController {
     gamma: Vec<f64>,
     theta0: Vec<f64>,
     theta: Vec<f64>,
+    /// The adaptation law's robust modification (pure gradient by default).
+    adaptation: Adaptation,
     last_e1: f64,
     last_v: f64,
     /// Scratch for the firing rules (2^p entries), so that a step never allocates.
@@ -36,14 +38,7 @@ impl AdaptiveFuzzyController {
         let r = fls.n_rules();
         check_spd("p", &p, n)?;
         check::positive("b_hat", b_hat)?;
-        let gamma = match gamma.len() {
-            1 => alloc::vec![gamma[0]; r],
-            k if k == r => gamma,
-            k => return Err(Error::new("gamma", format!("must have 1 or {r} (one per rule) values, got {k}"))),
-        };
-        if let Some(i) = gamma.iter().position(|g| !(g.is_finite() && *g > 0.0)) {
-            return Err(Error::new("gamma", format!("must be > 0, got {} (rule {i})", gamma[i])));
-        }
+        let gamma = check_gamma(gamma, r, "rule")?;
         check::len("theta0", &theta0, r)?;
         check::all_finite("theta0", &theta0)?;
         let e1_weights = (0..n).map(|j| b_hat * p[(n - 1) * n + j]).collect();
@@ -54,12 +49,24 @@ impl AdaptiveFuzzyController {
             gamma,
             theta: theta0.clone(),
             theta0,
+            adaptation: Adaptation::pure(),
             last_e1: 0.0,
             last_v: 0.0,
             idx: alloc::vec![0; fls.n_active()],
             w: alloc::vec![0.0; fls.n_active()],
             fls,
         })
+    }
+
+    /// A robust modification of eq. (16) (validated against Theta-hat(0)); see
+    /// [`Modification`].
+    pub fn with_modification(mut self, m: Modification) -> crate::Result<Self> {
+        self.adaptation = Adaptation::new(m, self.theta.len(), &self.theta0)?;
+        Ok(self)
+    }
+
+    pub fn modification(&self) -> &Modification {
+        self.adaptation.modification()
     }
 
     pub fn fls(&self) -> &GridFls {
@@ -98,11 +105,15 @@ impl Controller for AdaptiveFuzzyController {
     fn evaluate(&mut self, input: &StepInput<'_>, theta_dot: &mut [f64]) -> crate::Result<f64> {
         self.fls.active(input.e, &mut self.idx, &mut self.w)?;
         let e1 = self.monitors(input.e);
+        let g = self.adaptation.gradient_e1(e1);
         theta_dot.iter_mut().for_each(|v| *v = 0.0);
         let mut u = 0.0;
         for (&l, &w) in self.idx.iter().zip(&self.w) {
             u += w * self.theta[l];
-            theta_dot[l] -= self.gamma[l] * w * e1;
+            theta_dot[l] -= self.gamma[l] * w * g;
+        }
+        if !self.adaptation.is_pure() {
+            self.adaptation.modify_rate(&self.theta, &self.gamma, e1, theta_dot);
         }
         Ok(u)
     }
@@ -112,13 +123,28 @@ impl Controller for AdaptiveFuzzyController {
         self.fls.active(input.e, &mut self.idx, &mut self.w)?;
         let e1 = self.monitors(input.e);
         let mut u = 0.0;
-        for (&l, &w) in self.idx.iter().zip(&self.w) {
-            u += w * self.theta[l];
-        }
         // Algorithm 1, steps 5-6: Theta-hat += Ts * (-Gamma Psi-hat E1), after u (eq. 14).
-        let s = -e1 * ts;
-        for (&l, &w) in self.idx.iter().zip(&self.w) {
-            self.theta[l] += self.gamma[l] * w * s;
+        if self.adaptation.is_pure() {
+            // One pass: each firing rule's consequent enters u, then moves. The firing rules are
+            // distinct cells of the grid (a repeated index can only carry weight 0), so u sees
+            // every consequent before its update.
+            let s = -e1 * ts;
+            for (&l, &w) in self.idx.iter().zip(&self.w) {
+                let th = self.theta[l];
+                u += w * th;
+                self.theta[l] = th + self.gamma[l] * w * s;
+            }
+        } else {
+            for (&l, &w) in self.idx.iter().zip(&self.w) {
+                u += w * self.theta[l];
+            }
+            // leakage at the current Theta-hat, the (sparse) gradient step, then projection.
+            self.adaptation.leak(&mut self.theta, &self.gamma, e1, ts);
+            let s = -self.adaptation.gradient_e1(e1) * ts;
+            for (&l, &w) in self.idx.iter().zip(&self.w) {
+                self.theta[l] += self.gamma[l] * w * s;
+            }
+            self.adaptation.project(&mut self.theta);
         }
         Ok(u)
     }
@@ -133,6 +159,9 @@ impl Controller for AdaptiveFuzzyController {
         self.theta.copy_from_slice(&self.theta0);
         self.last_e1 = 0.0;
         self.last_v = 0.0;
+    }
+    fn constrain(&self, theta: &mut [f64]) {
+        self.adaptation.project(theta);
     }
     fn box_clone(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
@@ -176,6 +205,39 @@ mod tests {
         for l in 0..25 {
             assert!((rate[l] + 10.0 * psi[l] * e1).abs() < 1e-15);
         }
+    }
+
+    #[test]
+    fn modifications_change_rate_and_step_as_documented() {
+        let e = [0.13, -0.4];
+        let input = StepInput { t: 0.0, y: &[0.0, 0.0], reference: &[0.0; 3], e: &e };
+        let mut pure_rate = vec![0.0; 25];
+        ctl().evaluate(&input, &mut pure_rate).unwrap();
+        // sigma: rate - sigma gamma theta (theta = 0.1 everywhere, gamma = 10)
+        let mut c = ctl().with_modification(Modification::Sigma { sigma: 0.5 }).unwrap();
+        let mut rate = vec![0.0; 25];
+        c.evaluate(&input, &mut rate).unwrap();
+        for l in 0..25 {
+            assert!((rate[l] - (pure_rate[l] - 0.5 * 10.0 * 0.1)).abs() < 1e-14, "rule {l}");
+        }
+        // pure step = theta + ts * pure rate; sigma step adds the leak at the old theta
+        let mut p = ctl();
+        p.step(&input, 1e-3).unwrap();
+        c.step(&input, 1e-3).unwrap();
+        for l in 0..25 {
+            assert!((c.params()[l] - (p.params()[l] - 1e-3 * 0.5 * 10.0 * 0.1)).abs() < 1e-15);
+        }
+        // ball projection: one huge step lands on the sphere
+        let mut b = ctl().with_modification(Modification::BallProjection { radius: 1.0 }).unwrap();
+        b.step(&input, 10.0).unwrap();
+        let n: f64 = b.params().iter().map(|v| v * v).sum::<f64>().sqrt();
+        assert!((n - 1.0).abs() < 1e-12, "{n}");
+        // dead zone wider than |E1|: no adaptation at all
+        let mut d = ctl().with_modification(Modification::DeadZone { width: 10.0 }).unwrap();
+        d.step(&input, 1e-3).unwrap();
+        assert!(d.params().iter().all(|&v| v == 0.1));
+        let err = ctl().with_modification(Modification::BallProjection { radius: 0.1 }).unwrap_err().to_string();
+        assert!(err.starts_with("theta0: lies outside the projection ball: ||theta0|| = 0.5") && err.ends_with("> radius = 0.1"), "{err}");
     }
 
     #[test]

@@ -6,15 +6,17 @@
 //! Theta-hat' = -Gamma Psi-hat E1 (eq. 16) with E1 = B^T P E, exactly as in
 //! [`AdaptiveFuzzyController`](super::AdaptiveFuzzyController). At Theta-hat(0) = the rule
 //! constants the controller's output equals the system's weighted-average output.
-//! Where no rule fires, Psi-hat = 0: u = 0 and Theta-hat does not move.
+//! Where no rule fires, Psi-hat = 0: u = 0 and Theta-hat does not move. The robust
+//! modifications of [`Modification`] apply as to the grid controller.
 
+use super::adaptation::{check_gamma, Adaptation, Modification};
 use super::linalg::{check_spd, quad_form};
 use super::{Controller, StepInput};
 use crate::error::check;
 use crate::fuzzy::bridge::rule_constants;
 use crate::fuzzy::{Engine, Workspace};
 use crate::Error;
-use alloc::{boxed::Box, format, vec::Vec};
+use alloc::{boxed::Box, vec::Vec};
 
 #[derive(Clone, Debug)]
 pub struct AdaptiveGeneralController {
@@ -26,6 +28,7 @@ pub struct AdaptiveGeneralController {
     theta0: Vec<f64>,
     theta: Vec<f64>,
     psi: Vec<f64>,
+    adaptation: Adaptation,
     last_e1: f64,
     last_v: f64,
 }
@@ -43,20 +46,23 @@ impl AdaptiveGeneralController {
         }
         check_spd("p", &p, n)?;
         check::positive("b_hat", b_hat)?;
-        let gamma = match gamma.len() {
-            1 => alloc::vec![gamma[0]; r],
-            k if k == r => gamma,
-            k => return Err(Error::new("gamma", format!("must have 1 or {r} (one per rule) values, got {k}"))),
-        };
-        if let Some(i) = gamma.iter().position(|g| !(g.is_finite() && *g > 0.0)) {
-            return Err(Error::new("gamma", format!("must be > 0, got {} (rule {i})", gamma[i])));
-        }
+        let gamma = check_gamma(gamma, r, "rule")?;
         let theta0 = theta0.unwrap_or(constants);
         check::len("theta0", &theta0, r)?;
         check::all_finite("theta0", &theta0)?;
         let e1_weights = (0..n).map(|j| b_hat * p[(n - 1) * n + j]).collect();
         let ws = engine.workspace();
-        Ok(AdaptiveGeneralController { ws, p, e1_weights, gamma, theta: theta0.clone(), theta0, psi: alloc::vec![0.0; r], engine, last_e1: 0.0, last_v: 0.0 })
+        Ok(AdaptiveGeneralController { ws, p, e1_weights, gamma, theta: theta0.clone(), theta0, psi: alloc::vec![0.0; r], adaptation: Adaptation::pure(), engine, last_e1: 0.0, last_v: 0.0 })
+    }
+
+    /// A robust modification of eq. (16) (validated against Theta-hat(0)); see [`Modification`].
+    pub fn with_modification(mut self, m: Modification) -> crate::Result<Self> {
+        self.adaptation = Adaptation::new(m, self.theta.len(), &self.theta0)?;
+        Ok(self)
+    }
+
+    pub fn modification(&self) -> &Modification {
+        self.adaptation.modification()
     }
 
     pub fn engine(&self) -> &Engine {
@@ -67,7 +73,7 @@ impl AdaptiveGeneralController {
     }
 
     /// Psi-hat at `e` into `out` (length n_rules).
-    pub fn regressor(&mut self, e: &[f64], out: &mut [f64]) -> crate::Result<()> {
+    pub fn regressor_at(&mut self, e: &[f64], out: &mut [f64]) -> crate::Result<()> {
         self.update_psi(e)?;
         out.copy_from_slice(&self.psi);
         Ok(())
@@ -101,10 +107,14 @@ impl Controller for AdaptiveGeneralController {
     fn evaluate(&mut self, input: &StepInput<'_>, theta_dot: &mut [f64]) -> crate::Result<f64> {
         self.update_psi(input.e)?;
         let e1 = self.monitors(input.e);
+        let g = self.adaptation.gradient_e1(e1);
         let mut u = 0.0;
-        for l in 0..self.psi.len() {
+        for (l, rate) in theta_dot.iter_mut().enumerate().take(self.psi.len()) {
             u += self.psi[l] * self.theta[l];
-            theta_dot[l] = -self.gamma[l] * self.psi[l] * e1;
+            *rate = -self.gamma[l] * self.psi[l] * g;
+        }
+        if !self.adaptation.is_pure() {
+            self.adaptation.modify_rate(&self.theta, &self.gamma, e1, theta_dot);
         }
         Ok(u)
     }
@@ -112,11 +122,20 @@ impl Controller for AdaptiveGeneralController {
         self.update_psi(input.e)?;
         let e1 = self.monitors(input.e);
         let u: f64 = self.psi.iter().zip(&self.theta).map(|(a, b)| a * b).sum();
-        let s = -e1 * ts;
-        for l in 0..self.psi.len() {
-            self.theta[l] += self.gamma[l] * self.psi[l] * s;
+        // leakage at the current Theta-hat, the gradient step, then projection (no-ops when pure)
+        self.adaptation.leak(&mut self.theta, &self.gamma, e1, ts);
+        let s = -self.adaptation.gradient_e1(e1) * ts;
+        for (l, th) in self.theta.iter_mut().enumerate() {
+            *th += self.gamma[l] * self.psi[l] * s;
         }
+        self.adaptation.project(&mut self.theta);
         Ok(u)
+    }
+    fn regressor(&self) -> &[f64] {
+        &self.psi
+    }
+    fn constrain(&self, theta: &mut [f64]) {
+        self.adaptation.project(theta);
     }
     fn e1(&self) -> f64 {
         self.last_e1
@@ -201,7 +220,7 @@ mod tests {
         for l in 0..25 {
             assert!((general.params()[l] - fast.params()[map[l]]).abs() < 1e-9);
         }
-        general.regressor(&[0.1, -0.3], &mut psi).unwrap();
+        general.regressor_at(&[0.1, -0.3], &mut psi).unwrap();
         assert!((psi.iter().sum::<f64>() - 1.0).abs() < 1e-12);
         let mut rate = vec![0.0; 25];
         general.reset();
@@ -225,7 +244,18 @@ mod tests {
         let err = AdaptiveGeneralController::new(e.clone(), vec![1.0], 1.0, vec![1.0], None).unwrap_err();
         assert_eq!(err.to_string(), "p: must be 2x2 (4 values), got 1");
         let err = AdaptiveGeneralController::new(e.clone(), vec![1.0, 0.0, 0.0, 1.0], 1.0, vec![1.0, 2.0], None).unwrap_err();
-        assert_eq!(err.to_string(), "gamma: must have 1 or 25 (one per rule) values, got 2");
+        assert!(err.to_string().starts_with("gamma: must have 1 or 25"), "{err}");
+        // a modification applies as to the grid controller: sigma leakage pulls Theta-hat to 0
+        let mut c = AdaptiveGeneralController::new(e.clone(), vec![1.0, 0.0, 0.0, 1.0], 1.0, vec![1.0], None)
+            .unwrap()
+            .with_modification(Modification::Sigma { sigma: 0.5 })
+            .unwrap();
+        let input = StepInput { t: 0.0, y: &[0.0, 0.0], reference: &[0.0; 3], e: &[0.0, 0.0] };
+        let before: Vec<f64> = c.params().to_vec();
+        c.step(&input, 0.1).unwrap();
+        for (a, b) in c.params().iter().zip(&before) {
+            assert!((a - b * (1.0 - 0.5 * 0.1)).abs() < 1e-12, "{a} vs {b}");
+        }
         let err = AdaptiveGeneralController::new(e, vec![1.0, 0.0, 0.0, 1.0], 1.0, vec![1.0], Some(vec![0.0; 3])).unwrap_err();
         assert_eq!(err.to_string(), "theta0: must have 25 elements, got 3");
     }

@@ -1,12 +1,16 @@
 //! Controllers and their adaptation laws.
 
+pub mod adaptation;
 pub mod adaptive_fuzzy;
 pub mod adaptive_general;
 pub mod baselines;
 pub mod linalg;
+pub mod regressor_adaptive;
 
+pub use adaptation::{Adaptation, Modification};
 pub use adaptive_fuzzy::AdaptiveFuzzyController;
 pub use adaptive_general::AdaptiveGeneralController;
+pub use regressor_adaptive::RegressorAdaptiveController;
 
 use alloc::boxed::Box;
 
@@ -40,6 +44,15 @@ pub trait Controller: Send {
     fn e1(&self) -> f64;
     /// The controller's Lyapunov monitor at the last evaluation.
     fn lyapunov(&self) -> f64;
+    /// The regressor Psi at the last evaluation, for the persistent-excitation monitor (Remark 1);
+    /// empty for controllers that do not expose one (the loop then logs none).
+    fn regressor(&self) -> &[f64] {
+        &[]
+    }
+    /// Continuous mode: bring integrated parameters back onto the adaptation law's constraint set
+    /// after each RK4 step (projection modifications; a no-op otherwise). The projected rate keeps
+    /// Theta-hat on the set in exact arithmetic; this removes the integration error.
+    fn constrain(&self, _theta: &mut [f64]) {}
     /// Back to the initial parameters.
     fn reset(&mut self);
     fn box_clone(&self) -> Box<dyn Controller>;

@@ -2,11 +2,13 @@
 //! a scalar disturbance d whose entry point each model documents.
 
 pub mod cartpole;
+pub mod companion;
 pub mod dc_motor;
 pub mod friction;
 pub mod pendulum;
 
 pub use cartpole::CartPole;
+pub use companion::{CompanionPlant, Nonlinearity};
 pub use dc_motor::DcMotor;
 pub use friction::{Friction, LuGreFriction, StribeckFriction, TanhFriction};
 pub use pendulum::Pendulum;
