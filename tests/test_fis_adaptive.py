@@ -66,3 +66,32 @@ def test_modifications_apply_to_the_general_controller():
     box = _core.Modification.box_projection(lower=[-0.5], upper=[0.5])
     with pytest.raises(_core.ParameterError, match="theta0"):
         AdaptiveGeneralController(system=system, p=np.eye(2), b_hat=1.0, gamma=1.0, modification=box)
+
+
+def test_experiment_file_with_a_fis_controller(tmp_path):
+    from importlib import resources
+
+    from adaptfuzz import io, simulate
+    from adaptfuzz.config import ConfigError
+
+    base = Experiment.load("paper")
+    grid_ctl = base.built.controller.controller
+    io.write_fis(system_from_grid(grid_ctl.fls, grid_ctl.theta0), tmp_path / "ctl.fis")
+    text = resources.files("adaptfuzz").joinpath("experiments/paper.toml").read_text()
+    head, rest = text.split("[controller]", 1)
+    tail = rest[rest.index("[controller.design]"):]
+    tail = tail[: tail.index("[controller.fuzzy]")] + tail[tail.index("[simulation]"):]
+    toml = head + '[controller]\ntype = "adaptive-general"\nsystem = "ctl.fis"\ngamma = 3000.0\n' + tail
+    toml = toml.replace("t_end = 20.0", "t_end = 2.0").replace("steady_from = 5.0", "steady_from = 1.0")
+    (tmp_path / "exp.toml").write_text(toml)
+    r = simulate(Experiment.load(str(tmp_path / "exp.toml")))
+    ref = simulate(base.with_overrides({"simulation.t_end": 2.0, "metrics.steady_from": 1.0}))
+    assert r.status == ref.status == "ok"
+    np.testing.assert_allclose(r.u, ref.u, rtol=0, atol=1e-9 * max(1.0, np.abs(ref.u).max()))
+    (tmp_path / "bad.toml").write_text(toml.replace('system = "ctl.fis"', 'system = "missing.fis"'))
+    with pytest.raises(ConfigError, match="controller.system: cannot read"):
+        Experiment.load(str(tmp_path / "bad.toml")).built
+    (tmp_path / "ctl2.fis").write_text("[System]\nType='fancy'\n")
+    (tmp_path / "bad2.toml").write_text(toml.replace('system = "ctl.fis"', 'system = "ctl2.fis"'))
+    with pytest.raises(ConfigError, match=r"controller.system: .*ctl2.fis:2: Type: expected"):
+        Experiment.load(str(tmp_path / "bad2.toml")).built
