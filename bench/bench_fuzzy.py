@@ -12,7 +12,7 @@ are compared with adaptfuzz's on the same rows (max |difference|).
 The peers' numpy pins differ from ours, so they run in a separate interpreter:
     python3 -m venv /tmp/fuzzpeers
     /tmp/fuzzpeers/bin/pip install scikit-fuzzy==0.5.0 simpful==2.12.0 pyfuzzylite==8.0.6 scipy networkx packaging
-    python3 bench/bench_fuzzy.py --peers-python /tmp/fuzzpeers/bin/python --out bench/RESULTS-fuzzy.md
+    python3 bench/bench_fuzzy.py --peers-python /tmp/fuzzpeers/bin/python 
 """
 
 from __future__ import annotations
@@ -228,7 +228,7 @@ def fmt_time(s):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--peers-python", help="interpreter with scikit-fuzzy, simpful, pyfuzzylite (skipped if absent)")
-    ap.add_argument("--out", default=None, help="markdown file for the results")
+    ap.add_argument("--out", default=None, help="markdown file for the results (default: its section of bench/RESULTS.md)")
     ap.add_argument("--compare", type=int, default=500, help="rows on which outputs are compared")
     ap.add_argument("--batch", type=int, default=1_000_000, help="rows of the batch timings")
     ap.add_argument("--no-core", action="store_true", help="skip the criterion bench")
@@ -254,24 +254,24 @@ def main(argv=None):
         else:
             peer_note = f"peers failed: {r.stderr.strip()[-500:]}"
     core = {} if args.no_core else core_bench(root)
-    lines = ["# Fuzzy systems: adaptfuzz against scikit-fuzzy, simpful and pyfuzzylite", "",
+    lines = ["## Fuzzy systems: adaptfuzz against scikit-fuzzy, simpful and pyfuzzylite", "",
              f"Machine: {platform.machine()}, {os.cpu_count()} cores, {platform.platform()}, Python {platform.python_version()}. "
              f"Date: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}. Shared machine: figures are noisy, compare within one run.", "",
              "System: the paper's 2 inputs x 5 triangles, 25 rules (Table 1). `ts`: product AND, weighted average of constants. "
              "`mamdani`: min AND, min implication, max aggregation, centroid (resolution 100; scikit-fuzzy 101-point universe; simpful 1000 subdivisions).", "",
-             "Reproduce: `python3 bench/bench_fuzzy.py --peers-python /tmp/fuzzpeers/bin/python --out bench/RESULTS-fuzzy.md` (the docstring says how to make the venv).", ""]
+             "Reproduce: `python3 bench/bench_fuzzy.py --peers-python /tmp/fuzzpeers/bin/python ` (the docstring says how to make the venv).", ""]
     if core:
-        lines += ["## Core (Rust, criterion, `cargo bench -p adaptfuzz-core --bench fuzzy_eval`)", "", "| benchmark | median per evaluation |", "|---|---|"]
+        lines += ["### Core (Rust, criterion, `cargo bench -p adaptfuzz-core --bench fuzzy_eval`)", "", "| benchmark | median per evaluation |", "|---|---|"]
         lines += [f"| {k} | {v} |" for k, v in core.items()]
         lines += [""]
     ref = {"ts": np.array(results["adaptfuzz FuzzySystem/ts"]["y"]), "mamdani": np.array(results["adaptfuzz FuzzySystem/mamdani"]["y"])}
-    lines += ["## From Python", "", "| engine / system | one evaluation | batch (rows/s) | max abs diff vs adaptfuzz |", "|---|---|---|---|"]
+    lines += ["### From Python", "", "| engine / system | one evaluation | batch (rows/s) | max abs diff vs adaptfuzz |", "|---|---|---|---|"]
     for k, v in sorted(results.items(), key=lambda kv: (kv[0].split("/")[1], kv[1]["single"])):
         kind = k.split("/")[1]
         d = np.nanmax(np.abs(np.array(v["y"]) - ref[kind]))
         lines.append(f"| {k} | {fmt_time(v['single'])} | {v['batch_rows_per_s']:.3g} | {d:.2g} |")
     g, f = results["adaptfuzz GridFls/ts"], results["adaptfuzz FuzzySystem/ts"]
-    lines += ["", "## Targets of issue 3", "",
+    lines += ["", "### Targets of issue 3", "",
               f"- core, grid system: {core.get('paper_25_rules/grid_fls', 'n/a')} per evaluation (target <= 30 ns)",
               f"- core, general engine of the same size: {core.get('paper_25_rules/general_weighted_average', 'n/a')} (target <= 500 ns)",
               f"- Python, one evaluation: FuzzySystem {fmt_time(f['single'])}, GridFls {fmt_time(g['single'])} (target <= 2 us)",
@@ -282,6 +282,11 @@ def main(argv=None):
     print(text)
     if args.out:
         Path(args.out).write_text(text)
+    else:
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        from results import write_section
+
+        write_section("bench_fuzzy", text)
     return 0
 
 

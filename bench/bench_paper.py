@@ -121,16 +121,10 @@ def main():
         "```",
         "",
     ]
-    # RESULTS.md holds one section per benchmark script; this one rewrites its own section only.
-    begin, end = "<!-- bench_paper: begin -->", "<!-- bench_paper: end -->"
-    section = begin + "\n" + "\n".join(lines) + "\n" + end
-    path = HERE / "RESULTS.md"
-    old = path.read_text() if path.exists() else ""
-    if begin in old and end in old:
-        text = old[: old.index(begin)] + section + old[old.index(end) + len(end):]
-    else:
-        text = section + "\n\n" + old
-    path.write_text(text)
+    from results import write_section
+
+    section = "\n".join(lines)
+    write_section("bench_paper", section)
     print(section)
 
 
