@@ -2,10 +2,11 @@
 
 use adaptfuzz_core::control::{AdaptiveFuzzyController, Controller, StepInput};
 use adaptfuzz_core::fuzzy::{GridFls, TNorm, TriangularPartition};
-use adaptfuzz_core::plant::{Pendulum, StribeckFriction};
+use adaptfuzz_core::plant::{Friction, Pendulum, StribeckFriction};
 use adaptfuzz_core::sim::{simulate, Actuator, Sensor, Settings, Signal};
-use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::f64::consts::PI;
+use std::hint::black_box;
 
 fn paper_controller() -> AdaptiveFuzzyController {
     let fls = GridFls::new(
@@ -20,7 +21,7 @@ fn paper_controller() -> AdaptiveFuzzyController {
 }
 
 fn paper_setup() -> (Pendulum, Signal, Signal, Settings) {
-    let plant = Pendulum::new(1.0, 0.1, 0.5, 9.8, Some(StribeckFriction::new(0.01, 0.005, 0.005, 0.1).unwrap())).unwrap();
+    let plant = Pendulum::new(1.0, 0.1, 0.5, 9.8, Some(Friction::Stribeck(StribeckFriction::new(0.01, 0.005, 0.005, 0.1).unwrap()))).unwrap();
     let reference = Signal::Sine { amplitude: PI / 6.0, omega: 1.0, phase: 0.0, offset: 0.0 };
     let disturbance = Signal::Sum(vec![
         Signal::Sine { amplitude: 0.5, omega: 2.0, phase: 0.0, offset: 0.0 },

@@ -5,7 +5,8 @@
 use adaptfuzz_core::fuzzy::defuzzifier::WeightedKind;
 use adaptfuzz_core::fuzzy::engine::{Activation, EngineSpec, InputSpec, OutputSpec, RuleBlockSpec, TermSpec};
 use adaptfuzz_core::fuzzy::{bridge, rule, Defuzzifier, Engine, SNorm, TNorm};
-use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use std::hint::black_box;
 
 const LABELS: [&str; 5] = ["NL", "NS", "Z", "PS", "PL"];
 const TABLE1: &str = "e2\\e1 NL NS Z PS PL\nPL Z PL PL PL PL\nPS NL Z PS PL PL\nZ NL NS Z PS PL\nNS NL NL NS Z PL\nNL NL NL NL NL Z\n";
