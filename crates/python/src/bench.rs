@@ -213,6 +213,13 @@ struct CallbackPlant {
     dim: usize,
 }
 
+impl Clone for CallbackPlant {
+    /// A new reference to the same callable (taking the GIL for the reference count).
+    fn clone(&self) -> Self {
+        CallbackPlant { f: Python::attach(|py| self.f.clone_ref(py)), dim: self.dim }
+    }
+}
+
 impl Plant for CallbackPlant {
     fn dim(&self) -> usize {
         self.dim
@@ -231,9 +238,6 @@ impl Plant for CallbackPlant {
             Python::attach(|py| e.print(py));
             dx.iter_mut().for_each(|v| *v = f64::NAN);
         }
-    }
-    fn box_clone(&self) -> Box<dyn Plant> {
-        Box::new(CallbackPlant { f: Python::attach(|py| self.f.clone_ref(py)), dim: self.dim })
     }
 }
 

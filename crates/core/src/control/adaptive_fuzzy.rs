@@ -5,7 +5,7 @@ use super::linalg::{check_spd, quad_form};
 use super::{Controller, StepInput};
 use crate::error::check;
 use crate::fuzzy::grid::GridFls;
-use alloc::{boxed::Box, vec::Vec};
+use alloc::vec::Vec;
 
 /// u = Psi-hat(E)^T Theta-hat (eq. 14) with Theta-hat' = -Gamma Psi-hat E1 (eq. 16),
 /// E1 = B^T P E, B = [0 .. 0 b-hat]^T; the fuzzy system's inputs are the tracking errors
@@ -162,9 +162,6 @@ impl Controller for AdaptiveFuzzyController {
     }
     fn constrain(&self, theta: &mut [f64]) {
         self.adaptation.project(theta);
-    }
-    fn box_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
     }
 }
 

@@ -16,7 +16,7 @@ use crate::error::check;
 use crate::fuzzy::bridge::rule_constants;
 use crate::fuzzy::{Engine, Workspace};
 use crate::Error;
-use alloc::{boxed::Box, vec::Vec};
+use alloc::vec::Vec;
 
 #[derive(Clone, Debug)]
 pub struct AdaptiveGeneralController {
@@ -148,9 +148,6 @@ impl Controller for AdaptiveGeneralController {
         self.ws = self.engine.workspace();
         self.last_e1 = 0.0;
         self.last_v = 0.0;
-    }
-    fn box_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
     }
 }
 

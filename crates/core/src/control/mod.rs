@@ -30,20 +30,32 @@ pub struct StepInput<'a> {
 /// A feedback controller, possibly adaptive, with its adaptive parameters Theta-hat exposed so
 /// that the loop can either hold them (sampled-data mode, [`step`](Controller::step)) or
 /// integrate them with the plant (continuous mode, [`evaluate`](Controller::evaluate)).
-pub trait Controller: Send {
-    /// The adapted parameters Theta-hat (empty for a fixed controller).
-    fn params(&self) -> &[f64];
-    fn params_mut(&mut self) -> &mut [f64];
+pub trait Controller: Send + ControllerClone {
+    /// The adapted parameters Theta-hat (empty, the default, for a fixed controller).
+    fn params(&self) -> &[f64] {
+        &[]
+    }
+    fn params_mut(&mut self) -> &mut [f64] {
+        &mut []
+    }
     /// Control output at the current parameters, and the adaptation law's rate
     /// Theta-hat' into `theta_dot` (length `params().len()`). Updates the monitors.
     fn evaluate(&mut self, input: &StepInput<'_>, theta_dot: &mut [f64]) -> crate::Result<f64>;
     /// One control period of sampled-data operation (Algorithm 1, steps 3-6): the output at
-    /// the current parameters, then Theta-hat <- Theta-hat + Ts Theta-hat'.
-    fn step(&mut self, input: &StepInput<'_>, ts: f64) -> crate::Result<f64>;
-    /// E1 = B^T P E at the last evaluation (0 for controllers without one).
-    fn e1(&self) -> f64;
-    /// The controller's Lyapunov monitor at the last evaluation.
-    fn lyapunov(&self) -> f64;
+    /// the current parameters, then Theta-hat <- Theta-hat + Ts Theta-hat'. The default serves
+    /// controllers without parameters (the output only); adaptive controllers override it.
+    fn step(&mut self, input: &StepInput<'_>, _ts: f64) -> crate::Result<f64> {
+        debug_assert!(self.params().is_empty(), "an adaptive controller must implement step");
+        self.evaluate(input, &mut [])
+    }
+    /// E1 = B^T P E at the last evaluation (0, the default, for controllers without one).
+    fn e1(&self) -> f64 {
+        0.0
+    }
+    /// The controller's Lyapunov monitor at the last evaluation (0 by default).
+    fn lyapunov(&self) -> f64 {
+        0.0
+    }
     /// The regressor Psi at the last evaluation, for the persistent-excitation monitor (Remark 1);
     /// empty for controllers that do not expose one (the loop then logs none).
     fn regressor(&self) -> &[f64] {
@@ -53,7 +65,18 @@ pub trait Controller: Send {
     /// after each RK4 step (projection modifications; a no-op otherwise). The projected rate keeps
     /// Theta-hat on the set in exact arithmetic; this removes the integration error.
     fn constrain(&self, _theta: &mut [f64]) {}
-    /// Back to the initial parameters.
-    fn reset(&mut self);
+    /// Back to the initial parameters (a no-op by default).
+    fn reset(&mut self) {}
+}
+
+/// A boxed copy of a controller (a simulation works on a copy); implemented for every `Clone`
+/// controller.
+pub trait ControllerClone {
     fn box_clone(&self) -> Box<dyn Controller>;
+}
+
+impl<T: Controller + Clone + 'static> ControllerClone for T {
+    fn box_clone(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
 }

@@ -15,7 +15,7 @@ use super::{Controller, StepInput};
 use crate::error::check;
 use crate::plant::Nonlinearity;
 use crate::Error;
-use alloc::{boxed::Box, format, vec::Vec};
+use alloc::{format, vec::Vec};
 
 #[derive(Clone, Debug)]
 pub struct RegressorAdaptiveController {
@@ -229,9 +229,6 @@ impl Controller for RegressorAdaptiveController {
     }
     fn constrain(&self, theta: &mut [f64]) {
         self.adaptation.project(theta);
-    }
-    fn box_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
     }
 }
 

@@ -3,7 +3,7 @@
 use super::{Friction, Plant};
 use crate::error::check;
 use crate::Error;
-use alloc::{boxed::Box, format, vec::Vec};
+use alloc::{format, vec::Vec};
 #[cfg(not(feature = "std"))]
 use num_traits::Float;
 
@@ -117,9 +117,6 @@ impl Plant for CartPole {
         }
     }
 
-    fn box_clone(&self) -> Box<dyn Plant> {
-        Box::new(self.clone())
-    }
 }
 
 #[cfg(test)]

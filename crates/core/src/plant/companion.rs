@@ -3,7 +3,7 @@
 use super::Plant;
 use crate::error::check;
 use crate::Error;
-use alloc::{boxed::Box, format, string::String, vec::Vec};
+use alloc::{format, string::String, vec::Vec};
 #[cfg(not(feature = "std"))]
 use num_traits::Float;
 
@@ -135,9 +135,6 @@ impl Plant for CompanionPlant {
         dx[n - 1] = f;
     }
 
-    fn box_clone(&self) -> Box<dyn Plant> {
-        Box::new(self.clone())
-    }
 }
 
 #[cfg(test)]

@@ -3,7 +3,6 @@
 
 use super::{Friction, Plant};
 use crate::error::check;
-use alloc::boxed::Box;
 #[cfg(not(feature = "std"))]
 use num_traits::Float;
 
@@ -85,9 +84,6 @@ impl Plant for DcMotor {
         }
     }
 
-    fn box_clone(&self) -> Box<dyn Plant> {
-        Box::new(self.clone())
-    }
 }
 
 #[cfg(test)]

@@ -2,7 +2,6 @@
 
 use super::{Friction, Plant};
 use crate::error::check;
-use alloc::boxed::Box;
 #[cfg(not(feature = "std"))]
 use num_traits::Float;
 
@@ -75,9 +74,6 @@ impl Plant for Pendulum {
         }
     }
 
-    fn box_clone(&self) -> Box<dyn Plant> {
-        Box::new(self.clone())
-    }
 }
 
 #[cfg(test)]

@@ -78,27 +78,11 @@ impl FeedbackLinearization {
 }
 
 impl Controller for FeedbackLinearization {
-    fn params(&self) -> &[f64] {
-        &[]
-    }
-    fn params_mut(&mut self) -> &mut [f64] {
-        &mut []
-    }
     fn evaluate(&mut self, input: &StepInput<'_>, _theta_dot: &mut [f64]) -> crate::Result<f64> {
         self.law(input)
     }
     fn step(&mut self, input: &StepInput<'_>, _ts: f64) -> crate::Result<f64> {
         self.law(input)
-    }
-    fn e1(&self) -> f64 {
-        0.0
-    }
-    fn lyapunov(&self) -> f64 {
-        0.0
-    }
-    fn reset(&mut self) {}
-    fn box_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
     }
 }
 

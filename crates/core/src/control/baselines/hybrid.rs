@@ -4,7 +4,6 @@
 
 use super::Lqr;
 use crate::control::{AdaptiveFuzzyController, Controller, StepInput};
-use alloc::boxed::Box;
 
 /// u = Psi-hat(E)^T Theta-hat + u_lin, Theta-hat' = -Gamma Psi-hat E1 (eqs. 14, 16), with u_lin
 /// the output of a fixed linear law ([`Lqr`]: -(kp e1 + kd e2) for a PD). Theta-hat, E1 and the
@@ -49,9 +48,6 @@ impl Controller for Hybrid {
     }
     fn reset(&mut self) {
         self.fls.reset();
-    }
-    fn box_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
     }
 }
 

@@ -6,7 +6,7 @@ use super::{wrap_angle, MAX_STATES};
 use crate::control::{Controller, StepInput};
 use crate::error::check;
 use crate::Error;
-use alloc::{boxed::Box, format, vec::Vec};
+use alloc::{format, vec::Vec};
 
 /// u = -K . s + u0 + F . r, with r = [x*, x*', ..., x*^(n)] the reference and its derivatives
 /// (F empty: no feedforward; for a linearisation x^(n) = a . x + b u, F = [-a/b, 1/b] makes the
@@ -94,27 +94,11 @@ impl Lqr {
 }
 
 impl Controller for Lqr {
-    fn params(&self) -> &[f64] {
-        &[]
-    }
-    fn params_mut(&mut self) -> &mut [f64] {
-        &mut []
-    }
     fn evaluate(&mut self, input: &StepInput<'_>, _theta_dot: &mut [f64]) -> crate::Result<f64> {
         self.output(input)
     }
     fn step(&mut self, input: &StepInput<'_>, _ts: f64) -> crate::Result<f64> {
         self.output(input)
-    }
-    fn e1(&self) -> f64 {
-        0.0
-    }
-    fn lyapunov(&self) -> f64 {
-        0.0
-    }
-    fn reset(&mut self) {}
-    fn box_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
     }
 }
 

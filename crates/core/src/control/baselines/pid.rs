@@ -4,7 +4,7 @@ use super::need_errors;
 use crate::control::{Controller, StepInput};
 use crate::error::check;
 use crate::Error;
-use alloc::{boxed::Box, format};
+use alloc::format;
 
 /// u = sat(-(kp e1 + I + kd e2)), I' = ki e1 + (v - sat(v)) / tt, v = -(kp e1 + I + kd e2),
 /// sat clipping at +-u_max.
@@ -73,17 +73,8 @@ impl Controller for Pid {
         self.integral[0] += ts * rate;
         Ok(u)
     }
-    fn e1(&self) -> f64 {
-        0.0
-    }
-    fn lyapunov(&self) -> f64 {
-        0.0
-    }
     fn reset(&mut self) {
         self.integral[0] = 0.0;
-    }
-    fn box_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
     }
 }
 

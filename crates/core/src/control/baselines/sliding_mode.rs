@@ -4,7 +4,7 @@ use super::need_errors;
 use crate::control::{Controller, StepInput};
 use crate::error::check;
 use crate::Error;
-use alloc::{boxed::Box, format, vec::Vec};
+use alloc::{format, vec::Vec};
 
 /// Sliding surface s = e_n + lambda_{n-1} e_{n-1} + ... + lambda_1 e_1 and
 ///
@@ -62,12 +62,6 @@ impl SlidingMode {
 }
 
 impl Controller for SlidingMode {
-    fn params(&self) -> &[f64] {
-        &[]
-    }
-    fn params_mut(&mut self) -> &mut [f64] {
-        &mut []
-    }
     fn evaluate(&mut self, input: &StepInput<'_>, _theta_dot: &mut [f64]) -> crate::Result<f64> {
         self.law(input)
     }
@@ -84,9 +78,6 @@ impl Controller for SlidingMode {
     }
     fn reset(&mut self) {
         self.last_s = 0.0;
-    }
-    fn box_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
     }
 }
 

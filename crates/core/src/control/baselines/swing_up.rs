@@ -187,9 +187,6 @@ impl Controller for SwingUp {
         self.balancing = false;
         self.last_energy = 0.0;
     }
-    fn box_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
-    }
 }
 
 #[cfg(test)]

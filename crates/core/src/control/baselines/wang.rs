@@ -6,7 +6,7 @@ use crate::control::linalg::{check_spd, quad_form};
 use crate::control::{Controller, StepInput};
 use crate::error::check;
 use crate::Error;
-use alloc::{boxed::Box, format, vec::Vec};
+use alloc::{format, vec::Vec};
 #[cfg(not(feature = "std"))]
 use num_traits::Float;
 
@@ -251,9 +251,6 @@ impl Controller for WangController {
         self.last_e1 = 0.0;
         self.last_v = 0.0;
         self.supervising = false;
-    }
-    fn box_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
     }
 }
 
