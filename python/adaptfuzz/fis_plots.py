@@ -46,8 +46,9 @@ def variable_sets(system, name: str, path: str | Path | None = None, points: int
     ax.set_xlabel(name)
     ax.set_ylabel("membership")
     ax.set_title(f"{system.name}: {name}" + (f"  [crisp: {', '.join(crisp)}]" if crisp else ""))
-    if v.terms:
-        ax.legend(fontsize="small", ncol=min(len(v.terms), 5), loc="upper center", bbox_to_anchor=(0.5, -0.25))
+    drawn = len(ax.get_legend_handles_labels()[0])
+    if drawn:
+        ax.legend(fontsize="small", ncol=min(drawn, 5), loc="upper center", bbox_to_anchor=(0.5, -0.25))
     if path is not None:
         fig.savefig(path, dpi=120)
     return fig
