@@ -109,11 +109,12 @@ impl PyModification {
     fn e_modification(nu: f64) -> PyResult<Self> {
         checked(Modification::EModification { nu })
     }
-    /// No adaptation while |E1| <= width (continuous dead zone).
+    /// No adaptation while |E1| <= width (continuous dead zone); with tau_f > 0 (s) the zone and
+    /// the update act on E1 low-pass filtered with time constant tau_f (sampled-data mode only).
     #[staticmethod]
-    #[pyo3(signature = (*, width))]
-    fn dead_zone(width: f64) -> PyResult<Self> {
-        checked(Modification::DeadZone { width })
+    #[pyo3(signature = (*, width, tau_f = 0.0))]
+    fn dead_zone(width: f64, tau_f: f64) -> PyResult<Self> {
+        checked(Modification::DeadZone { width, tau_f })
     }
     fn __repr__(&self) -> String {
         format!("Modification({:?})", self.inner)

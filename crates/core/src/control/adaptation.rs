@@ -13,6 +13,10 @@
 //! - e-modification: tau - nu |E1| Gamma Theta.
 //! - dead zone of width e0 on E1: tau computed with E1 replaced by sign(E1) max(|E1| - e0, 0)
 //!   (the continuous dead zone, so that RK4 integrates a continuous right-hand side).
+//! - filtered dead zone (tau_f > 0, sampled-data only): the same on z, E1 low-pass filtered,
+//!   tau_f z' = E1 - z discretised with E1 held over each period (zero-order hold), so that z_k
+//!   depends on E1 up to the previous sample only: z_{k+1} = z_k + (1 - exp(-Ts/tau_f)) (E1_k - z_k),
+//!   update with sign(z_k) max(|z_k| - e0, 0). No sample's noise enters both Psi_k and z_k.
 
 use crate::error::check;
 use crate::Error;
@@ -37,8 +41,10 @@ pub enum Modification {
     SwitchingSigma { sigma: f64, threshold: f64 },
     /// Leakage proportional to |E1| (Narendra & Annaswamy).
     EModification { nu: f64 },
-    /// No adaptation while |E1| <= width (e0).
-    DeadZone { width: f64 },
+    /// No adaptation while |E1| <= width (e0). With `tau_f` > 0 (s) the zone and the update act
+    /// on E1 low-pass filtered with time constant tau_f (sampled-data mode only); 0 is the plain
+    /// dead zone on E1.
+    DeadZone { width: f64, tau_f: f64 },
 }
 
 impl Modification {
@@ -79,8 +85,9 @@ impl Modification {
             Modification::EModification { nu } => {
                 check::non_negative("nu", *nu)?;
             }
-            Modification::DeadZone { width } => {
+            Modification::DeadZone { width, tau_f, .. } => {
                 check::non_negative("width", *width)?;
+                check::non_negative("tau_f", *tau_f)?;
             }
         }
         Ok(())
@@ -91,12 +98,14 @@ impl Modification {
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Adaptation {
     modification: Modification,
+    /// The filtered dead zone's state z: E1 low-pass filtered (0 at the start and after reset).
+    e1_filtered: f64,
 }
 
 impl Adaptation {
     /// The pure gradient law.
     pub fn pure() -> Self {
-        Adaptation { modification: Modification::None }
+        Adaptation { modification: Modification::None, e1_filtered: 0.0 }
     }
 
     /// Validate `modification` for `n_params` parameters starting at `theta0`. Errors name the
@@ -139,9 +148,35 @@ impl Adaptation {
                 threshold: check::positive("threshold", threshold)?,
             },
             Modification::EModification { nu } => Modification::EModification { nu: check::non_negative("nu", nu)? },
-            Modification::DeadZone { width } => Modification::DeadZone { width: check::non_negative("width", width)? },
+            Modification::DeadZone { width, tau_f } => Modification::DeadZone {
+                width: check::non_negative("width", width)?,
+                tau_f: check::non_negative("tau_f", tau_f)?,
+            },
         };
-        Ok(Adaptation { modification })
+        Ok(Adaptation { modification, e1_filtered: 0.0 })
+    }
+
+    /// Back to the initial state (the dead zone's filter at 0).
+    pub fn reset(&mut self) {
+        self.e1_filtered = 0.0;
+    }
+
+    /// The filtered dead zone's state z, E1 low-pass filtered up to the last update's sample (0
+    /// for the other modifications).
+    pub fn e1_filtered(&self) -> f64 {
+        self.e1_filtered
+    }
+
+    /// The continuous-time mode takes memoryless laws only: the filtered dead zone (a filter with
+    /// its own dynamics, not integrated with the plant) is sampled-data only.
+    pub fn check_continuous(&self) -> crate::Result<()> {
+        match self.modification {
+            Modification::DeadZone { tau_f, .. } if tau_f > 0.0 => Err(Error::new(
+                "tau_f",
+                format!("the filtered dead zone (tau_f = {tau_f} > 0) is sampled-data only; use the sampled mode or tau_f = 0 in the continuous mode"),
+            )),
+            _ => Ok(()),
+        }
     }
 
     pub fn modification(&self) -> &Modification {
@@ -153,15 +188,31 @@ impl Adaptation {
         matches!(self.modification, Modification::None)
     }
 
-    /// The E1 that drives the gradient term: the dead zone's output, E1 itself otherwise.
+    /// The E1 that drives the gradient term of the continuous-time law: the dead zone's output,
+    /// E1 itself otherwise. (The filtered dead zone is sampled-data only, see
+    /// [`sampled_gradient_e1`](Self::sampled_gradient_e1); here it is the plain one.)
     #[inline]
     pub fn gradient_e1(&self, e1: f64) -> f64 {
         match self.modification {
-            Modification::DeadZone { width } => {
-                let a = e1.abs() - width;
-                if a > 0.0 { a.copysign(e1) } else { 0.0 }
-            }
+            Modification::DeadZone { width, .. } => dead_zone(e1, width),
             _ => e1,
+        }
+    }
+
+    /// The E1 that drives the gradient term of one sampled-data update, for the measurement E1
+    /// at this sample (call once per period). The filtered dead zone returns the zone's output on
+    /// z_k, which holds E1 up to the previous sample, then advances z by `ts` with this E1.
+    #[inline]
+    pub fn sampled_gradient_e1(&mut self, e1: f64, ts: f64) -> f64 {
+        match self.modification {
+            Modification::DeadZone { width, tau_f } if tau_f > 0.0 => {
+                let g = dead_zone(self.e1_filtered, width);
+                // tau_f z' = E1 - z, exact for E1 held over the period
+                let a = -(-ts / tau_f).exp_m1();
+                self.e1_filtered += a * (e1 - self.e1_filtered);
+                g
+            }
+            _ => self.gradient_e1(e1),
         }
     }
 
@@ -253,7 +304,7 @@ impl Adaptation {
     }
 
     /// One sampled-data update Theta-hat <- P(Theta-hat + Ts Theta-hat') from the dense
-    /// gradient term `gradient` = -Gamma Psi gradient_e1(E1).
+    /// gradient term `gradient` = -Gamma Psi sampled_gradient_e1(E1).
     pub fn euler_step(&self, theta: &mut [f64], gradient: &[f64], gamma: &[f64], e1: f64, ts: f64) {
         self.leak(theta, gamma, e1, ts);
         for i in 0..theta.len() {
@@ -261,6 +312,13 @@ impl Adaptation {
         }
         self.project(theta);
     }
+}
+
+/// The continuous dead zone sign(x) max(|x| - width, 0).
+#[inline]
+fn dead_zone(x: f64, width: f64) -> f64 {
+    let a = x.abs() - width;
+    if a > 0.0 { a.copysign(x) } else { 0.0 }
 }
 
 #[inline]
@@ -293,14 +351,15 @@ mod tests {
     #[test]
     fn validation_names_the_key() {
         let z = [0.0; 3];
-        let cases: [(Modification, &str); 8] = [
+        let cases: [(Modification, &str); 9] = [
             (Modification::BallProjection { radius: 0.0 }, "radius: must be > 0, got 0"),
             (Modification::BallProjection { radius: -1.0 }, "radius: must be > 0, got -1"),
             (Modification::Sigma { sigma: -0.1 }, "sigma: must be >= 0, got -0.1"),
             (Modification::SwitchingSigma { sigma: -1.0, threshold: 1.0 }, "sigma: must be >= 0, got -1"),
             (Modification::SwitchingSigma { sigma: 1.0, threshold: 0.0 }, "threshold: must be > 0, got 0"),
             (Modification::EModification { nu: -2.0 }, "nu: must be >= 0, got -2"),
-            (Modification::DeadZone { width: f64::NAN }, "width: must be >= 0, got NaN"),
+            (Modification::DeadZone { width: f64::NAN, tau_f: 0.0 }, "width: must be >= 0, got NaN"),
+            (Modification::DeadZone { width: 0.1, tau_f: -1.0 }, "tau_f: must be >= 0, got -1"),
             (Modification::BoxProjection { lower: vec![1.0], upper: vec![0.0] }, "upper: must be > lower, got upper = 0 and lower = 1 (parameter 0)"),
         ];
         for (m, msg) in cases {
@@ -374,11 +433,40 @@ mod tests {
 
     #[test]
     fn dead_zone_is_continuous() {
-        let a = ad(Modification::DeadZone { width: 0.5 });
+        let a = ad(Modification::DeadZone { width: 0.5, tau_f: 0.0 });
         assert_eq!(a.gradient_e1(0.3), 0.0);
         assert_eq!(a.gradient_e1(-0.5), 0.0);
         assert!((a.gradient_e1(0.75) - 0.25).abs() < 1e-15);
         assert!((a.gradient_e1(-2.0) + 1.5).abs() < 1e-15);
         assert_eq!(Adaptation::pure().gradient_e1(0.3), 0.3);
+        // tau_f = 0: the sampled law is the plain dead zone, no state
+        let mut a = ad(Modification::DeadZone { width: 0.5, tau_f: 0.0 });
+        assert_eq!(a.sampled_gradient_e1(0.75, 1e-3), 0.25);
+        assert_eq!(a.e1_filtered(), 0.0);
+        assert!(a.check_continuous().is_ok());
+    }
+
+    #[test]
+    fn filtered_dead_zone_is_strictly_causal_and_resets() {
+        let (ts, tau): (f64, f64) = (0.1, 0.2);
+        let c = 1.0 - (-ts / tau).exp();
+        let mut a = ad(Modification::DeadZone { width: 0.1, tau_f: tau });
+        // z_0 = 0: no adaptation on the first sample, whatever E1
+        assert_eq!(a.sampled_gradient_e1(1.0, ts), 0.0);
+        assert!((a.e1_filtered() - c).abs() < 1e-15);
+        // the next update uses z_1 = c, not the new sample
+        let g = a.sampled_gradient_e1(-5.0, ts);
+        assert!((g - (c - 0.1)).abs() < 1e-15, "{g}");
+        let z2 = c + c * (-5.0 - c);
+        assert!((a.e1_filtered() - z2).abs() < 1e-15);
+        // a constant E1 is reached with the filter's time constant
+        let mut b = ad(Modification::DeadZone { width: 0.0, tau_f: tau });
+        for _ in 0..200 {
+            b.sampled_gradient_e1(0.3, ts);
+        }
+        assert!((b.sampled_gradient_e1(0.3, ts) - 0.3).abs() < 1e-15);
+        a.reset();
+        assert_eq!(a.e1_filtered(), 0.0);
+        assert_eq!(a.check_continuous().unwrap_err().to_string(), "tau_f: the filtered dead zone (tau_f = 0.2 > 0) is sampled-data only; use the sampled mode or tau_f = 0 in the continuous mode");
     }
 }

@@ -140,7 +140,7 @@ impl Controller for AdaptiveFuzzyController {
             }
             // leakage at the current Theta-hat, the (sparse) gradient step, then projection.
             self.adaptation.leak(&mut self.theta, &self.gamma, e1, ts);
-            let s = -self.adaptation.gradient_e1(e1) * ts;
+            let s = -self.adaptation.sampled_gradient_e1(e1, ts) * ts;
             for (&l, &w) in self.idx.iter().zip(&self.w) {
                 self.theta[l] += self.gamma[l] * w * s;
             }
@@ -157,8 +157,12 @@ impl Controller for AdaptiveFuzzyController {
     }
     fn reset(&mut self) {
         self.theta.copy_from_slice(&self.theta0);
+        self.adaptation.reset();
         self.last_e1 = 0.0;
         self.last_v = 0.0;
+    }
+    fn check_continuous(&self) -> crate::Result<()> {
+        self.adaptation.check_continuous()
     }
     fn constrain(&self, theta: &mut [f64]) {
         self.adaptation.project(theta);
@@ -233,9 +237,30 @@ mod tests {
         let n: f64 = b.params().iter().map(|v| v * v).sum::<f64>().sqrt();
         assert!((n - 1.0).abs() < 1e-12, "{n}");
         // dead zone wider than |E1|: no adaptation at all
-        let mut d = ctl().with_modification(Modification::DeadZone { width: 10.0 }).unwrap();
+        let mut d = ctl().with_modification(Modification::DeadZone { width: 10.0, tau_f: 0.0 }).unwrap();
         d.step(&input, 1e-3).unwrap();
         assert!(d.params().iter().all(|&v| v == 0.1));
+        // filtered dead zone: the first update sees z_0 = 0, the second the filtered first E1;
+        // reset clears the filter, so a second run repeats the first exactly
+        let mut f = ctl().with_modification(Modification::DeadZone { width: 0.0, tau_f: 0.01 }).unwrap();
+        let run = |f: &mut AdaptiveFuzzyController| {
+            f.step(&input, 1e-3).unwrap();
+            let first = f.params().to_vec();
+            f.step(&input, 1e-3).unwrap();
+            (first, f.params().to_vec())
+        };
+        let (first, second) = run(&mut f);
+        assert!(first.iter().all(|&v| v == 0.1));
+        let c = 1.0 - (-0.1f64).exp();
+        let mut pure = ctl();
+        pure.step(&input, 1e-3).unwrap();
+        for l in 0..25 {
+            let want = 0.1 + c * (pure.params()[l] - 0.1);
+            assert!((second[l] - want).abs() < 1e-15, "rule {l}");
+        }
+        assert!(f.check_continuous().is_err());
+        f.reset();
+        assert_eq!(run(&mut f), (first, second));
         let err = ctl().with_modification(Modification::BallProjection { radius: 0.1 }).unwrap_err().to_string();
         assert!(err.starts_with("theta0: lies outside the projection ball: ||theta0|| = 0.5") && err.ends_with("> radius = 0.1"), "{err}");
     }

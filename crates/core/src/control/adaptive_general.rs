@@ -124,7 +124,7 @@ impl Controller for AdaptiveGeneralController {
         let u: f64 = self.psi.iter().zip(&self.theta).map(|(a, b)| a * b).sum();
         // leakage at the current Theta-hat, the gradient step, then projection (no-ops when pure)
         self.adaptation.leak(&mut self.theta, &self.gamma, e1, ts);
-        let s = -self.adaptation.gradient_e1(e1) * ts;
+        let s = -self.adaptation.sampled_gradient_e1(e1, ts) * ts;
         for (l, th) in self.theta.iter_mut().enumerate() {
             *th += self.gamma[l] * self.psi[l] * s;
         }
@@ -133,6 +133,9 @@ impl Controller for AdaptiveGeneralController {
     }
     fn regressor(&self) -> &[f64] {
         &self.psi
+    }
+    fn check_continuous(&self) -> crate::Result<()> {
+        self.adaptation.check_continuous()
     }
     fn constrain(&self, theta: &mut [f64]) {
         self.adaptation.project(theta);
@@ -146,6 +149,7 @@ impl Controller for AdaptiveGeneralController {
     fn reset(&mut self) {
         self.theta.copy_from_slice(&self.theta0);
         self.ws = self.engine.workspace();
+        self.adaptation.reset();
         self.last_e1 = 0.0;
         self.last_v = 0.0;
     }

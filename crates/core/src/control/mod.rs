@@ -53,7 +53,12 @@ pub trait Controller: Send {
     /// after each RK4 step (projection modifications; a no-op otherwise). The projected rate keeps
     /// Theta-hat on the set in exact arithmetic; this removes the integration error.
     fn constrain(&self, _theta: &mut [f64]) {}
-    /// Back to the initial parameters.
+    /// Whether the controller can run in the continuous-time mode (a controller with a
+    /// sampled-data-only part, e.g. the filtered dead zone, says why not: the loop refuses the run).
+    fn check_continuous(&self) -> crate::Result<()> {
+        Ok(())
+    }
+    /// Back to the initial parameters (and initial internal state).
     fn reset(&mut self);
     fn box_clone(&self) -> Box<dyn Controller>;
 }

@@ -126,9 +126,10 @@ impl RegressorAdaptiveController {
     }
 
     /// Regressor, output at the current Theta-hat, E1 and the monitors; the gradient term
-    /// -Gamma Psi E1' into `grad`.
+    /// -Gamma Psi E1' into `grad`, E1' the modification's: of the continuous-time law without
+    /// `ts`, of one sampled-data update of period `ts` with it.
     #[inline]
-    fn core(&mut self, input: &StepInput<'_>, grad: &mut [f64]) -> crate::Result<f64> {
+    fn core(&mut self, input: &StepInput<'_>, grad: &mut [f64], ts: Option<f64>) -> crate::Result<f64> {
         let n = self.functions.len();
         if input.e.len() != n || input.reference.len() < n + 1 {
             return Err(Error::new("tracked", format!("the controller has order {n}, but the loop tracks {} states", input.e.len())));
@@ -144,7 +145,10 @@ impl RegressorAdaptiveController {
         }
         self.psi[0] = v;
         let u: f64 = self.psi.iter().zip(&self.theta).map(|(a, b)| a * b).sum();
-        let g = self.adaptation.gradient_e1(e1);
+        let g = match ts {
+            Some(ts) => self.adaptation.sampled_gradient_e1(e1, ts),
+            None => self.adaptation.gradient_e1(e1),
+        };
         for i in 0..=n {
             grad[i] = -self.gamma[i] * self.psi[i] * g;
         }
@@ -195,7 +199,7 @@ impl Controller for RegressorAdaptiveController {
     }
 
     fn evaluate(&mut self, input: &StepInput<'_>, theta_dot: &mut [f64]) -> crate::Result<f64> {
-        let u = self.core(input, theta_dot)?;
+        let u = self.core(input, theta_dot, None)?;
         if !self.adaptation.is_pure() {
             self.adaptation.modify_rate(&self.theta, &self.gamma, self.last_e1, theta_dot);
         }
@@ -204,7 +208,7 @@ impl Controller for RegressorAdaptiveController {
 
     fn step(&mut self, input: &StepInput<'_>, ts: f64) -> crate::Result<f64> {
         let mut grad = core::mem::take(&mut self.scratch);
-        let res = self.core(input, &mut grad);
+        let res = self.core(input, &mut grad, Some(ts));
         if res.is_ok() {
             self.adaptation.euler_step(&mut self.theta, &grad, &self.gamma, self.last_e1, ts);
         }
@@ -224,8 +228,12 @@ impl Controller for RegressorAdaptiveController {
     fn reset(&mut self) {
         self.theta.copy_from_slice(&self.theta0);
         self.psi.iter_mut().for_each(|v| *v = 0.0);
+        self.adaptation.reset();
         self.last_e1 = 0.0;
         self.last_v = 0.0;
+    }
+    fn check_continuous(&self) -> crate::Result<()> {
+        self.adaptation.check_continuous()
     }
     fn constrain(&self, theta: &mut [f64]) {
         self.adaptation.project(theta);

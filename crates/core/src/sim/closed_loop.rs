@@ -228,6 +228,9 @@ pub fn simulate(
     if continuous && (actuator.delay > 0 || actuator.rate_limit.is_finite()) {
         return Err(Error::new("mode", "continuous mode takes neither a transport delay nor a rate limit (they are sampled-data effects)"));
     }
+    if continuous {
+        controller.check_continuous()?;
+    }
     let theta_every = settings.theta_every.max(1);
     let n_psi = controller.regressor().len();
 
