@@ -91,6 +91,63 @@ def test_dead_zone_bounds_theta_but_not_within_twice(drift):
     assert rms > 2.0 * ref
 
 
+FILTERED = "dead zone on filtered E1, tau_f = 0.02, |z| <= 1e-3"
+
+
+def test_filtered_dead_zone_tracks_within_twice_and_keeps_the_pendulum(drift):
+    """The dead zone on z, E1 low-pass filtered with tau_f = 0.02 s (zero-order hold, so z_k holds
+    E1 up to the previous sample): no sample's noise enters both Psi-hat_k and the update, which
+    removes the bias that makes the pure law drift. Accuracy within 2x; ||Theta-hat|| stays near
+    the noise-free pure law's, but still grows by ~5.5 % from [100, 500] s to [500, 1000] s,
+    like the noise-free pure law itself (docs/theory.md): the criterion's 5 % is not met."""
+    r = drift[FILTERED]
+    ref = drift["pure law, no noise"].metrics["rms_e1_steady"]
+    rms = r.metrics["rms_e1_steady"]
+    early, late = window_max(r, 100.0, 500.0), window_max(r, 500.0, T_END)
+    print(f"{FILTERED}: RMS |e1| = {rms:.3e} = {rms / ref:.2f} x; max ||theta|| [100, 500] s = {early:.2f}, [500, 1000] s = {late:.2f} (+{100 * (late / early - 1):.1f} %)")
+    assert r.ok
+    assert rms <= 2.0 * ref
+    assert late < 2.0 * theory.theta_norm(drift["pure law, no noise"].theta).max()
+    assert late <= 1.10 * early
+
+
+def test_no_dead_zone_width_stops_the_noise_free_drift_within_twice(drift):
+    """Why no dead zone meets the criterion here: even without noise (what a perfect noise filter
+    could at best give the zone), the pure law's ||Theta-hat|| creeps up by more than 5 %, a dead
+    zone narrow enough for 2x accuracy does not stop that, and the narrowest width that does
+    (0.1) costs ~40x the accuracy."""
+    quiet = {"sensor.noise_std": [0.0, 0.0], "simulation.theta_every": 10}
+    pure = drift["pure law, no noise"]
+    ref = pure.metrics["rms_e1_steady"]
+    out = {}
+    for w in (1e-3, 0.1):
+        exp = adaptfuzz.Experiment.load("drift").with_overrides({**quiet, "controller.modification": {"type": "dead-zone", "width": w}})
+        out[w] = adaptfuzz.simulate(exp)
+    growth = {k: window_max(r, 500.0, T_END) / window_max(r, 100.0, 500.0) for k, r in [("pure", pure), *out.items()]}
+    ratio = {w: r.metrics["rms_e1_steady"] / ref for w, r in out.items()}
+    print(f"noise-free: growth of max ||theta|| {growth}; RMS ratio {ratio}")
+    assert growth["pure"] > 1.05
+    assert ratio[1e-3] <= 2.0 and growth[1e-3] > 1.05
+    assert growth[0.1] <= 1.05 and ratio[0.1] > 20.0
+
+
+def test_filtered_dead_zone_is_sampled_data_only():
+    with pytest.raises(adaptfuzz.ConfigError, match=r"controller.modification.tau_f: the filtered dead zone \(tau_f = 0.02 > 0\) is sampled-data only"):
+        adaptfuzz.Experiment.load("drift").with_overrides({"simulation.mode": "continuous", "controller.modification": {"type": "dead-zone", "width": 1e-3, "tau_f": 0.02}})
+    # tau_f = 0 is the plain dead zone, which the continuous mode integrates
+    r = adaptfuzz.simulate("drift", simulation__mode="continuous", simulation__t_end=2.0, metrics__steady_from=1.0,
+                           controller__modification={"type": "dead-zone", "width": 0.3, "tau_f": 0.0})
+    assert r.ok
+    # the core refuses it too, naming the setting
+    from adaptfuzz import _core
+    exp = adaptfuzz.Experiment.load("drift").with_overrides({"simulation.t_end": 2.0, "metrics.steady_from": 1.0, "controller.modification": {"type": "dead-zone", "width": 1e-3, "tau_f": 0.02}})
+    b = exp.built
+    settings = _core.Settings(ts=1e-3, t_end=2.0, mode="continuous", tracked=list(b.plant.tracked), wrap=list(b.plant.wrap))
+    with pytest.raises(_core.ParameterError, match=r"tau_f: the filtered dead zone"):
+        _core.simulate(plant=b.plant.plant, controller=b.controller.controller, reference=b.reference, x0=b.x0, settings=settings,
+                       disturbance=b.disturbance, sensor=b.sensor, actuator=b.actuator)
+
+
 def test_sigma_modified_step_adds_the_leak():
     """The sampled-data sigma-modification: Theta-hat moves by Ts (tau - sigma Gamma Theta-hat)."""
     from adaptfuzz import _core, design

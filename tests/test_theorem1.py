@@ -122,6 +122,7 @@ def test_any_order_design():
     ({"controller.modification": {"type": "e-modification", "nu": -1.0}}, r"controller.modification.nu: must be >= 0, got -1"),
     ({"controller.modification": {"type": "switching-sigma", "sigma": 0.1, "threshold": 0.0}}, r"controller.modification.threshold: must be > 0, got 0"),
     ({"controller.modification": {"type": "dead-zone", "width": -1.0}}, r"controller.modification.width: must be >= 0, got -1"),
+    ({"controller.modification": {"type": "dead-zone", "width": 0.1, "tau_f": -1.0}}, r"controller.modification.tau_f: must be >= 0, got -1"),
     ({"controller.modification": {"type": "box", "lower": 1.0, "upper": -1.0}}, r"controller.modification.upper: must be > lower"),
     ({"controller.modification": {"type": "leakage"}}, r"controller.modification.type: unknown type 'leakage'"),
     ({"controller.modification": {"type": "sigma", "sgima": 1.0}}, r"controller.modification.sgima: unknown key; did you mean 'sigma'\?"),

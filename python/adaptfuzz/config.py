@@ -472,6 +472,11 @@ class Experiment:
             bounds = [(int(b[0]), _num(f"simulation.bounds[{i}]", b[1], ctx)) for i, b in enumerate(bounds)]
         settings = construct(_core.Settings, {"ts": 1e-3, "t_end": 20.0, **st}, "simulation", ctx,
                              extra={"tracked": pb.tracked, "bounds": bounds, "wrap": pb.wrap})
+        mod = ct.get("modification")
+        if st.get("mode") == "continuous" and isinstance(mod, dict) and mod.get("type") == "dead-zone" \
+                and isinstance(mod.get("tau_f"), (int, float)) and mod["tau_f"] > 0:
+            raise ctx.error("controller.modification.tau_f", f"the filtered dead zone (tau_f = {mod['tau_f']:g} > 0) is sampled-data only; "
+                            "use simulation.mode = \"sampled\" or tau_f = 0 in the continuous mode")
         sensor = construct(_core.Sensor, _table(cfg, "sensor", ctx), "sensor", ctx)
         actuator = construct(_core.Actuator, _table(cfg, "actuator", ctx), "actuator", ctx)
         for key, obj in (("sensor.noise_std", sensor.noise_std), ("sensor.quantum", sensor.quantum)):
