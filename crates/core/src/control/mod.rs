@@ -65,7 +65,12 @@ pub trait Controller: Send + ControllerClone {
     /// after each RK4 step (projection modifications; a no-op otherwise). The projected rate keeps
     /// Theta-hat on the set in exact arithmetic; this removes the integration error.
     fn constrain(&self, _theta: &mut [f64]) {}
-    /// Back to the initial parameters (a no-op by default).
+    /// Whether the controller can run in the continuous-time mode (a controller with a
+    /// sampled-data-only part, e.g. the filtered dead zone, says why not: the loop refuses the run).
+    fn check_continuous(&self) -> crate::Result<()> {
+        Ok(())
+    }
+    /// Back to the initial parameters and internal state (a no-op by default).
     fn reset(&mut self) {}
 }
 
