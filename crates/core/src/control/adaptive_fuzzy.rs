@@ -1,7 +1,7 @@
 //! The paper's adaptive fuzzy logic controller (Section 3, Theorem 3, Algorithm 1).
 
 use super::adaptation::{check_gamma, Adaptation, Modification};
-use super::linalg::{check_spd, quad_form};
+use super::filtered_error::FilteredError;
 use super::{Controller, StepInput};
 use crate::error::check;
 use crate::fuzzy::grid::GridFls;
@@ -13,11 +13,8 @@ use alloc::vec::Vec;
 #[derive(Clone, Debug)]
 pub struct AdaptiveFuzzyController {
     fls: GridFls,
-    /// P (row-major n x n), the solution of A^T P + P A = -Q (eq. 8).
-    p: Vec<f64>,
-    b_hat: f64,
-    /// B^T P: E1 = e1_weights . E.
-    e1_weights: Vec<f64>,
+    /// P, b_hat and E1 = B^T P E.
+    filter: FilteredError,
     /// Gamma = diag(gamma_l), one per rule.
     gamma: Vec<f64>,
     theta0: Vec<f64>,
@@ -36,16 +33,13 @@ impl AdaptiveFuzzyController {
     pub fn new(fls: GridFls, p: Vec<f64>, b_hat: f64, gamma: Vec<f64>, theta0: Vec<f64>) -> crate::Result<Self> {
         let n = fls.n_inputs();
         let r = fls.n_rules();
-        check_spd("p", &p, n)?;
         check::positive("b_hat", b_hat)?;
+        let filter = FilteredError::new(p, n, b_hat)?;
         let gamma = check_gamma(gamma, r, "rule")?;
         check::len("theta0", &theta0, r)?;
         check::all_finite("theta0", &theta0)?;
-        let e1_weights = (0..n).map(|j| b_hat * p[(n - 1) * n + j]).collect();
         Ok(AdaptiveFuzzyController {
-            p,
-            b_hat,
-            e1_weights,
+            filter,
             gamma,
             theta: theta0.clone(),
             theta0,
@@ -73,10 +67,10 @@ impl AdaptiveFuzzyController {
         &self.fls
     }
     pub fn p(&self) -> &[f64] {
-        &self.p
+        self.filter.p()
     }
     pub fn b_hat(&self) -> f64 {
-        self.b_hat
+        self.filter.b_hat()
     }
     pub fn gamma(&self) -> &[f64] {
         &self.gamma
@@ -87,9 +81,9 @@ impl AdaptiveFuzzyController {
 
     #[inline]
     fn monitors(&mut self, e: &[f64]) -> f64 {
-        let e1: f64 = self.e1_weights.iter().zip(e).map(|(a, b)| a * b).sum();
+        let e1 = self.filter.e1(e);
         self.last_e1 = e1;
-        self.last_v = 0.5 * quad_form(&self.p, e);
+        self.last_v = 0.5 * self.filter.energy(e);
         e1
     }
 }

@@ -10,7 +10,7 @@
 //! modifications of [`Modification`] apply as to the grid controller.
 
 use super::adaptation::{check_gamma, Adaptation, Modification};
-use super::linalg::{check_spd, quad_form};
+use super::filtered_error::FilteredError;
 use super::{Controller, StepInput};
 use crate::error::check;
 use crate::fuzzy::bridge::rule_constants;
@@ -22,8 +22,8 @@ use alloc::vec::Vec;
 pub struct AdaptiveGeneralController {
     engine: Engine,
     ws: Workspace,
-    p: Vec<f64>,
-    e1_weights: Vec<f64>,
+    /// P, b_hat and E1 = B^T P E.
+    filter: FilteredError,
     gamma: Vec<f64>,
     theta0: Vec<f64>,
     theta: Vec<f64>,
@@ -44,15 +44,14 @@ impl AdaptiveGeneralController {
         if r == 0 {
             return Err(Error::new("system", "has no rules"));
         }
-        check_spd("p", &p, n)?;
         check::positive("b_hat", b_hat)?;
+        let filter = FilteredError::new(p, n, b_hat)?;
         let gamma = check_gamma(gamma, r, "rule")?;
         let theta0 = theta0.unwrap_or(constants);
         check::len("theta0", &theta0, r)?;
         check::all_finite("theta0", &theta0)?;
-        let e1_weights = (0..n).map(|j| b_hat * p[(n - 1) * n + j]).collect();
         let ws = engine.workspace();
-        Ok(AdaptiveGeneralController { ws, p, e1_weights, gamma, theta: theta0.clone(), theta0, psi: alloc::vec![0.0; r], adaptation: Adaptation::pure(), engine, last_e1: 0.0, last_v: 0.0 })
+        Ok(AdaptiveGeneralController { ws, filter, gamma, theta: theta0.clone(), theta0, psi: alloc::vec![0.0; r], adaptation: Adaptation::pure(), engine, last_e1: 0.0, last_v: 0.0 })
     }
 
     /// A robust modification of eq. (16) (validated against Theta-hat(0)); see [`Modification`].
@@ -90,9 +89,9 @@ impl AdaptiveGeneralController {
     }
 
     fn monitors(&mut self, e: &[f64]) -> f64 {
-        let e1: f64 = self.e1_weights.iter().zip(e).map(|(a, b)| a * b).sum();
+        let e1 = self.filter.e1(e);
         self.last_e1 = e1;
-        self.last_v = 0.5 * quad_form(&self.p, e);
+        self.last_v = 0.5 * self.filter.energy(e);
         e1
     }
 }

@@ -4,12 +4,14 @@ pub mod adaptation;
 pub mod adaptive_fuzzy;
 pub mod adaptive_general;
 pub mod baselines;
+pub mod filtered_error;
 pub mod linalg;
 pub mod regressor_adaptive;
 
 pub use adaptation::{Adaptation, Modification};
 pub use adaptive_fuzzy::AdaptiveFuzzyController;
 pub use adaptive_general::AdaptiveGeneralController;
+pub use filtered_error::FilteredError;
 pub use regressor_adaptive::RegressorAdaptiveController;
 
 use alloc::boxed::Box;

@@ -10,7 +10,8 @@
 //! V' = -E^T Q E (eq. 9) for Q = -(A^T P + P A).
 
 use super::adaptation::{check_gamma, Adaptation, Modification};
-use super::linalg::{check_spd, quad_form};
+use super::filtered_error::FilteredError;
+use super::linalg::check_spd;
 use super::{Controller, StepInput};
 use crate::error::check;
 use crate::plant::Nonlinearity;
@@ -22,10 +23,8 @@ pub struct RegressorAdaptiveController {
     functions: Vec<Nonlinearity>,
     /// k_1 .. k_n: the error dynamics e_n' + k_n e_n + .. + k_1 e_1 = 0 (eq. 5).
     gains: Vec<f64>,
-    /// P (row-major n x n), A^T P + P A = -Q (eq. 8).
-    p: Vec<f64>,
-    b_hat: f64,
-    e1_weights: Vec<f64>,
+    /// P (A^T P + P A = -Q, eq. 8), b_hat and E1 = B^T P E.
+    filter: FilteredError,
     gamma: Vec<f64>,
     theta0: Vec<f64>,
     theta: Vec<f64>,
@@ -50,25 +49,21 @@ impl RegressorAdaptiveController {
         }
         check::len_of("gains", gains.len(), n, "one per state")?;
         check::all_finite("gains", &gains)?;
-        check_spd("p", &p, n)?;
         let q = lyapunov_residual(&gains, &p);
         if check_spd("p", &q, n).is_err() {
             return Err(Error::new("p", "does not solve eq. (8) for the gains: -(A^T P + P A) must be positive definite (P = solve_continuous_lyapunov(A.T, -Q))"));
         }
-        check::finite("b_hat", b_hat)?;
         if b_hat == 0.0 {
             return Err(Error::new("b_hat", "must be nonzero, with the sign of b"));
         }
+        let filter = FilteredError::new(p, n, b_hat)?;
         let gamma = check_gamma(gamma, n + 1, "parameter")?;
         check::len_of("theta0", theta0.len(), n + 1, "h = 1/b, then h a_1 .. h a_n")?;
         check::all_finite("theta0", &theta0)?;
-        let e1_weights = (0..n).map(|j| b_hat * p[(n - 1) * n + j]).collect();
         Ok(RegressorAdaptiveController {
             functions,
             gains,
-            p,
-            b_hat,
-            e1_weights,
+            filter,
             gamma,
             theta: theta0.clone(),
             theta0,
@@ -95,10 +90,10 @@ impl RegressorAdaptiveController {
         if theta[0] == 0.0 {
             return Err(Error::new("true_parameters", "element 0 (h = 1/b) must be nonzero"));
         }
-        if theta[0].signum() != self.b_hat.signum() {
-            return Err(Error::new("b_hat", format!("must have the sign of b, but b-hat = {} and b = {}", self.b_hat, 1.0 / theta[0])));
+        if theta[0].signum() != self.filter.b_hat().signum() {
+            return Err(Error::new("b_hat", format!("must have the sign of b, but b-hat = {} and b = {}", self.filter.b_hat(), 1.0 / theta[0])));
         }
-        let scale = (1.0 / theta[0]).abs() / self.b_hat.abs();
+        let scale = (1.0 / theta[0]).abs() / self.filter.b_hat().abs();
         self.truth = Some((theta, scale));
         Ok(self)
     }
@@ -107,10 +102,10 @@ impl RegressorAdaptiveController {
         &self.gains
     }
     pub fn p(&self) -> &[f64] {
-        &self.p
+        self.filter.p()
     }
     pub fn b_hat(&self) -> f64 {
-        self.b_hat
+        self.filter.b_hat()
     }
     pub fn gamma(&self) -> &[f64] {
         &self.gamma
@@ -136,14 +131,13 @@ impl RegressorAdaptiveController {
         }
         let e = input.e;
         let mut v = input.reference[n];
-        let mut e1 = 0.0;
         for i in 0..n {
             v -= self.gains[i] * e[i];
-            e1 += self.e1_weights[i] * e[i];
             // x_i as measured = e_i + x*_i
             self.psi[i + 1] = -self.functions[i].apply(e[i] + input.reference[i]);
         }
         self.psi[0] = v;
+        let e1 = self.filter.e1(e);
         let u: f64 = self.psi.iter().zip(&self.theta).map(|(a, b)| a * b).sum();
         let g = match ts {
             Some(ts) => self.adaptation.sampled_gradient_e1(e1, ts),
@@ -153,7 +147,7 @@ impl RegressorAdaptiveController {
             grad[i] = -self.gamma[i] * self.psi[i] * g;
         }
         self.last_e1 = e1;
-        let mut vl = quad_form(&self.p, e);
+        let mut vl = self.filter.energy(e);
         if let Some((truth, scale)) = &self.truth {
             let mut s = 0.0;
             for i in 0..=n {
@@ -243,6 +237,7 @@ impl Controller for RegressorAdaptiveController {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::control::linalg::quad_form;
     use alloc::{string::ToString, vec};
 
     // k = [2, 3] (poles -1, -2), Q = I: P = [[1.25, 0.25], [0.25, 0.25]].

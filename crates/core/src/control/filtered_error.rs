@@ -1,0 +1,72 @@
+//! The filtered error that drives every adaptation law: E1 = B^T P E (eq. 7, 16), with
+//! B = [0 .. 0 b_hat]^T and P the solution of A^T P + P A = -Q (eq. 8).
+
+use super::linalg::{check_spd, quad_form};
+use crate::error::check;
+use crate::Error;
+use alloc::vec::Vec;
+
+/// P, b_hat and the weights B^T P of E1, shared by the adaptive controllers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FilteredError {
+    /// P (row-major n x n), symmetric positive definite.
+    p: Vec<f64>,
+    b_hat: f64,
+    /// B^T P = b_hat * (last row of P): E1 = weights . E.
+    weights: Vec<f64>,
+}
+
+impl FilteredError {
+    /// `p`: n x n row-major, symmetric positive definite; `b_hat`: finite and nonzero (each law
+    /// adds its own sign requirement).
+    pub fn new(p: Vec<f64>, n: usize, b_hat: f64) -> crate::Result<Self> {
+        check_spd("p", &p, n)?;
+        check::finite("b_hat", b_hat)?;
+        if b_hat == 0.0 {
+            return Err(Error::new("b_hat", "must be nonzero"));
+        }
+        let weights = (0..n).map(|j| b_hat * p[(n - 1) * n + j]).collect();
+        Ok(FilteredError { p, b_hat, weights })
+    }
+
+    /// E1 = B^T P E.
+    #[inline]
+    pub fn e1(&self, e: &[f64]) -> f64 {
+        self.weights.iter().zip(e).map(|(a, b)| a * b).sum()
+    }
+
+    /// E^T P E, the error part of the Lyapunov functions (eq. 9, 17).
+    #[inline]
+    pub fn energy(&self, e: &[f64]) -> f64 {
+        quad_form(&self.p, e)
+    }
+
+    pub fn p(&self) -> &[f64] {
+        &self.p
+    }
+    pub fn b_hat(&self) -> f64 {
+        self.b_hat
+    }
+    /// B^T P.
+    pub fn weights(&self) -> &[f64] {
+        &self.weights
+    }
+    pub fn order(&self) -> usize {
+        self.weights.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use alloc::vec;
+
+    #[test]
+    fn e1_is_bt_p_e() {
+        let f = FilteredError::new(vec![22.6, 2.0, 2.0, 0.25], 2, 1.5).unwrap();
+        assert!((f.e1(&[0.1, -0.3]) - 1.5 * (2.0 * 0.1 - 0.25 * 0.3)).abs() < 1e-15);
+        assert!((f.energy(&[1.0, 0.0]) - 22.6).abs() < 1e-15);
+        assert_eq!(FilteredError::new(vec![1.0, 0.0, 0.0, 1.0], 2, 0.0).unwrap_err().to_string(), "b_hat: must be nonzero");
+        assert_eq!(FilteredError::new(vec![1.0, 2.0, 2.0, 1.0], 2, 1.0).unwrap_err().to_string(), "p: must be positive definite");
+    }
+}
