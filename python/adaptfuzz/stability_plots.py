@@ -67,22 +67,30 @@ def pe(result, path, window: float | None = None):
 
 
 def theta_norms(runs, path, radius: float | None = None):
-    """||Theta-hat||(t) of several labelled runs on one axis (the drift comparison)."""
-    fig, ax = plt.subplots(1, 2, figsize=(12, 4.2))
-    for label, r in runs:
+    """||Theta-hat||(t) of several labelled runs on one axis (the drift comparison), and their
+    steady RMS error side by side."""
+    fig, ax = plt.subplots(1, 2, figsize=(13, 4.6), gridspec_kw={"width_ratios": [1.6, 1]})
+    labels, values, colors = [], [], []
+    for i, (label, r) in enumerate(runs):
         n = theta_norm(r.theta)
         status = "" if r.ok else f" (lost at {r.diverged_at:.0f} s)"
-        ax[0].semilogy(r.theta_t, np.maximum(n, 1e-12), lw=1.1, label=label + status)
+        (line,) = ax[0].semilogy(r.theta_t, np.maximum(n, 1e-12), lw=1.1, label=label + status)
         rms = r.metrics.get("rms_e1_steady", np.nan)
-        ax[1].bar(label, rms if np.isfinite(rms) else 0.0)
+        labels.append(label + ("" if r.ok else " (lost)"))
+        values.append(rms if r.ok and np.isfinite(rms) else np.nan)
+        colors.append(line.get_color())
     ax[0].set_xlabel("time [s]")
+    ax[0].set_ylabel("||Θ̂||")
     ax[0].set_title("||Θ̂|| under measurement noise")
     ax[0].grid(alpha=0.3, which="both")
-    ax[0].legend(fontsize=7)
-    ax[1].set_yscale("log")
-    ax[1].set_title("steady RMS |e1| [rad] (0: lost)")
-    ax[1].tick_params(axis="x", labelrotation=60, labelsize=7)
-    ax[1].grid(alpha=0.3, axis="y")
+    ax[0].legend(fontsize=7, loc="upper left")
+    y = np.arange(len(labels))
+    ax[1].barh(y, np.nan_to_num(values, nan=0.0), color=colors)
+    ax[1].set_yticks(y, labels, fontsize=7)
+    ax[1].invert_yaxis()
+    ax[1].set_xscale("log")
+    ax[1].set_xlabel("steady RMS |e1| [rad] (no bar: lost)")
+    ax[1].grid(alpha=0.3, axis="x", which="both")
     fig.tight_layout()
     return _save(fig, path)
 
