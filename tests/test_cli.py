@@ -64,3 +64,17 @@ def test_gamma_study(tmp_path):
     assert (tmp_path / "gamma_sweep.png").read_bytes()[:8] == PNG_MAGIC
     statuses = [r["status"] for r in info["rows"]]
     assert statuses[0] == "diverged" and statuses[-1] == "ok"
+
+
+def test_unreadable_inputs_and_outputs_are_clean_errors(tmp_path, capsys):
+    assert main(["run", str(tmp_path)]) == 2
+    assert "is not a file" in capsys.readouterr().err
+    bad = tmp_path / "bin.toml"
+    bad.write_bytes(b"\xff\xfe[plant]")
+    assert main(["run", str(bad)]) == 2
+    assert "not UTF-8 text" in capsys.readouterr().err
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert main(["run", "paper", "--out", str(blocker / "sub"), "--no-figures"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("adaptfuzz: error: ") and "Traceback" not in err

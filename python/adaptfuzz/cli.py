@@ -199,6 +199,10 @@ def main(argv=None) -> int:
     except ConfigError as exc:
         print(f"adaptfuzz: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"adaptfuzz: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("adaptfuzz: interrupted", file=sys.stderr)
         return 130

@@ -406,7 +406,15 @@ class Experiment:
         path = Path(s)
         if not path.exists():
             raise ConfigError("", f"no packaged experiment or file named {s!r}; packaged: {', '.join(packaged_experiments())}")
-        return cls.from_toml(path.read_text(), source=str(path))
+        if not path.is_file():
+            raise ConfigError("", f"{s!r} is not a file (an experiment is a TOML file)")
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError as exc:
+            raise ConfigError("", f"not UTF-8 text (byte {exc.start}): a TOML file must be UTF-8", str(path)) from None
+        except OSError as exc:
+            raise ConfigError("", f"cannot read: {exc.strerror}", str(path)) from None
+        return cls.from_toml(text, source=str(path))
 
     @classmethod
     def from_toml(cls, text: str, source: str | None = None) -> "Experiment":
