@@ -110,3 +110,16 @@ def test_each_baseline_runs_in_continuous_mode(name):
     cfg["simulation"] = {**cfg["simulation"], "mode": "continuous", "t_end": 10.0}
     r = simulate(Experiment.from_dict(cfg))
     assert r.ok and r.metrics["rms_e1_steady"] < 0.025
+
+
+def test_hybrid_keeps_the_robust_modification():
+    exp = Experiment.load("paper")
+    table = cmp.controller_table(exp, "hybrid")
+    table["modification"] = {"type": "projection", "radius": 5.0}
+    r = simulate(exp.with_overrides({"controller": table, "simulation.t_end": 5.0, "metrics.steady_from": 1.0}))
+    norms = np.linalg.norm(r.theta, axis=1)
+    assert r.ok
+    assert norms.max() <= 5.0 + 1e-9
+    free = simulate(exp.with_overrides({"controller": cmp.controller_table(exp, "hybrid"), "simulation.t_end": 5.0,
+                                        "metrics.steady_from": 1.0}))
+    assert np.linalg.norm(free.theta, axis=1).max() > 5.0   # the bound is the modification's doing

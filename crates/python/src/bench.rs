@@ -5,7 +5,6 @@ use crate::control::{PyAdaptiveFuzzyController, PyController};
 use crate::plant::{PyPlant, PyStribeckFriction};
 use crate::{array1, err, mat2, value_error, vec1};
 use adaptfuzz_core::control::baselines::{FeedbackLinearization, Hybrid, Lqr, Pid, SlidingMode, SwingUp, WangController};
-use adaptfuzz_core::control::AdaptiveFuzzyController;
 use adaptfuzz_core::plant::{CartPole, DcMotor, Friction, LuGreFriction, Plant, StribeckFriction, TanhFriction};
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -395,9 +394,7 @@ impl PyHybrid {
     #[new]
     #[pyo3(signature = (*, adaptive, linear))]
     fn new(adaptive: PyRef<'_, PyAdaptiveFuzzyController>, linear: PyRef<'_, PyLqr>) -> PyResult<PyClassInitializer<Self>> {
-        let (fls, p, b_hat, gamma, theta0) = adaptive.parts();
-        let a = AdaptiveFuzzyController::new(fls, p, b_hat, gamma, theta0).map_err(err)?;
-        Ok(ctl(Box::new(Hybrid::new(a, linear.inner.clone()))).add_subclass(Self))
+        Ok(ctl(Box::new(Hybrid::new(adaptive.core(), linear.inner.clone()))).add_subclass(Self))
     }
 }
 

@@ -67,17 +67,14 @@ impl PyController {
 /// Theta-hat' = -Gamma Psi-hat E1 (eq. 16), E1 = B^T P E, B = [0 .. 0 b_hat]^T.
 #[pyclass(name = "AdaptiveFuzzyController", module = "adaptfuzz._core", extends = PyController)]
 pub struct PyAdaptiveFuzzyController {
-    fls: PyGridFls,
-    p: (Vec<f64>, usize),
-    b_hat: f64,
-    gamma: Vec<f64>,
-    theta0: Vec<f64>,
+    /// The controller as constructed (Theta-hat(0)); the base class holds the running copy.
+    initial: AdaptiveFuzzyController,
 }
 
 impl PyAdaptiveFuzzyController {
-    /// The constructor's arguments (fls, P, b_hat, gamma per rule, theta0), for wrappers.
-    pub(crate) fn parts(&self) -> (adaptfuzz_core::fuzzy::GridFls, Vec<f64>, f64, Vec<f64>, Vec<f64>) {
-        (self.fls.inner.clone(), self.p.0.clone(), self.b_hat, self.gamma.clone(), self.theta0.clone())
+    /// The controller as constructed, modification included, for wrappers (the hybrid).
+    pub(crate) fn core(&self) -> AdaptiveFuzzyController {
+        self.initial.clone()
     }
 }
 
@@ -95,32 +92,32 @@ impl PyAdaptiveFuzzyController {
             Err(_) => vec1(gamma, "gamma")?,
         };
         let theta0 = vec1(theta0, "theta0")?;
-        let mut c = AdaptiveFuzzyController::new(fls.inner.clone(), pv.clone(), b_hat, gamma, theta0.clone()).map_err(err)?;
+        let mut c = AdaptiveFuzzyController::new(fls.inner, pv, b_hat, gamma, theta0).map_err(err)?;
         if let Some(m) = modification {
             c = c.with_modification(m.inner).map_err(err)?;
         }
-        let gamma = c.gamma().to_vec();
-        Ok(PyClassInitializer::from(PyController::new(Box::new(c))).add_subclass(Self { fls, p: (pv, rows), b_hat, gamma, theta0 }))
+        Ok(PyClassInitializer::from(PyController::new(Box::new(c.clone()))).add_subclass(Self { initial: c }))
     }
     #[getter]
     fn fls(&self) -> PyGridFls {
-        self.fls.clone()
+        PyGridFls { inner: self.initial.fls().clone() }
     }
     #[getter]
     fn p<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        Ok(crate::array2(py, self.p.0.clone(), self.p.1, self.p.1)?.into_any())
+        let n = self.initial.fls().n_inputs();
+        Ok(crate::array2(py, self.initial.p().to_vec(), n, n)?.into_any())
     }
     #[getter]
     fn b_hat(&self) -> f64 {
-        self.b_hat
+        self.initial.b_hat()
     }
     #[getter]
     fn gamma<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array1(py, self.gamma.clone())
+        array1(py, self.initial.gamma().to_vec())
     }
     #[getter]
     fn theta0<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array1(py, self.theta0.clone())
+        array1(py, self.initial.theta0().to_vec())
     }
 }
 
