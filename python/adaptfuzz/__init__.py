@@ -10,10 +10,9 @@ from ._core import ParameterError
 from .config import ConfigError, Experiment
 from .simulation import Result, simulate
 from . import plants, controllers, signals
-from . import theory  # registers the companion plant and the Theorem 1 controller
+from . import theory
 from . import io  # fuzzy-system files: read_fis, read_fll, write_fis, write_fll
 from ._core import FuzzySystem
-from . import fis_config  # registers the adaptive-general controller (a .fis/.fll system made adaptive)
 
 __version__ = "0.1.0"
 __all__ = ["ConfigError", "Experiment", "ParameterError", "Result", "simulate", "design", "metrics", "plants", "controllers", "signals", "io", "FuzzySystem"]

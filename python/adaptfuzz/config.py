@@ -517,4 +517,8 @@ def _parse_assignment(text: str, source: str | None) -> tuple[str, Any]:
         value = raw
     return key, value
 
-from . import bench as _bench  # noqa: E402,F401  (adds the bench plants, frictions and controllers to the registries)
+# The rooms that add entries to the registries above, imported once the registries exist: the bench
+# (cart-pole, DC motor, Python plants, tanh/LuGre friction, baselines, swing-up), the theory
+# (companion plant, Theorem 1 controller, robust modifications) and the general fuzzy systems
+# (adaptive-general: a .fis/.fll system made adaptive).
+from . import bench, fis_config, theory  # noqa: E402,F401
