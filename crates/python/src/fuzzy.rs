@@ -107,17 +107,18 @@ impl PyGridFls {
         Ok(array2(py, out.map_err(err)?, rows, r)?.into_any())
     }
 
-    /// Output Psi-hat^T theta (eq. 12) at each row of X (n, n_inputs) -> (n,), GIL released.
+    /// Output Psi-hat^T theta (eq. 12) at each row of X (n, n_inputs) -> (n,), in parallel over
+    /// rows with the GIL released.
     fn evaluate<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>, theta: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let th = vec1(theta, "theta")?;
         if th.len() != self.inner.n_rules() {
             return Err(value_error("theta", format!("must have {} elements (one per rule), got {}", self.inner.n_rules(), th.len())));
         }
         let (rows, vals) = rows_of(x, self.inner.n_inputs())?;
-        let p = self.inner.n_inputs();
         let fls = &self.inner;
-        let out = py.detach(|| (0..rows).map(|i| fls.output(&vals[i * p..(i + 1) * p], &th)).collect::<Result<Vec<f64>, _>>());
-        Ok(array1(py, out.map_err(err)?))
+        let mut out = vec![0.0; rows];
+        py.detach(|| fls.output_rows(&vals, &th, &mut out)).map_err(err)?;
+        Ok(array1(py, out))
     }
 
     fn __repr__(&self) -> String {
