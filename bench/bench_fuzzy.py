@@ -12,7 +12,7 @@ are compared with adaptfuzz's on the same rows (max |difference|).
 The peers' numpy pins differ from ours, so they run in a separate interpreter:
     python3 -m venv /tmp/fuzzpeers
     /tmp/fuzzpeers/bin/pip install scikit-fuzzy==0.5.0 simpful==2.12.0 pyfuzzylite==8.0.6 scipy networkx packaging
-    python3 bench/bench_fuzzy.py --peers-python /tmp/fuzzpeers/bin/python 
+    python3 bench/bench_fuzzy.py --peers-python /tmp/fuzzpeers/bin/python
 """
 
 from __future__ import annotations
@@ -185,7 +185,6 @@ def peers(n_compare, n_batch):
 # ---------------------------------------------------------------- ours
 
 def ours(n_compare, n_batch):
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
     from adaptfuzz import io
     out = {}
     X = rows(n_compare)
@@ -259,7 +258,7 @@ def main(argv=None):
              f"Date: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}. Shared machine: figures are noisy, compare within one run.", "",
              "System: the paper's 2 inputs x 5 triangles, 25 rules (Table 1). `ts`: product AND, weighted average of constants. "
              "`mamdani`: min AND, min implication, max aggregation, centroid (resolution 100; scikit-fuzzy 101-point universe; simpful 1000 subdivisions).", "",
-             "Reproduce: `python3 bench/bench_fuzzy.py --peers-python /tmp/fuzzpeers/bin/python ` (the docstring says how to make the venv).", ""]
+             "Reproduce: `python3 bench/bench_fuzzy.py --peers-python /tmp/fuzzpeers/bin/python` (the docstring says how to make the venv).", ""]
     if core:
         lines += ["### Core (Rust, criterion, `cargo bench -p adaptfuzz-core --bench fuzzy_eval`)", "", "| benchmark | median per evaluation |", "|---|---|"]
         lines += [f"| {k} | {v} |" for k, v in core.items()]

@@ -60,6 +60,13 @@ def test_projection_never_exceeds_m(drift):
     assert n.max() <= 60.0 * (1 + 1e-12)
 
 
+def test_box_projection_never_leaves_the_box(drift):
+    r = drift["box projection, |theta_l| <= 35"]
+    print(f"box projection: max |theta_l| = {np.abs(r.theta).max():.12f}")
+    assert r.ok
+    assert np.abs(r.theta).max() <= 35.0
+
+
 @pytest.mark.parametrize("label", ["sigma = 1e-5", "e-modification, nu = 1e-3", "switching sigma = 0.01, M0 = 50"])
 def test_leakage_keeps_theta_bounded(drift, label):
     r = drift[label]
@@ -70,7 +77,7 @@ def test_leakage_keeps_theta_bounded(drift, label):
     assert late < 2.0 * theory.theta_norm(drift["pure law, no noise"].theta).max()
 
 
-@pytest.mark.parametrize("label", ["projection, M = 60", "sigma = 1e-5", "switching sigma = 0.01, M0 = 50", "e-modification, nu = 1e-3"])
+@pytest.mark.parametrize("label", ["projection, M = 60", "box projection, |theta_l| <= 35", "sigma = 1e-5", "switching sigma = 0.01, M0 = 50", "e-modification, nu = 1e-3"])
 def test_modifications_keep_tracking_within_twice_the_noise_free_pure_law(drift, label):
     ref = drift["pure law, no noise"].metrics["rms_e1_steady"]
     rms = drift[label].metrics["rms_e1_steady"]
