@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -52,18 +54,23 @@ class Result:
         return self.status == "ok"
 
 
-def simulate(experiment: Experiment | str, **overrides) -> Result:
-    """Run an experiment (an Experiment, or a packaged name / TOML path). Keyword overrides set
-    dotted keys with "__" for ".", e.g. ``simulate("paper", controller__gamma=500)``."""
+def _experiment(experiment: Experiment | str, overrides: dict) -> Experiment:
     if not isinstance(experiment, Experiment):
         experiment = Experiment.load(experiment)
     if overrides:
         experiment = experiment.with_overrides({k.replace("__", "."): v for k, v in overrides.items()})
+    return experiment
+
+
+def _run_args(experiment: Experiment) -> dict:
+    """The core loop's keyword arguments for a built experiment."""
     b = experiment.built
-    out = _core.simulate(
-        plant=b.plant.plant, controller=b.controller.controller, reference=b.reference, x0=b.x0,
-        settings=b.settings, disturbance=b.disturbance, sensor=b.sensor, actuator=b.actuator,
-    )
+    return dict(plant=b.plant.plant, controller=b.controller.controller, reference=b.reference, x0=b.x0,
+                settings=b.settings, disturbance=b.disturbance, sensor=b.sensor, actuator=b.actuator)
+
+
+def _result(out: dict, experiment: Experiment) -> Result:
+    b = experiment.built
     m = metrics.compute(out["t"], out["e"], out["u"], steady_from=b.steady_from, settling_band=b.settling_band)
     if out["status"] != "ok":
         m = {k: (v if k in ("max_abs_u", "tv_u", "u2_integral", "iae", "ise", "itae") else np.inf) for k, v in m.items()}
@@ -73,3 +80,35 @@ def simulate(experiment: Experiment | str, **overrides) -> Result:
         diverged_at=out["diverged_at"], reason=out["reason"], metrics=m, experiment=experiment,
         meta=dict(b.controller.meta), theta_true=b.controller.meta.get("theta_true"), regressor=out.get("regressor"),
     )
+
+
+def simulate(experiment: Experiment | str, **overrides) -> Result:
+    """Run an experiment (an Experiment, or a packaged name / TOML path). Keyword overrides set
+    dotted keys with "__" for ".", e.g. ``simulate("paper", controller__gamma=500)``."""
+    experiment = _experiment(experiment, overrides)
+    return _result(_core.simulate(**_run_args(experiment)), experiment)
+
+
+def simulate_many(experiments, *, chunk: int | None = None, on_result=None, keep: bool = True) -> list[Result]:
+    """Run several experiments in parallel in the core (one thread per core, GIL released).
+
+    Results come in the order of ``experiments`` and equal what :func:`simulate` gives for each.
+    The runs go to the core ``chunk`` at a time (default: 4 per core), and ``on_result(index,
+    result)`` is called as each chunk finishes, so that long studies can show progress and save
+    what is done before an interruption. With ``keep=False`` the results are only handed to
+    ``on_result`` (a large sweep then holds one chunk in memory) and an empty list is returned.
+    """
+    exps = [_experiment(e, {}) for e in experiments]
+    chunk = 4 * (os.cpu_count() or 1) if chunk is None else chunk
+    if chunk < 1:
+        raise ValueError(f"chunk: must be >= 1, got {chunk}")
+    results: list[Result] = []
+    for start in range(0, len(exps), chunk):
+        part = exps[start:start + chunk]
+        for k, (out, exp) in enumerate(zip(_core.simulate_batch([_run_args(e) for e in part]), part)):
+            r = _result(out, exp)
+            if keep:
+                results.append(r)
+            if on_result is not None:
+                on_result(start + k, r)
+    return results

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from .config import Experiment
-from .simulation import simulate
+from .simulation import simulate_many
 
 
 def gamma_sweep(experiment: Experiment, gammas, *, theta0: str = "zeros", progress: bool = False, csv_path: Path | None = None) -> dict:
@@ -19,12 +19,12 @@ def gamma_sweep(experiment: Experiment, gammas, *, theta0: str = "zeros", progre
 
     The smallest gamma that holds is the first gamma of the grid, in increasing order, from
     which every larger gamma of the grid also ends "ok" (so that an isolated lucky run below the
-    threshold does not count). Rows are appended to ``csv_path`` as they finish.
+    threshold does not count). The runs go in parallel in the core; rows are appended to ``csv_path``
+    as they finish.
     """
     gammas = np.sort(np.asarray(gammas, dtype=float))
     over = {} if theta0 == "config" else {"controller.theta0": theta0}
     rows = []
-    it = gammas
     bar = None
     if progress:
         from tqdm import tqdm
@@ -36,17 +36,20 @@ def gamma_sweep(experiment: Experiment, gammas, *, theta0: str = "zeros", progre
         fh = open(csv_path, "w", newline="")
         writer = csv.writer(fh)
         writer.writerow(["gamma", "status", "diverged_at", "rms_e1_steady", "max_abs_e1_steady", "max_abs_u"])
+
+    def record(_, r):
+        row = {"gamma": float(r.experiment.config["controller"]["gamma"]), "status": r.status, "diverged_at": r.diverged_at,
+               **{k: r.metrics[k] for k in ("rms_e1_steady", "max_abs_e1_steady", "max_abs_u")}}
+        rows.append(row)
+        if writer:
+            writer.writerow([row[k] for k in ("gamma", "status", "diverged_at", "rms_e1_steady", "max_abs_e1_steady", "max_abs_u")])
+            fh.flush()
+        if bar:
+            bar.update(1)
+
     try:
-        for g in it:
-            r = simulate(experiment.with_overrides({**over, "controller.gamma": float(g)}))
-            row = {"gamma": float(g), "status": r.status, "diverged_at": r.diverged_at,
-                   **{k: r.metrics[k] for k in ("rms_e1_steady", "max_abs_e1_steady", "max_abs_u")}}
-            rows.append(row)
-            if writer:
-                writer.writerow([row[k] for k in ("gamma", "status", "diverged_at", "rms_e1_steady", "max_abs_e1_steady", "max_abs_u")])
-                fh.flush()
-            if bar:
-                bar.update(1)
+        simulate_many([experiment.with_overrides({**over, "controller.gamma": float(g)}) for g in gammas],
+                      on_result=record, keep=False)
     finally:
         if bar:
             bar.close()

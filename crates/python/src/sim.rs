@@ -3,7 +3,7 @@
 use crate::control::PyController;
 use crate::plant::PyPlant;
 use crate::{array1, array2, err, new_dict, value_error, vec1};
-use adaptfuzz_core::sim::{self, Actuator, Sensor, Settings, Signal, Status, TimeMode};
+use adaptfuzz_core::sim::{self, Actuator, Job, Logs, Sensor, Settings, Signal, Status, TimeMode};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -191,34 +191,34 @@ impl PyActuator {
     }
 }
 
-/// Run one closed loop; the controller is copied, so `controller` keeps its Theta-hat(0).
-/// Returns a dict of named arrays plus "status", "diverged_at", "reason" and the final
-/// Theta-hat ("theta_final"). The GIL is released while the core runs.
-#[pyfunction]
-#[pyo3(signature = (*, plant, controller, reference, x0, settings, disturbance = None, sensor = None, actuator = None))]
+/// One run's inputs, copied out of the Python objects (the controller cloned, so that the Python
+/// object keeps its Theta-hat(0)).
 #[allow(clippy::too_many_arguments)]
-fn simulate<'py>(
-    py: Python<'py>,
-    plant: PyRef<'py, PyPlant>,
-    controller: PyRef<'py, PyController>,
+fn job(
+    plant: &PyPlant,
+    controller: &PyController,
     reference: PySignal,
-    x0: &Bound<'py, PyAny>,
+    x0: &Bound<'_, PyAny>,
     settings: PySettings,
     disturbance: Option<PySignal>,
     sensor: Option<PySensor>,
     actuator: Option<PyActuator>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let x0 = vec1(x0, "x0")?;
-    let plant_box = plant.inner.box_clone();
-    let mut ctl = controller.clone_inner();
-    let dist = disturbance.map(|d| d.inner).unwrap_or(Signal::Constant(0.0));
-    let sensor = sensor.map(|s| s.inner).unwrap_or_default();
-    let actuator = actuator.map(|a| a.inner).unwrap_or_default();
-    let reference = reference.inner;
-    let s = settings.inner;
-    let (logs, status) = py
-        .detach(|| sim::simulate(plant_box.as_ref(), ctl.as_mut(), &reference, &dist, &x0, &s, &sensor, &actuator))
-        .map_err(err)?;
+) -> PyResult<Job> {
+    Ok(Job {
+        plant: plant.inner.box_clone(),
+        controller: controller.clone_inner(),
+        reference: reference.inner,
+        disturbance: disturbance.map(|d| d.inner).unwrap_or(Signal::Constant(0.0)),
+        x0: vec1(x0, "x0")?,
+        settings: settings.inner,
+        sensor: sensor.map(|s| s.inner).unwrap_or_default(),
+        actuator: actuator.map(|a| a.inner).unwrap_or_default(),
+    })
+}
+
+/// The logs of a run as a dict of named arrays plus "status", "diverged_at", "reason" and the
+/// final Theta-hat ("theta_final").
+fn result_dict<'py>(py: Python<'py>, logs: Logs, status: Status, theta_final: &[f64]) -> PyResult<Bound<'py, PyDict>> {
     let d = new_dict(py);
     let rows = logs.rows;
     d.set_item("t", array1(py, logs.t))?;
@@ -233,7 +233,7 @@ fn simulate<'py>(
     d.set_item("E1", array1(py, logs.e1))?;
     d.set_item("V", array1(py, logs.v))?;
     d.set_item("regressor", array2(py, logs.regressor, if logs.n_psi > 0 { rows } else { 0 }, logs.n_psi)?)?;
-    d.set_item("theta_final", array1(py, ctl.params().to_vec()))?;
+    d.set_item("theta_final", array1(py, theta_final.to_vec()))?;
     match status {
         Status::Ok => {
             d.set_item("status", "ok")?;
@@ -249,11 +249,81 @@ fn simulate<'py>(
     Ok(d)
 }
 
+/// Run one closed loop; the controller is copied, so `controller` keeps its Theta-hat(0).
+/// Returns a dict of named arrays (see `result_dict`). The GIL is released while the core runs.
+#[pyfunction]
+#[pyo3(signature = (*, plant, controller, reference, x0, settings, disturbance = None, sensor = None, actuator = None))]
+#[allow(clippy::too_many_arguments)]
+fn simulate<'py>(
+    py: Python<'py>,
+    plant: PyRef<'py, PyPlant>,
+    controller: PyRef<'py, PyController>,
+    reference: PySignal,
+    x0: &Bound<'py, PyAny>,
+    settings: PySettings,
+    disturbance: Option<PySignal>,
+    sensor: Option<PySensor>,
+    actuator: Option<PyActuator>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut j = job(&plant, &controller, reference, x0, settings, disturbance, sensor, actuator)?;
+    let (logs, status) = py
+        .detach(|| sim::simulate(j.plant.as_ref(), j.controller.as_mut(), &j.reference, &j.disturbance, &j.x0, &j.settings, &j.sensor, &j.actuator))
+        .map_err(err)?;
+    result_dict(py, logs, status, j.controller.params())
+}
+
+/// Run many closed loops in parallel (rayon, GIL released): `runs` is a list of dicts with the
+/// keyword arguments of `simulate`. Returns the result dicts in the order of `runs`; a run whose
+/// inputs the core rejects raises, naming the run's index.
+#[pyfunction]
+fn simulate_batch<'py>(py: Python<'py>, runs: Vec<Bound<'py, PyDict>>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let mut jobs = Vec::with_capacity(runs.len());
+    for (i, r) in runs.iter().enumerate() {
+        let get = |k: &str| r.get_item(k);
+        let need = |k: &str| -> PyResult<Bound<'py, PyAny>> {
+            get(k)?.ok_or_else(|| value_error(&format!("runs[{i}]"), format!("missing key {k:?}")))
+        };
+        let opt = |k: &str| -> PyResult<Option<Bound<'py, PyAny>>> { Ok(get(k)?.filter(|v| !v.is_none())) };
+        let plant = need("plant")?;
+        let controller = need("controller")?;
+        let plant: PyRef<'py, PyPlant> = plant.cast::<PyPlant>().map_err(|_| value_error(&format!("runs[{i}].plant"), "must be a Plant"))?.borrow();
+        let controller: PyRef<'py, PyController> =
+            controller.cast::<PyController>().map_err(|_| value_error(&format!("runs[{i}].controller"), "must be a Controller"))?.borrow();
+        jobs.push(job(
+            &plant,
+            &controller,
+            need("reference")?.extract()?,
+            &need("x0")?,
+            need("settings")?.extract()?,
+            match opt("disturbance")? {
+                Some(v) => Some(v.extract::<PySignal>()?),
+                None => None,
+            },
+            match opt("sensor")? {
+                Some(v) => Some(v.extract::<PySensor>()?),
+                None => None,
+            },
+            match opt("actuator")? {
+                Some(v) => Some(v.extract::<PyActuator>()?),
+                None => None,
+            },
+        )?);
+    }
+    let outs = py.detach(|| sim::simulate_batch(&mut jobs));
+    let mut dicts = Vec::with_capacity(outs.len());
+    for (i, (out, j)) in outs.into_iter().zip(&jobs).enumerate() {
+        let (logs, status) = out.map_err(|e| value_error(&format!("runs[{i}].{}", e.field), e.message))?;
+        dicts.push(result_dict(py, logs, status, j.controller.params())?);
+    }
+    Ok(dicts)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySignal>()?;
     m.add_class::<PySettings>()?;
     m.add_class::<PySensor>()?;
     m.add_class::<PyActuator>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_batch, m)?)?;
     Ok(())
 }

@@ -1,7 +1,11 @@
 //! Signals and the closed-loop simulation.
 
+#[cfg(feature = "std")]
+pub mod batch;
 pub mod closed_loop;
 pub mod signal;
 
 pub use closed_loop::{simulate, Actuator, Logs, Sensor, Settings, Status, TimeMode};
 pub use signal::Signal;
+#[cfg(feature = "std")]
+pub use batch::{simulate_batch, Job};

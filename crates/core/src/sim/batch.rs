@@ -1,0 +1,72 @@
+//! Many independent closed-loop runs (sweeps, Monte Carlo), in parallel over runs with rayon.
+
+use super::{simulate, Actuator, Logs, Sensor, Settings, Signal, Status};
+use crate::control::Controller;
+use crate::plant::Plant;
+use alloc::{boxed::Box, vec::Vec};
+use rayon::prelude::*;
+
+/// One run of a batch: everything [`simulate`] takes, owned.
+pub struct Job {
+    pub plant: Box<dyn Plant>,
+    pub controller: Box<dyn Controller>,
+    pub reference: Signal,
+    pub disturbance: Signal,
+    pub x0: Vec<f64>,
+    pub settings: Settings,
+    pub sensor: Sensor,
+    pub actuator: Actuator,
+}
+
+/// Run every job, in parallel over jobs; results in the order of `jobs`, each as [`simulate`]
+/// returns it. Each job's controller is advanced in place (its final Theta-hat stays in it).
+pub fn simulate_batch(jobs: &mut [Job]) -> Vec<crate::Result<(Logs, Status)>> {
+    jobs.par_iter_mut()
+        .with_max_len(1)
+        .map(|j| {
+            simulate(j.plant.as_ref(), j.controller.as_mut(), &j.reference, &j.disturbance, &j.x0, &j.settings, &j.sensor, &j.actuator)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::AdaptiveFuzzyController;
+    use crate::fuzzy::{GridFls, TNorm, TriangularPartition};
+    use crate::plant::Pendulum;
+    use alloc::vec;
+
+    fn job(gamma: f64) -> Job {
+        let fls = GridFls::new(vec![TriangularPartition::uniform(5, 0.5).unwrap(), TriangularPartition::uniform(5, 2.0).unwrap()], TNorm::AlgebraicProduct).unwrap();
+        let c = AdaptiveFuzzyController::new(fls, vec![22.6, 2.0, 2.0, 0.25], 1.0, vec![gamma], vec![0.0; 25]).unwrap();
+        let mut settings = Settings::new(1e-3, 1, 2.0, vec![0, 1]).unwrap();
+        settings.bounds = vec![(0, core::f64::consts::FRAC_PI_2)];
+        Job {
+            plant: Box::new(Pendulum::default()),
+            controller: Box::new(c),
+            reference: Signal::Sine { amplitude: 0.5, omega: 1.0, phase: 0.0, offset: 0.0 },
+            disturbance: Signal::Constant(0.0),
+            x0: vec![0.2, 0.0],
+            settings,
+            sensor: Sensor::default(),
+            actuator: Actuator::default(),
+        }
+    }
+
+    #[test]
+    fn batch_equals_one_by_one_in_order() {
+        let gammas = [1.0, 300.0, 3000.0, 10.0, 1000.0];
+        let mut jobs: Vec<Job> = gammas.iter().map(|&g| job(g)).collect();
+        let out = simulate_batch(&mut jobs);
+        for (k, &g) in gammas.iter().enumerate() {
+            let mut j = job(g);
+            let (logs, status) = simulate(j.plant.as_ref(), j.controller.as_mut(), &j.reference, &j.disturbance, &j.x0, &j.settings, &j.sensor, &j.actuator).unwrap();
+            let (blogs, bstatus) = out[k].as_ref().unwrap();
+            assert_eq!(&status, bstatus);
+            assert_eq!(logs.x, blogs.x);
+            assert_eq!(logs.u, blogs.u);
+            assert_eq!(j.controller.params(), jobs[k].controller.params());
+        }
+    }
+}
