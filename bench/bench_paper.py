@@ -66,6 +66,9 @@ def main():
     core_med, core_min = median_time(lambda: adaptfuzz._core.simulate(
         plant=b.plant.plant, controller=b.controller.controller, reference=b.reference, x0=b.x0,
         settings=b.settings, disturbance=b.disturbance, sensor=b.sensor, actuator=b.actuator), 31)
+    batch = [exp.with_overrides({"controller.seed": s}) for s in range(16)]
+    seq_med, _ = median_time(lambda: [adaptfuzz.simulate(e) for e in batch], 5)
+    par_med, _ = median_time(lambda: adaptfuzz.simulate_many(batch), 5)
     np_med, _ = median_time(lambda: numpy_loop.run_numpy(exp), 3)
     py_med, _ = median_time(lambda: numpy_loop.run(exp), 3)
     c = c_loop()
@@ -87,6 +90,8 @@ def main():
         ("speed-up simulate() vs the numpy loop", f"{np_med / sim_med:.0f}x", ""),
         ("scalar Python loop on floats, same maths (`numpy_loop.run`)", f"{py_med * 1e3:.0f} ms", "median of 3"),
         ("speed-up simulate() vs the scalar Python loop", f"{py_med / sim_med:.0f}x", ""),
+        ("16 seeds one by one (simulate in a loop)", f"{seq_med * 1e3:.1f} ms", "median of 5"),
+        (f"16 seeds in parallel (simulate_many, {os.cpu_count()} cores)", f"{par_med * 1e3:.1f} ms", f"{seq_med / par_med:.2f}x faster"),
         ("`adaptfuzz run paper` end to end (figures)", f"{run_med:.2f} s", "median of 5, new process each"),
     ]
     if crit_fls:
