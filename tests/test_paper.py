@@ -67,3 +67,9 @@ def test_theta_table_initialisation_runs():
     r = adaptfuzz.simulate("paper", controller__theta0="table", controller__table_scale=2.0)
     assert r.status == "ok"
     assert r.theta[0].reshape(5, 5)[0, 0] == 4.0
+
+
+def test_result_repr_is_one_line(paper):
+    text = repr(paper)
+    assert text.startswith("Result('paper', ok, t = 0 .. 20 s, 20001 rows, rms_e1_steady=0.000816")
+    assert "\n" not in text and len(text) < 200

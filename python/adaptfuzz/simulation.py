@@ -53,6 +53,14 @@ class Result:
     def ok(self) -> bool:
         return self.status == "ok"
 
+    def __repr__(self) -> str:
+        name = self.experiment.name if self.experiment is not None else "run"
+        span = f"t = 0 .. {self.t[-1]:g} s, {len(self.t)} rows" if len(self.t) else "no rows"
+        status = self.status if self.ok else f"diverged at {self.diverged_at:g} s: {self.reason}"
+        m = self.metrics
+        return (f"Result({name!r}, {status}, {span}, rms_e1_steady={m.get('rms_e1_steady', float('nan')):.3g}, "
+                f"max_abs_u={m.get('max_abs_u', float('nan')):.3g})")
+
 
 def _experiment(experiment: Experiment | str, overrides: dict) -> Experiment:
     if not isinstance(experiment, Experiment):
