@@ -411,7 +411,7 @@ pub fn simulate(
         }
         if failed.is_none() {
             if let Some(&(i, b)) = settings.bounds.iter().find(|&&(i, b)| z[i].abs() > b) {
-                failed = Some(format!("|x[{i}]| = {} exceeds its bound {b}", z[i].abs()));
+                failed = Some(format!("|x[{i}]| = {:.6} exceeds its bound {b:.6}", z[i].abs()));
             }
         }
         if let Some(reason) = failed {
