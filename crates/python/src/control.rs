@@ -119,6 +119,11 @@ impl PyAdaptiveFuzzyController {
     fn theta0<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array1(py, self.initial.theta0().to_vec())
     }
+    /// The adaptation law's modification as validated (a box expanded to one bound per rule).
+    #[getter]
+    fn modification(&self) -> crate::theory::PyModification {
+        crate::theory::PyModification { inner: self.initial.modification().clone() }
+    }
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

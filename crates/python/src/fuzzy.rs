@@ -33,6 +33,13 @@ impl PyTriangularPartition {
         array1(py, self.inner.breakpoints().to_vec())
     }
 
+    /// (first breakpoint, 1 / spacing) of a uniform partition, with which a cell is located in one
+    /// multiply; None for a partition on given breakpoints.
+    #[getter]
+    fn uniform_cell(&self) -> Option<(f64, f64)> {
+        self.inner.uniform_cell()
+    }
+
     fn __len__(&self) -> usize {
         self.inner.len()
     }

@@ -116,6 +116,44 @@ impl PyModification {
     fn dead_zone(width: f64, tau_f: f64) -> PyResult<Self> {
         checked(Modification::DeadZone { width, tau_f })
     }
+    /// The modification's name as an experiment file's `type` gives it ("none", "projection", "box",
+    /// "sigma", "switching-sigma", "e-modification", "dead-zone").
+    #[getter]
+    fn kind(&self) -> &'static str {
+        match self.inner {
+            Modification::None => "none",
+            Modification::BallProjection { .. } => "projection",
+            Modification::BoxProjection { .. } => "box",
+            Modification::Sigma { .. } => "sigma",
+            Modification::SwitchingSigma { .. } => "switching-sigma",
+            Modification::EModification { .. } => "e-modification",
+            Modification::DeadZone { .. } => "dead-zone",
+        }
+    }
+    /// The settings by name (radius; lower, upper; sigma; sigma, threshold; nu; width, tau_f).
+    #[getter]
+    fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let d = pyo3::types::PyDict::new(py);
+        match &self.inner {
+            Modification::None => {}
+            Modification::BallProjection { radius } => d.set_item("radius", radius)?,
+            Modification::BoxProjection { lower, upper } => {
+                d.set_item("lower", array1(py, lower.clone()))?;
+                d.set_item("upper", array1(py, upper.clone()))?;
+            }
+            Modification::Sigma { sigma } => d.set_item("sigma", sigma)?,
+            Modification::SwitchingSigma { sigma, threshold } => {
+                d.set_item("sigma", sigma)?;
+                d.set_item("threshold", threshold)?;
+            }
+            Modification::EModification { nu } => d.set_item("nu", nu)?,
+            Modification::DeadZone { width, tau_f } => {
+                d.set_item("width", width)?;
+                d.set_item("tau_f", tau_f)?;
+            }
+        }
+        Ok(d)
+    }
     fn __repr__(&self) -> String {
         format!("Modification({:?})", self.inner)
     }

@@ -53,6 +53,12 @@ impl TriangularPartition {
         self.breakpoints.len()
     }
 
+    /// For a uniform partition, (first breakpoint, 1 / spacing), with which [`locate`](Self::locate)
+    /// finds the cell in one multiply; `None` for a partition on given breakpoints.
+    pub fn uniform_cell(&self) -> Option<(f64, f64)> {
+        self.uniform
+    }
+
     pub fn is_empty(&self) -> bool {
         false
     }
