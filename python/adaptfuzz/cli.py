@@ -188,6 +188,8 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_subparser(sub)
     from .cli_fis import add_fis_parser
     add_fis_parser(sub)
+    from .cli_export import add_export_parser
+    add_export_parser(sub)
     return p
 
 

@@ -77,6 +77,11 @@ class _Real:
             s += ".0"
         return s + self.f
 
+    def rows(self, rows) -> str:
+        """One line per row (the breakpoints of one input)."""
+        lines = [", ".join(self.lit(v) for v in np.asarray(row, dtype=float)) for row in rows]
+        return "{\n    " + ",\n    ".join(lines) + "\n}"
+
     def table(self, values, per_line: int = 4) -> str:
         items = [self.lit(v) for v in np.asarray(values, dtype=float).ravel()]
         lines = [", ".join(items[i:i + per_line]) for i in range(0, len(items), per_line)]
@@ -235,7 +240,7 @@ def _source(prefix, r, n, n_rules, tnorm, kind, settings, bps, first, unif, stri
 #define {P}_(name) {prefix}_##name
 
 /* Partitions: breakpoints of all inputs, one after the other (strictly increasing per input). */
-static const {R} {P}_(breakpoints)[] = {r.table(np.concatenate(bps))};
+static const {R} {P}_(breakpoints)[] = {r.rows(bps)};
 static const int {P}_(first)[{N}] = {ints(first)};
 static const int {P}_(sets)[{N}] = {ints([len(b) for b in bps])};
 /* Uniform partitions locate the cell with one multiply: first breakpoint and 1 / spacing. */
