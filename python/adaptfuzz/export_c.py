@@ -235,6 +235,12 @@ def _source(prefix, r, n, n_rules, tnorm, kind, settings, bps, first, unif, stri
 
 #include <math.h>
 
+#if defined(__clang__)
+/* The core's numbers bit for bit need every multiply and add rounded on its own (no fused
+ * multiply-add); GCC gives that with -std=c99 (or -ffp-contract=off). */
+#pragma STDC FP_CONTRACT OFF
+#endif
+
 /* The name-prefix macro: every file-scope name of this file goes through it, so that several
  * exported controllers can share a program (or a translation unit). */
 #define {P}_(name) {prefix}_##name
