@@ -172,6 +172,24 @@ def test_three_inputs_on_given_breakpoints(tmp_path):
     assert_agree(exe, exp.built.controller.controller, three_input_errors(), 1e-3)
 
 
+@pytest.mark.parametrize("n", [1, 5, 8])
+def test_any_number_of_inputs_from_a_controller_object(tmp_path, n):
+    sets = [2, 3, 4, 3, 2, 3, 2, 2][:n]
+    parts = [_core.TriangularPartition.uniform(s, 0.5 + k) if k % 2 == 0 else _core.TriangularPartition(np.linspace(-1.0, 1.0, s) ** 3 + 0.01 * k)
+             for k, s in enumerate(sets)]
+    fls = _core.GridFls(parts, tnorm="minimum" if n == 5 else "product")
+    rng = np.random.default_rng(n)
+    a = rng.normal(size=(n, n))
+    c = _core.AdaptiveFuzzyController(fls=fls, p=a @ a.T + n * np.eye(n), b_hat=0.7, gamma=rng.uniform(1.0, 20.0, fls.n_rules),
+                                      theta0=rng.uniform(-1.0, 1.0, fls.n_rules))
+    exe = build(c, tmp_path)
+    assert "AFZ_TS" not in (tmp_path / "afz.h").read_text()
+    k = np.arange(STEPS)[:, None]
+    errors = 1.4 * np.sin(k * (0.01 + 0.003 * np.arange(n)) + np.arange(n))
+    ru, rth = assert_agree(exe, c, errors, 1e-3)
+    print(f"{n} inputs: max relative difference u {ru:.3g}, theta {rth:.3g}")
+
+
 @pytest.mark.parametrize("mod", [
     {"type": "projection", "radius": 1.5},
     {"type": "box", "lower": -0.3, "upper": 0.25},
