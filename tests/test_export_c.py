@@ -212,6 +212,26 @@ def test_modifications_agree(tmp_path, mod):
         assert th.min() >= -0.3 and th.max() <= 0.25
 
 
+STRICT = ["-Wconversion", "-Wsign-conversion", "-Wdouble-promotion", "-Wshadow", "-Wstrict-prototypes", "-Wmissing-prototypes",
+          "-Wcast-qual", "-Wundef"]
+
+
+@pytest.mark.parametrize("real", ["double", "float"])
+def test_strict_warnings_of_embedded_builds(tmp_path, real):
+    """The flags embedded projects add (MISRA-minded builds): the generated code stays clean. Only -Wfloat-equal
+    is left out: the exact comparisons (a leakage of 0, the t-norms' cases) are the core's."""
+    for tnorm in TNORMS:
+        for mod in (None, {"type": "projection", "radius": 1.0}, {"type": "box", "lower": -1.0, "upper": 1.0},
+                    {"type": "switching-sigma", "sigma": 0.1, "threshold": 1.0}, {"type": "e-modification", "nu": 0.1},
+                    {"type": "dead-zone", "width": 0.1}):
+            if mod is not None and tnorm not in ("product", "minimum"):
+                continue
+            export_c(three_input_exp(tnorm, mod), tmp_path, real=real)
+            cmd = [CC, *CFLAGS, *STRICT, "-c", str(tmp_path / "afz.c"), "-o", str(tmp_path / "afz.o")]
+            r = subprocess.run(cmd, capture_output=True, text=True)
+            assert r.returncode == 0, f"{tnorm} {mod}: {shlex.join(cmd)}\n{r.stderr}"
+
+
 def test_nan_input_returns_nan_and_keeps_theta(tmp_path):
     exp = adaptfuzz.Experiment.load("paper")
     c = exp.built.controller.controller
