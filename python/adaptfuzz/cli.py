@@ -188,6 +188,8 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_subparser(sub)
     from .cli_fis import add_fis_parser
     add_fis_parser(sub)
+    from .cli_montecarlo import add_montecarlo_parser
+    add_montecarlo_parser(sub)
     return p
 
 

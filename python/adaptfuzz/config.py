@@ -363,8 +363,9 @@ CONTROLLERS: dict[str, Callable[[dict, str, _Ctx, PlantBuild], ControllerBuild]]
 
 # ---------------------------------------------------------------- experiment
 
-TOP_LEVEL = ["name", "description", "plant", "reference", "disturbance", "initial", "controller", "simulation", "sensor", "actuator", "metrics",
+TOP_LEVEL = ["name", "description", "montecarlo", "plant", "reference", "disturbance", "initial", "controller", "simulation", "sensor", "actuator", "metrics",
              "compare"]  # compare: [[compare]] variants run side by side (adaptfuzz.theory.variants)
+# montecarlo: a Monte Carlo study of the experiment (adaptfuzz.montecarlo); the build ignores it
 
 
 @dataclass

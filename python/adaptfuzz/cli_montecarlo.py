@@ -1,0 +1,84 @@
+"""``adaptfuzz montecarlo``: a Monte Carlo robustness study into SQLite, with a summary and figures.
+
+Wire it into the main parser with ``cli_montecarlo.add_montecarlo_parser(sub)``."""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from pathlib import Path
+
+__all__ = ["add_montecarlo_parser"]
+
+
+def _fmt(v) -> str:
+    return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.4g}"
+
+
+def print_summary(name: str, s: dict, file=sys.stdout) -> None:
+    c = s["counts"]
+    other = ", ".join(f"{n} {k}" for k, n in sorted(c.items()) if k != "ok")
+    print(f"{name}: {s['runs']} runs, {s['ok']} held ({100 * s['success_rate']:.1f} %)" + (f", {other}" if other else ""), file=file)
+    from .metrics import KEYS
+
+    print(f"  {'metric (runs that held)':<24} {'5 %':>10} {'50 %':>10} {'95 %':>10}", file=file)
+    for k in KEYS:
+        q = s["quantiles"][k]
+        print(f"  {k:<24} {_fmt(q['5%']):>10} {_fmt(q['50%']):>10} {_fmt(q['95%']):>10}", file=file)
+    w = s["worst"]
+    if w is not None:
+        params = ", ".join(f"{k} = {_fmt(v) if isinstance(v, float) else v}" for k, v in w["params"].items())
+        print(f"  worst held run: #{w['run']}, {s['worst_metric']} = {_fmt(w[s['worst_metric']])} ({params})", file=file)
+    f = s["first_failure"]
+    if f is not None:
+        params = ", ".join(f"{k} = {_fmt(v) if isinstance(v, float) else v}" for k, v in f["params"].items())
+        print(f"  first failure: #{f['run']}, diverged at t = {f['diverged_at']:.4g} s, {f['reason']} ({params})", file=file)
+
+
+def cmd_montecarlo(args) -> int:
+    from . import montecarlo
+    from .config import ConfigError
+
+    if args.runs is not None and args.runs <= 0:
+        raise ConfigError("--runs", f"must be > 0, got {args.runs}")
+    mc = montecarlo.load(args.experiment, study=args.study, overrides=args.set, runs=args.runs, seed=args.seed)
+    out = Path(args.out) if args.out else Path("runs") / mc.name
+    db = Path(args.db) if args.db else out / "montecarlo.db"
+    t0 = time.perf_counter()
+    info = montecarlo.run(mc, db, progress=not args.quiet, chunk=args.chunk)
+    dt = time.perf_counter() - t0
+    study, rows = montecarlo.read_rows(db)
+    rows = [r for r in rows if r["run"] < mc.runs]
+    s = montecarlo.summarize(rows)
+    print_summary(mc.name, s)
+    rate = f", {info['ran'] / dt:.1f} runs/s" if info["ran"] and dt > 0 else ""
+    print(f"ran {info['ran']} runs in {dt:.2f} s{rate} ({info['done']} already in {db})")
+    files = [db]
+    if not args.no_figures:
+        files += montecarlo.write_figures(rows, out, title=mc.name)
+    p = out / "summary.json"
+    out.mkdir(parents=True, exist_ok=True)
+    p.write_text(montecarlo.summary_json(s))
+    files.append(p)
+    for f in files:
+        print(f"  {f}")
+    return 0
+
+
+def add_montecarlo_parser(sub) -> None:
+    m = sub.add_parser("montecarlo", help="Monte Carlo robustness study: seeded draws of uncertain parameters into SQLite",
+                       description="Run N seeded draws of the [montecarlo.vary] keys of an experiment (or of --study FILE.toml), "
+                                   "append one row per run to a SQLite database as each chunk finishes (re-running resumes), "
+                                   "print the success rate and metric quantiles and write figures.")
+    m.add_argument("experiment", help="packaged experiment (paper), packaged study (paper-montecarlo) or TOML path")
+    m.add_argument("--study", metavar="FILE.toml", help="the [montecarlo] table from this file (or packaged study) instead")
+    m.add_argument("--runs", type=int, help="number of runs (default: the study's)")
+    m.add_argument("--seed", type=int, help="study seed (default: the study's)")
+    m.add_argument("--db", metavar="PATH", help="SQLite database (default: OUT/montecarlo.db); an existing one is resumed")
+    m.add_argument("--out", metavar="DIR", help="output folder (default: runs/NAME)")
+    m.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key of the base experiment (repeatable)")
+    m.add_argument("--chunk", type=int, help="runs per committed chunk (default: 4 per core)")
+    m.add_argument("--no-figures", action="store_true", help="database and summary only")
+    m.add_argument("--quiet", action="store_true", help="no progress bar")
+    m.set_defaults(func=cmd_montecarlo)
