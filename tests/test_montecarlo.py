@@ -98,6 +98,16 @@ def test_resume_after_max_runs_and_after_an_interrupt_equals_one_go(tmp_path):
     assert db_rows(tmp_path / "cut.db") == whole
 
 
+def test_a_study_splits_by_index(tmp_path):
+    assert mcm.run(study(), tmp_path / "p.db", indices=range(3, 9)) == {"done": 0, "ran": 6, "todo": 0}
+    assert [r[0] for r in db_rows(tmp_path / "p.db")[0]] == [3, 4, 5, 6, 7, 8]
+    mcm.run(study(), tmp_path / "p.db")
+    mcm.run(study(), tmp_path / "w.db")
+    assert db_rows(tmp_path / "p.db") == db_rows(tmp_path / "w.db")
+    with pytest.raises(ValueError, match=r"indices: must be run indices in \[0, 12\), got \[12\]"):
+        mcm.run(study(), tmp_path / "p.db", indices=[1, 12])
+
+
 def test_more_runs_extend_a_study(tmp_path):
     mcm.run(study(runs=4), tmp_path / "x.db")
     mcm.run(study(runs=8), tmp_path / "x.db")

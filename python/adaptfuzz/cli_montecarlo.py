@@ -56,7 +56,7 @@ def cmd_montecarlo(args) -> int:
     print(f"ran {info['ran']} runs in {dt:.2f} s{rate} ({info['done']} already in {db})")
     files = [db]
     if not args.no_figures:
-        files += montecarlo.write_figures(rows, out, title=mc.name)
+        files += montecarlo.write_figures(rows, out, title=mc.name, log_keys=mc.log_keys)
     p = out / "summary.json"
     out.mkdir(parents=True, exist_ok=True)
     p.write_text(montecarlo.summary_json(s))

@@ -290,6 +290,11 @@ class MonteCarlo:
     def keys(self) -> list[str]:
         return [d.key for d in self.vary]
 
+    @property
+    def log_keys(self) -> list[str]:
+        """The keys drawn on a log scale (loguniform, lognormal): plotted on a log axis."""
+        return [d.key for d in self.vary if d.kind in ("loguniform", "lognormal")]
+
     def generator(self, index: int, key: str) -> np.random.Generator:
         """The generator of ``key`` in run ``index``: a child of SeedSequence(seed), spawn key (index, crc32(key))."""
         return np.random.default_rng(np.random.SeedSequence(self.seed, spawn_key=(index, zlib.crc32(key.encode()))))
@@ -396,7 +401,7 @@ def load(experiment: str | Path | Experiment, *, study: str | Path | dict | None
             if "montecarlo" not in scfg:
                 raise ConfigError("", "missing [montecarlo] table", table_src)
             table = scfg["montecarlo"]
-            name = scfg.get("name", name)
+            name = scfg.get("name") or Path(str(study)).stem
     if table is None:
         raise ConfigError("", "no [montecarlo] table: add one to the experiment or give a study file (--study FILE.toml)", table_src)
     if isinstance(table, dict):
@@ -477,8 +482,9 @@ def _row(index: int, values: dict, status: str, diverged_at, reason: str, metric
 
 
 def run(mc: MonteCarlo, db: str | Path, *, max_runs: int | None = None, chunk: int | None = None,
-        on_result: Callable | None = None, progress: bool = False) -> dict:
-    """Run the study's unfinished runs into ``db`` (created if absent), at most ``max_runs`` of them.
+        on_result: Callable | None = None, progress: bool = False, indices=None) -> dict:
+    """Run the study's unfinished runs into ``db`` (created if absent), at most ``max_runs`` of them,
+    and only those of ``indices`` when given (a share of the study, e.g. ``range(0, 100)``).
 
     Runs go ``chunk`` at a time (default 4 per core) through simulate_many; each chunk's rows are
     committed together when it finishes. ``on_result(index, result)`` is called for each simulated run
@@ -499,6 +505,12 @@ def run(mc: MonteCarlo, db: str | Path, *, max_runs: int | None = None, chunk: i
     try:
         done = {r[0] for r in conn.execute("SELECT run FROM runs WHERE run < ?", (mc.runs,))}
         todo = [i for i in range(mc.runs) if i not in done]
+        if indices is not None:
+            wanted = set(indices)
+            bad = sorted(i for i in wanted if not (isinstance(i, (int, np.integer)) and 0 <= i < mc.runs))
+            if bad:
+                raise ValueError(f"indices: must be run indices in [0, {mc.runs}), got {bad[:5]}")
+            todo = [i for i in todo if i in wanted]
         selected = todo if max_runs is None else todo[:max_runs]
         if progress:
             from tqdm import tqdm
@@ -592,9 +604,11 @@ def _numeric(values: list) -> tuple[np.ndarray, list[str] | None]:
     return np.array([labels.index(json.dumps(v) if not isinstance(v, str) else v) for v in values], dtype=float), labels
 
 
-def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carlo", metric: str = "rms_e1_steady") -> list[Path]:
+def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carlo", metric: str = "rms_e1_steady",
+                  log_keys=()) -> list[Path]:
     """montecarlo-distributions.png (histogram and ECDF of steady RMS |e1| and max |u| over the runs
-    that held) and montecarlo-scatter.png (``metric`` against each varied key, status colour-coded)."""
+    that held) and montecarlo-scatter.png (``metric`` against each varied key, status colour-coded;
+    the keys of ``log_keys`` on a log axis, e.g. those drawn log-uniformly: ``MonteCarlo.log_keys``)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -645,6 +659,8 @@ def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carl
                        label=status if status == "ok" else f"{status} (plotted at top)")
         if cats is not None:
             ax.set_xticks(range(len(cats)), cats, fontsize=7)
+        elif key in log_keys and (x > 0).all():
+            ax.set_xscale("log")
         if finite and min(finite) > 0:
             ax.set_yscale("log")
         ax.set_xlabel(key)
