@@ -16,7 +16,8 @@ def _fmt(v) -> str:
     return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.4g}"
 
 
-def print_summary(name: str, s: dict, file=sys.stdout) -> None:
+def print_summary(name: str, s: dict, file=None) -> None:
+    file = sys.stdout if file is None else file
     c = s["counts"]
     other = ", ".join(f"{n} {k}" for k, n in sorted(c.items()) if k != "ok")
     print(f"{name}: {s['runs']} runs, {s['ok']} held ({100 * s['success_rate']:.1f} %)" + (f", {other}" if other else ""), file=file)
