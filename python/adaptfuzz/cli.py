@@ -190,6 +190,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_fis_parser(sub)
     from .cli_export import add_export_parser
     add_export_parser(sub)
+    from .cli_montecarlo import add_montecarlo_parser
+    add_montecarlo_parser(sub)
     return p
 
 
