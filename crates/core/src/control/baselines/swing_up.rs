@@ -92,6 +92,22 @@ impl SwingUp {
         &*self.balance
     }
 
+    /// Check the input is a cart-pole state and update the phase from its measured angle.
+    fn enter(&mut self, input: &StepInput<'_>) -> crate::Result<()> {
+        if input.y.len() < 4 {
+            return Err(Error::new("swing-up", format!("needs a cart-pole state, got {} values", input.y.len())));
+        }
+        self.update_phase(input.y[2]);
+        Ok(())
+    }
+
+    /// Call `f` with the input the balancing controller sees (angles wrapped, see `wrapped`).
+    fn with_wrapped<R>(input: &StepInput<'_>, f: impl FnOnce(&StepInput<'_>) -> crate::Result<R>) -> crate::Result<R> {
+        let (mut y, mut e) = ([0.0; MAX_STATES], [0.0; MAX_STATES]);
+        let (ny, ne) = Self::wrapped(input, &mut y, &mut e)?;
+        f(&StepInput { t: input.t, y: &y[..ny], reference: input.reference, e: &e[..ne] })
+    }
+
     /// Update the phase from the measured angle.
     fn update_phase(&mut self, theta: f64) {
         let a = wrap_angle(theta).abs();
@@ -147,30 +163,20 @@ impl Controller for SwingUp {
         self.balance.params_mut()
     }
     fn evaluate(&mut self, input: &StepInput<'_>, theta_dot: &mut [f64]) -> crate::Result<f64> {
-        if input.y.len() < 4 {
-            return Err(Error::new("swing-up", format!("needs a cart-pole state, got {} values", input.y.len())));
-        }
-        self.update_phase(input.y[2]);
+        self.enter(input)?;
         if self.balancing {
-            let (mut y, mut e) = ([0.0; MAX_STATES], [0.0; MAX_STATES]);
-            let (ny, ne) = Self::wrapped(input, &mut y, &mut e)?;
-            let w = StepInput { t: input.t, y: &y[..ny], reference: input.reference, e: &e[..ne] };
-            self.balance.evaluate(&w, theta_dot)
+            let balance = &mut self.balance;
+            Self::with_wrapped(input, |w| balance.evaluate(w, theta_dot))
         } else {
             theta_dot.iter_mut().for_each(|v| *v = 0.0);
             self.swing(input.t, input.y)
         }
     }
     fn step(&mut self, input: &StepInput<'_>, ts: f64) -> crate::Result<f64> {
-        if input.y.len() < 4 {
-            return Err(Error::new("swing-up", format!("needs a cart-pole state, got {} values", input.y.len())));
-        }
-        self.update_phase(input.y[2]);
+        self.enter(input)?;
         if self.balancing {
-            let (mut y, mut e) = ([0.0; MAX_STATES], [0.0; MAX_STATES]);
-            let (ny, ne) = Self::wrapped(input, &mut y, &mut e)?;
-            let w = StepInput { t: input.t, y: &y[..ny], reference: input.reference, e: &e[..ne] };
-            self.balance.step(&w, ts)
+            let balance = &mut self.balance;
+            Self::with_wrapped(input, |w| balance.step(w, ts))
         } else {
             self.swing(input.t, input.y)
         }
