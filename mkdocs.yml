@@ -23,6 +23,9 @@ nav:
   - Monte Carlo: montecarlo.md
   - Studies at scale: scale.md
   - Interop: interop.md
+  - Tuning: tuning.md
+  - Live app: app.md
+  - Errors and limits: errors-and-limits.md
   - Architecture: architecture.md
   - API reference:
       - adaptfuzz: reference/adaptfuzz.md
@@ -30,6 +33,8 @@ nav:
       - adaptfuzz.design: reference/design.md
       - adaptfuzz.metrics: reference/metrics.md
       - adaptfuzz.io: reference/io.md
+      - adaptfuzz.fit: reference/fit.md
+      - adaptfuzz.studies.tune: reference/tune.md
       - adaptfuzz.fuzzy: reference/fuzzy.md
       - adaptfuzz.plants: reference/plants.md
       - adaptfuzz.controllers: reference/controllers.md

@@ -11,8 +11,9 @@ from ._core import FuzzySystem
 from .config import Experiment, build_controller
 from .errors import AdaptfuzzError, ConfigError, DesignError, ExportError, FormatError, ParameterError
 from .simulation import Result, simulate, simulate_many
+from .studies.tune import tune
 
 from .version import __version__
 __all__ = ["Experiment", "build_controller", "simulate", "simulate_many", "Result", "AdaptfuzzError", "ConfigError", "ParameterError",
            "DesignError", "FormatError", "ExportError", "FuzzySystem", "plants", "controllers", "signals", "fuzzy", "io",
-           "design", "metrics", "analysis"]
+           "design", "metrics", "analysis", "tune"]

@@ -1,7 +1,8 @@
 """Type stubs of the compiled extension ``adaptfuzz._core`` (the Rust core's bindings).
 
 Every class pickles as its constructor and arguments (controllers also carry their current
-Theta-hat) and compares equal by value; none is hashable.
+Theta-hat and their internal state beyond it, so that a copy resumes exactly) and compares equal
+by value; none is hashable.
 """
 
 from collections.abc import Callable, Sequence
@@ -181,6 +182,36 @@ class Plant:
     @property
     def arguments(self) -> dict[str, Any]:
         """The constructor's keyword arguments, as validated (a copy)."""
+    @property
+    def state_names(self) -> list[str]:
+        """One name per state, as figures label them ("angle", "hinge bristle z")."""
+    @property
+    def state_units(self) -> list[str]:
+        """One SI unit per state ("rad", "rad/s"; "" for unknown or dimensionless)."""
+    @property
+    def input_name(self) -> str:
+        """The control input's name ("u", "voltage")."""
+    @property
+    def input_unit(self) -> str:
+        """The control input's SI unit ("N", "V"; "" for unknown)."""
+    @property
+    def tracked_states(self) -> list[int]:
+        """The state indices the controller tracks, x_1 .. x_n of the error dynamics, in order."""
+    @property
+    def default_bounds(self) -> list[tuple[int, float]]:
+        """Divergence bounds (state index, bound): a run stops when |x_i| exceeds one."""
+    @property
+    def wrapped_states(self) -> list[int]:
+        """The state indices that are angles, whose tracking error is wrapped into (-pi, pi]."""
+    def without_friction(self) -> Plant:
+        """A copy with every friction model removed, the nominal plant a design linearises.
+
+        Returns
+        -------
+        Plant
+            A plant of the same class from the same arguments with every friction argument None
+            (a plant without friction: an equal copy).
+        """
     def derivative(self, x: ArrayLike, u: float, t: float = 0.0, d: float = 0.0) -> _Vector:
         """The state derivative x' = f(t, x, u, d).
 
@@ -419,7 +450,8 @@ class CompanionPlant(Plant):
         """
 
 class PythonPlant(Plant):
-    """A user plant from a Python callable f(t, x, u, d) -> x'.
+    """A user plant from a Python callable f(t, x, u, d) -> x', with the facts the core's plants
+    know of themselves.
 
     The callable is called once per RK4 stage, so the plant is slower than the core's models, but
     runs in the same loop. An exception raised by ``f`` during a run leaves `simulate` (and the batch
@@ -431,13 +463,32 @@ class PythonPlant(Plant):
         ``f(t, x, u, d)`` returning x' as ``dim`` numbers.
     dim : int
         The state dimension, > 0.
+    state_names : list of str, optional
+        One name per state (default "x1" .. "xn").
+    state_units : list of str, optional
+        One SI unit per state (default "", unknown).
+    input_name : str, default "u"
+        The input's name.
+    input_unit : str, default ""
+        The input's SI unit ("" for unknown).
+    tracked : list of int, optional
+        The tracked states x_1 .. x_n, at least one (default the first two; the first for
+        ``dim`` 1).
+    bounds : list of tuple of (int, float), default []
+        Divergence bounds (state index, bound > 0).
+    wrapped : list of int, default []
+        The states that are angles (their tracking error is wrapped into (-pi, pi]).
 
     Raises
     ------
     ParameterError
-        When ``f`` is not callable or ``dim`` is 0.
+        When ``f`` is not callable, ``dim`` is 0, a name or unit list does not have ``dim``
+        entries, or an index is not below ``dim``, ``tracked`` is empty or a bound is not > 0.
     """
-    def __init__(self, f: Callable[[float, _Vector, float, float], ArrayLike], *, dim: int) -> None: ...
+    def __init__(self, f: Callable[[float, _Vector, float, float], ArrayLike], *, dim: int,
+                 state_names: Sequence[str] | None = None, state_units: Sequence[str] | None = None,
+                 input_name: str = ..., input_unit: str = ..., tracked: Sequence[int] | None = None,
+                 bounds: Sequence[tuple[int, float]] = ..., wrapped: Sequence[int] = ...) -> None: ...
     @property
     def f(self) -> Callable[[float, _Vector, float, float], ArrayLike]:
         """The callable f(t, x, u, d)."""
@@ -554,6 +605,52 @@ class Modification:
     @property
     def settings(self) -> dict[str, Any]:
         """The settings by name (radius; lower, upper; sigma; sigma, threshold; nu; width, tau_f)."""
+    def __reduce__(self) -> tuple[Any, ...]: ...
+    def __eq__(self, other: object) -> bool: ...
+
+class Estimator:
+    """An estimator of the tracking error's derivatives e_2 .. e_n from the measured e_1.
+
+    Position-only measurement (docs/theory.md): an adaptive fuzzy controller given one reads only
+    e_1 of its input. Build one with `difference` or `high_gain`; sampled-data mode only.
+    """
+    @staticmethod
+    def difference(*, tau: float) -> Estimator:
+        """Filtered backward differences, d_k = (tau d_k-1 + (v_k - v_k-1)) / (tau + Ts).
+
+        Parameters
+        ----------
+        tau : float
+            The low-pass time constant, s, >= 0 (0: the raw difference).
+
+        Returns
+        -------
+        Estimator
+            The estimator.
+        """
+    @staticmethod
+    def high_gain(*, epsilon: float, alpha: ArrayLike | None = None) -> Estimator:
+        """A high-gain observer of the chain e_1' = e_2, .., one Euler step per control period.
+
+        Parameters
+        ----------
+        epsilon : float
+            The observer's parameter, s, > 0 and > Ts (every pole at -1/epsilon by default).
+        alpha : array_like, optional
+            The coefficients of s^n + alpha_1 s^(n-1) + .. + alpha_n, Hurwitz (default the
+            binomial coefficients of (s + 1)^n).
+
+        Returns
+        -------
+        Estimator
+            The estimator.
+        """
+    @property
+    def kind(self) -> Literal["difference", "high-gain"]:
+        """The estimator's ``type`` as an experiment file gives it."""
+    @property
+    def settings(self) -> dict[str, Any]:
+        """The settings by name (tau; epsilon, alpha)."""
     def __reduce__(self) -> tuple[Any, ...]: ...
     def __eq__(self, other: object) -> bool: ...
 
@@ -738,18 +835,41 @@ class FuzzySystem:
     @property
     def rules(self) -> list[str]:
         """The rule texts, in the order of `firing`."""
-    def evaluate(self, x: ArrayLike) -> _Vector | _Matrix:
-        """The outputs at X, in parallel with the GIL released.
+    def evaluate(self, x: ArrayLike, detail: bool = False) -> Any:
+        """The outputs at X, in parallel with the GIL released; with `detail`, how they came about.
 
         Parameters
         ----------
         x : array_like
             (n, inputs); a 1-D X of length inputs is one row.
+        detail : bool
+            Return the inference detail of every row instead of the outputs alone (rows in order,
+            one thread).
 
         Returns
         -------
-        numpy.ndarray
-            (n, outputs), or (outputs,) for one row.
+        numpy.ndarray or dict
+            (n, outputs), or (outputs,) for one row. With `detail`, a dict whose arrays all have a
+            leading row axis n (n = 1 for a 1-D X): ``y`` (n, outputs); ``inputs``, ``outputs``,
+            ``rules`` (names and rule texts); ``membership`` {input: (n, terms)}, each term's degree
+            at the input; ``activation`` (n, rules), weight x antecedent degree; ``firing``
+            (n, rules), the degree each rule fired with after the firing threshold and its block's
+            activation method (0: it did not fire); ``term_degree`` {output: (n, terms)}, each
+            output term's aggregated activation; ``term_value`` {output: (n, terms)}, the value z of
+            a weighted output's activated terms (NaN otherwise); ``grid`` {output: (samples,)}, for
+            outputs whose defuzzifier samples a set, the abscissae it samples; ``aggregated``
+            {output: (n, samples)}, the aggregated set on that grid (0 when no rule fired);
+            ``fell_back`` (n, outputs) bool, no rule activated the output so that it took its
+            no-rule-fired value.
+        """
+    def rule_terms(self) -> list[tuple[list[tuple[str, str | None]], list[tuple[str, str]]]]:
+        """The terms each rule reads and writes.
+
+        Returns
+        -------
+        list of tuple
+            Per rule (order of `rules`): the (variable, term) of each antecedent proposition (term
+            None for ``any``) and the (output, term) of each consequent.
         """
     def firing(self, x: Sequence[float]) -> _Vector:
         """The firing strength (weight x antecedent) of each rule at one input.
@@ -869,9 +989,10 @@ def table_rules(table: str, output: str) -> list[str]:
 class Controller:
     """Base class of every controller.
 
-    The object keeps its own state (Theta-hat); `simulate` works on a copy, so one controller can
-    seed many runs. A controller pickles as its constructor and arguments plus its current
-    Theta-hat, and compares equal by those.
+    The object keeps its own state (Theta-hat, and what later steps depend on beyond it: a
+    filtered dead zone's low-pass E1, a swing-up's phase); `simulate` works on a copy, so one
+    controller can seed many runs. A controller pickles as its constructor and arguments plus
+    that state, so that a copy steps exactly as the original would, and compares equal by those.
     """
     @property
     def theta(self) -> _Vector:
@@ -933,14 +1054,17 @@ class AdaptiveFuzzyController(Controller):
         Theta-hat(0), one value per rule.
     modification : Modification, optional
         A robust modification of the law (none by default).
+    estimator : Estimator, optional
+        Position-only measurement: e_2 .. e_n estimated from e_1 inside the controller, whose
+        steps then read only e_1 (none by default: the error as given).
 
     Raises
     ------
     ParameterError
-        When a shape or value is invalid (b_hat <= 0, P not n x n).
+        When a shape or value is invalid (b_hat <= 0, P not n x n, an estimator for one input).
     """
     def __init__(self, *, fls: GridFls, p: ArrayLike, b_hat: float, gamma: float | ArrayLike, theta0: ArrayLike,
-                 modification: Modification | None = None) -> None: ...
+                 modification: Modification | None = None, estimator: Estimator | None = None) -> None: ...
     @property
     def fls(self) -> GridFls: ...
     @property
@@ -956,6 +1080,12 @@ class AdaptiveFuzzyController(Controller):
     @property
     def modification(self) -> Modification:
         """The adaptation law's modification as validated (a box expanded to one bound per rule)."""
+    @property
+    def estimator(self) -> Estimator | None:
+        """The estimator of e_2 .. e_n from e_1 (None: the controller takes the full error)."""
+    @property
+    def estimator_gains(self) -> _Vector:
+        """The high-gain observer's gains alpha_i / epsilon^i as the core computed them (empty otherwise)."""
     def to_nlsys(self, ts: float) -> Any:
         """This controller as a discrete-time python-control `NonlinearIOSystem`.
 
@@ -1058,6 +1188,8 @@ class AdaptiveGeneralController(Controller):
         Theta-hat(0); None for the system's rule constants.
     modification : Modification, optional
         A robust modification of the law.
+    estimator : Estimator, optional
+        Position-only measurement: e_2 .. e_n estimated from e_1 inside the controller.
 
     Raises
     ------
@@ -1065,9 +1197,13 @@ class AdaptiveGeneralController(Controller):
         When the system is not of that form or a value is invalid.
     """
     def __init__(self, *, system: FuzzySystem, p: ArrayLike, b_hat: float, gamma: float | ArrayLike,
-                 theta0: ArrayLike | None = None, modification: Modification | None = None) -> None: ...
+                 theta0: ArrayLike | None = None, modification: Modification | None = None,
+                 estimator: Estimator | None = None) -> None: ...
     @property
     def b_hat(self) -> float: ...
+    @property
+    def estimator(self) -> Estimator | None:
+        """The estimator of e_2 .. e_n from e_1 (None: the controller takes the full error)."""
     def to_nlsys(self, ts: float) -> Any:
         """This controller as a discrete-time python-control `NonlinearIOSystem`.
 
@@ -1369,6 +1505,9 @@ class Settings:
         Log Theta-hat every this many control periods.
     wrap : sequence of int, optional
         Positions in ``tracked`` whose error is an angle, wrapped into (-pi, pi].
+    log_every : int, default 1
+        Log the run every this many control periods, >= 1 (1 logs every period; the last instant
+        is always logged); thins the logs of a long run.
 
     Raises
     ------
@@ -1377,7 +1516,7 @@ class Settings:
     """
     def __init__(self, *, ts: float, t_end: float, tracked: Sequence[int], substeps: int = 1,
                  bounds: Sequence[tuple[int, float]] | None = None, mode: Literal["sampled", "continuous"] = "sampled",
-                 theta_every: int = 1, wrap: Sequence[int] | None = None) -> None: ...
+                 theta_every: int = 1, wrap: Sequence[int] | None = None, log_every: int = 1) -> None: ...
     @property
     def ts(self) -> float: ...
     @property
@@ -1396,8 +1535,31 @@ class Settings:
     @property
     def theta_every(self) -> int: ...
     @property
+    def log_every(self) -> int:
+        """Log every this many control periods (1 logs every period; the last instant is always logged)."""
+    @property
     def n_steps(self) -> int:
-        """The number of control periods of a run, t_end / ts rounded."""
+        """The number of control periods of a run, t_end / ts."""
+    @property
+    def log_rows(self) -> int:
+        """The rows the logs of a run hold (every `log_every`-th instant and the last)."""
+    def log_bytes(self, nx: int, n_theta: int, n_psi: int = 0) -> int:
+        """The bytes the logs of a run take, to size it before it starts.
+
+        Parameters
+        ----------
+        nx : int
+            The plant's state dimension.
+        n_theta : int
+            The controller's number of adapted parameters.
+        n_psi : int, default 0
+            The length of the logged regressor (0 when none is logged).
+
+        Returns
+        -------
+        int
+            The bytes of every log of the run (Theta-hat's every `theta_every` rows included).
+        """
     def __reduce__(self) -> tuple[Any, ...]: ...
     def __eq__(self, other: object) -> bool: ...
 

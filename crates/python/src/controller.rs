@@ -3,6 +3,7 @@
 //! (the grid FLS of eq. 14-16, the Theorem 1 regressor and any constant-consequent fuzzy system).
 
 use crate::adaptation::PyModification;
+use crate::estimator::PyEstimator;
 use crate::convert::{array1, array2, numbers, rows, square, vec1};
 use crate::errors::{err, value_error};
 use crate::fis::PyFuzzySystem;
@@ -15,9 +16,10 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use std::sync::Mutex;
 
-/// Base class of every controller. The object keeps its own state (Theta-hat); `simulate`
-/// works on a copy, so one controller can seed many runs. A controller pickles as its
-/// constructor and arguments plus its current Theta-hat, and compares equal by those.
+/// Base class of every controller. The object keeps its own state (Theta-hat and the internal
+/// state beyond it); `simulate` works on a copy, so one controller can seed many runs. A
+/// controller pickles as its constructor and arguments plus that state, and compares equal by
+/// those.
 #[pyclass(name = "Controller", module = "adaptfuzz._core", subclass)]
 pub struct PyController {
     pub inner: Mutex<Box<dyn Controller>>,
@@ -95,21 +97,28 @@ impl PyController {
     }
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
-        let state = kwargs!(py, "theta" => slf.borrow().lock().params().to_vec());
+        let c = slf.borrow();
+        let c = c.lock();
+        let state = kwargs!(py, "theta" => c.params().to_vec(), "state" => c.state());
         reduce(slf.get_type().as_any(), slf.borrow().args.bind(py), Some(state.into_any()))
     }
-    /// Restore the running state saved by `__reduce__`.
+    /// Restore the running state saved by `__reduce__`: Theta-hat ("theta") and the internal
+    /// state beyond it ("state": a filtered dead zone's E1, a swing-up's phase; optional, the
+    /// initial one when absent). Nothing changes on an error.
     fn __setstate__(&self, state: &Bound<'_, PyDict>) -> PyResult<()> {
         let theta = match state.get_item("theta")? {
             Some(t) => vec1(&t, "theta")?,
             None => return Err(value_error("state", "missing key \"theta\"")),
         };
+        let internal = state.get_item("state")?.map(|s| vec1(&s, "state")).transpose()?;
         let mut c = self.lock();
-        let params = c.params_mut();
-        if params.len() != theta.len() {
-            return Err(value_error("theta", format!("must have {} values, got {}", params.len(), theta.len())));
+        if c.params().len() != theta.len() {
+            return Err(value_error("theta", format!("must have {} values, got {}", c.params().len(), theta.len())));
         }
-        params.copy_from_slice(&theta);
+        if let Some(s) = internal {
+            c.set_state(&s).map_err(err)?;
+        }
+        c.params_mut().copy_from_slice(&theta);
         Ok(())
     }
     fn __eq__(slf: &Bound<'_, Self>, other: &Bound<'_, PyAny>) -> PyResult<bool> {
@@ -141,15 +150,31 @@ impl PyAdaptiveFuzzyController {
     }
 
     #[new]
-    #[pyo3(signature = (*, fls, p, b_hat, gamma, theta0, modification = None))]
-    fn new(py: Python<'_>, fls: PyGridFls, p: &Bound<'_, PyAny>, b_hat: f64, gamma: &Bound<'_, PyAny>, theta0: &Bound<'_, PyAny>, modification: Option<PyModification>) -> PyResult<PyClassInitializer<Self>> {
+    #[pyo3(signature = (*, fls, p, b_hat, gamma, theta0, modification = None, estimator = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        fls: PyGridFls,
+        p: &Bound<'_, PyAny>,
+        b_hat: f64,
+        gamma: &Bound<'_, PyAny>,
+        theta0: &Bound<'_, PyAny>,
+        modification: Option<PyModification>,
+        estimator: Option<PyEstimator>,
+    ) -> PyResult<PyClassInitializer<Self>> {
         let (pv, _) = square(p, "p")?;
         let mut c = AdaptiveFuzzyController::new(fls.inner, pv, b_hat, numbers(gamma, "gamma")?, vec1(theta0, "theta0")?).map_err(err)?;
         if let Some(m) = modification {
             c = c.with_modification(m.inner).map_err(err)?;
         }
+        if let Some(k) = estimator {
+            c = c.with_estimator(k.inner).map_err(err)?;
+        }
         let args = kwargs!(py, "fls" => PyGridFls { inner: c.fls().clone() }, "p" => rows(c.p(), c.fls().n_inputs()), "b_hat" => c.b_hat(),
             "gamma" => c.gamma().to_vec(), "theta0" => c.theta0().to_vec(), "modification" => PyModification { inner: c.modification().clone() });
+        if let Some(est) = c.estimator() {
+            args.set_item("estimator", PyEstimator { inner: est.kind().clone() })?;
+        }
         Ok(PyController::init(Box::new(c.clone()), args).add_subclass(Self { initial: c }))
     }
     #[getter]
@@ -177,6 +202,17 @@ impl PyAdaptiveFuzzyController {
     #[getter]
     fn modification(&self) -> PyModification {
         PyModification { inner: self.initial.modification().clone() }
+    }
+    /// The estimator of e_2 .. e_n from e_1 (None: the controller takes the full error).
+    #[getter]
+    fn estimator(&self) -> Option<PyEstimator> {
+        self.initial.estimator().map(|e| PyEstimator { inner: e.kind().clone() })
+    }
+    /// The high-gain observer's gains alpha_i / epsilon^i as the core computed them (empty for
+    /// the difference and without an estimator), for the C export.
+    #[getter]
+    fn estimator_gains<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array1(py, self.initial.estimator().map(|e| e.gains().to_vec()).unwrap_or_default())
     }
 }
 
@@ -274,6 +310,7 @@ impl PyRegressorAdaptiveController {
 pub struct PyAdaptiveGeneralController {
     #[pyo3(get)]
     b_hat: f64,
+    estimator: Option<PyEstimator>,
 }
 
 #[pymethods]
@@ -286,7 +323,7 @@ impl PyAdaptiveGeneralController {
 
     /// `system`: FuzzySystem whose inputs are the tracking errors; `theta0` None for its rule constants.
     #[new]
-    #[pyo3(signature = (*, system, p, b_hat, gamma, theta0 = None, modification = None))]
+    #[pyo3(signature = (*, system, p, b_hat, gamma, theta0 = None, modification = None, estimator = None))]
     fn new(
         system: &Bound<'_, PyFuzzySystem>,
         p: &Bound<'_, PyAny>,
@@ -294,6 +331,7 @@ impl PyAdaptiveGeneralController {
         gamma: &Bound<'_, PyAny>,
         theta0: Option<&Bound<'_, PyAny>>,
         modification: Option<PyModification>,
+        estimator: Option<PyEstimator>,
     ) -> PyResult<PyClassInitializer<Self>> {
         let (pv, n) = square(p, "p")?;
         let theta0 = match theta0 {
@@ -304,10 +342,22 @@ impl PyAdaptiveGeneralController {
         if let Some(m) = modification {
             c = c.with_modification(m.inner).map_err(err)?;
         }
+        if let Some(k) = estimator {
+            c = c.with_estimator(k.inner).map_err(err)?;
+        }
         let py = system.py();
         let args = kwargs!(py, "system" => system, "p" => rows(&pv, n), "b_hat" => b_hat, "gamma" => numbers(gamma, "gamma")?,
             "theta0" => c.theta0().to_vec(), "modification" => PyModification { inner: c.modification().clone() });
-        Ok(PyController::init(Box::new(c), args).add_subclass(Self { b_hat }))
+        let estimator = c.estimator().map(|e| PyEstimator { inner: e.kind().clone() });
+        if let Some(est) = &estimator {
+            args.set_item("estimator", est.clone())?;
+        }
+        Ok(PyController::init(Box::new(c), args).add_subclass(Self { b_hat, estimator }))
+    }
+    /// The estimator of e_2 .. e_n from e_1 (None: the controller takes the full error).
+    #[getter]
+    fn estimator(&self) -> Option<PyEstimator> {
+        self.estimator.clone()
     }
 }
 

@@ -24,11 +24,12 @@ import numpy as np
 from .. import _core, design
 from ..design import linearise, lqr
 from ..errors import ParameterError
+from .estimators import estimator
 from .modifications import modification
 from .plants import PlantBuild
 from .registry import REGISTRY, register
 from .tables import Context, call_core, check_keys, construct, table
-from . import values
+from . import budgets, values
 from .values import number, numbers
 
 __all__ = ["ControllerBuild", "design_table", "grid_fls", "with_b_hat", "ADAPTIVE_FUZZY_KEYS"]
@@ -93,6 +94,8 @@ def design_table(tbl: dict, path: str, ctx: Context, n: int) -> design.ErrorDyna
             return design.error_dynamics(n, lqr_q=lq, lqr_r=number(f"{path}.lqr_r", tbl.get("lqr_r", 1.0), ctx), q=q)
     except design.DesignError as exc:
         raise ctx.error(f"{path}.{exc.field}", exc.reason) from None
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise ctx.error(path, f"no design from these values: {' '.join(str(exc).split())}") from None
     raise ctx.error(f"{path}.method", f"unknown method {method!r}; expected 'poles' or 'lqr'")
 
 
@@ -141,6 +144,9 @@ def grid_fls(tbl: dict, path: str, ctx: Context, n: int):
     """
     check_keys(tbl, ["sets", "spans", "breakpoints", "tnorm"], path, ctx)
     parts = []
+    if "breakpoints" in tbl and ("sets" in tbl or "spans" in tbl):
+        both = " and ".join(k for k in ("sets", "spans") if k in tbl)
+        raise ctx.error(f"{path}.breakpoints", f"conflicts with {both}: breakpoints give the sets themselves; keep one")
     if "breakpoints" in tbl:
         bps = tbl["breakpoints"]
         if not isinstance(bps, list) or len(bps) != n:
@@ -156,6 +162,9 @@ def grid_fls(tbl: dict, path: str, ctx: Context, n: int):
         sets = [sets] * n if isinstance(sets, int) and not isinstance(sets, bool) else sets
         if not isinstance(sets, list) or len(sets) != n or not all(isinstance(s, int) and not isinstance(s, bool) for s in sets):
             raise ctx.error(f"{path}.sets", f"must be an integer or a list of {n} integers, got {tbl.get('sets')!r}")
+        if any(s < 2 for s in sets):
+            raise ctx.error(f"{path}.sets", f"must be >= 2, got {min(sets)}")
+        budgets.check_rules(sets, f"{path}.sets", ctx)
         spans = numbers(f"{path}.spans", tbl.get("spans", [1.0] * n), ctx, n)
         for i, (s, sp) in enumerate(zip(sets, spans)):
             try:
@@ -181,7 +190,7 @@ def _theta_table(tbl: dict, path: str, ctx: Context, n: int, rules: int):
 
 
 ADAPTIVE_FUZZY_KEYS = ["type", "gamma", "b_hat", "theta0", "theta0_scale", "seed", "table", "table_scale", "design", "fuzzy",
-                       "modification"]
+                       "modification", "estimator"]
 
 
 @register("controller", "adaptive-fuzzy")
@@ -196,8 +205,9 @@ def adaptive_fuzzy(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> Contro
                            named={"table": lambda: _theta_table(tbl, path, ctx, n, r)})
     gamma = values.number_or_list(f"{path}.gamma", tbl.get("gamma", 1000.0), ctx)
     mod = modification(table(tbl, f"{path}.modification", ctx), f"{path}.modification", ctx)
+    est = estimator(table(tbl, f"{path}.estimator", ctx), f"{path}.estimator", ctx)
     c = call_core(_core.AdaptiveFuzzyController, {"fls": fls, "p": dyn.p, "b_hat": b_hat, "gamma": gamma, "theta0": theta0,
-                                                   "modification": mod}, path, ctx)
+                                                   "modification": mod, **({"estimator": est} if est is not None else {})}, path, ctx)
     dyn = with_b_hat(dyn, b_hat)
     return ControllerBuild(c, {"gains": dyn.gains, "P": dyn.p, "Q": dyn.q, "A": dyn.a, "e1_weights": dyn.e1_weights, "fls": fls})
 
@@ -342,16 +352,23 @@ def wang(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
     check_keys(tbl, ["type", "centres", "widths", "sets", "span", "design", "gamma", "radius", "f_upper", "b_lower",
                      "v_bar", "theta0", "theta0_scale", "seed", "on_error"], path, ctx)
     n = len(pb.tracked)
+    if "centres" in tbl and ("sets" in tbl or "span" in tbl):
+        both = " and ".join(k for k in ("sets", "span") if k in tbl)
+        raise ctx.error(f"{path}.centres", f"conflicts with {both}: centres give the sets themselves; keep one")
     if "centres" in tbl:
+        if not isinstance(tbl["centres"], list):
+            raise ctx.error(f"{path}.centres", f"must be a list of lists (one per input), got {tbl['centres']!r}")
         centres = [numbers(f"{path}.centres[{i}]", c, ctx) for i, c in enumerate(tbl["centres"])]
+        budgets.check_rules([len(c) for c in centres], f"{path}.centres", ctx)
         if "widths" not in tbl:
             raise ctx.error(f"{path}.widths", "missing (one width per input)")
         widths = numbers(f"{path}.widths", tbl["widths"], ctx, len(centres))
     else:
         sets = tbl.get("sets", 5)
         span = numbers(f"{path}.span", tbl.get("span", [math.pi / 6] * n), ctx, n)
-        if not isinstance(sets, int) or sets < 2:
+        if not isinstance(sets, int) or isinstance(sets, bool) or sets < 2:
             raise ctx.error(f"{path}.sets", f"must be an integer >= 2, got {sets!r}")
+        budgets.check_rules([sets] * n, f"{path}.sets", ctx)
         centres = [list(np.linspace(-s, s, sets)) for s in span]
         widths = [s / (sets - 1) for s in span]  # half the spacing: pi/24 for 5 sets on +-pi/6 (Wang)
     dyn = design_table(table(tbl, f"{path}.design", ctx), f"{path}.design", ctx, n)
@@ -371,6 +388,10 @@ def wang(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
 @register("controller", "hybrid")
 def hybrid(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
     check_keys(tbl, ADAPTIVE_FUZZY_KEYS + ["kp", "kd", "linear"], path, ctx)
+    if "estimator" in tbl:
+        # the linear term reads the measured state: an estimate inside the fuzzy part alone would
+        # leave it on the unmeasured velocity
+        raise ctx.error(f"{path}.estimator", "the hybrid's linear term reads the measured state; use type = \"adaptive-fuzzy\" with an estimator")
     inner = adaptive_fuzzy({k: v for k, v in tbl.items() if k in ADAPTIVE_FUZZY_KEYS}, path, ctx, pb)
     if "linear" in tbl:
         lt = tbl["linear"]

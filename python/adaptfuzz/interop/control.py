@@ -39,11 +39,7 @@ def _ct():
 
 
 def _state_labels(plant) -> list[str]:
-    names = getattr(plant, "state_names", None)
-    names = names() if callable(names) else names
-    if names and len(names) == plant.dim:
-        return [str(s).replace(" ", "_") for s in names]
-    return [f"x{i + 1}" for i in range(plant.dim)]
+    return [s.replace(" ", "_") for s in plant.state_names]
 
 
 def plant_system(plant, name: str | None = None):
@@ -147,7 +143,7 @@ def controller_system(controller, ts: float, name: str = "controller"):
     ConfigError
         When ``ts`` is not a finite number > 0, the controller is not an adaptive one, or its
         modification is the filtered dead zone (``tau_f > 0``: its filter state is outside
-        Theta-hat).
+        Theta-hat), or it has an error estimator (its state is outside Theta-hat too).
     ImportError
         When python-control is not installed (extra ``adaptfuzz[control]``).
     """
@@ -158,6 +154,9 @@ def controller_system(controller, ts: float, name: str = "controller"):
     if mod is not None and mod.kind == "dead-zone" and mod.settings.get("tau_f", 0.0) > 0:
         raise ConfigError("controller.modification.tau_f", "the filtered dead zone keeps a filter state outside Theta-hat; "
                           "use tau_f = 0 for a python-control system")
+    if getattr(controller, "estimator", None) is not None:
+        raise ConfigError("controller.estimator", "the error estimator keeps its state outside Theta-hat; "
+                          "build the python-control system from a controller without one")
     n, reads_reference = _inputs(controller)
     work = copy.deepcopy(controller)
     theta0 = np.asarray(controller.theta, dtype=float)
@@ -330,7 +329,8 @@ def as_plant(system):
     Returns
     -------
     adaptfuzz.plants.PythonPlant
-        The Python-callback plant on the system's dynamics, of the system's number of states.
+        The Python-callback plant on the system's dynamics, of the system's number of states,
+        its states named by the system's state labels.
 
     Raises
     ------
@@ -346,10 +346,10 @@ def as_plant(system):
     2
     """
     try:
-        f, dim, _ = control_callable(system)
+        f, dim, names = control_callable(system)
     except ValueError as exc:
         raise ConfigError("system", str(exc).split(": ", 1)[1]) from None
-    return _core.PythonPlant(f=f, dim=dim)
+    return _core.PythonPlant(f=f, dim=dim, state_names=names)
 
 
 def linearise(plant, x_eq=None, u_eq: float = 0.0):
