@@ -85,7 +85,7 @@ def test_a_read_only_database_is_refused_with_the_count(tmp_path, monkeypatch):
 def test_ctrl_c_on_the_command_line_says_how_many_runs_are_saved_and_resumes(tmp_path, monkeypatch, capsys):
     from adaptfuzz import simulation
 
-    real = simulation.simulate_many
+    real = simulation.run_chunk
     calls = {"n": 0}
 
     def interrupted(*a, **k):
@@ -94,7 +94,7 @@ def test_ctrl_c_on_the_command_line_says_how_many_runs_are_saved_and_resumes(tmp
             raise KeyboardInterrupt
         return real(*a, **k)
 
-    monkeypatch.setattr(simulation, "simulate_many", interrupted)
+    monkeypatch.setattr(simulation, "run_chunk", interrupted)
     args = ["montecarlo", "paper-montecarlo", "--runs", "12", "--chunk", "4", "--quiet", "--no-figures",
             "--out", str(tmp_path), *sum((["--set", s] for s in SHORT), [])]
     assert main(args) == 130
