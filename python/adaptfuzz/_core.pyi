@@ -1702,18 +1702,48 @@ def simulate(*, plant: Plant, controller: Controller, reference: Signal, x0: Arr
     Exception
         An exception raised by a Python plant, as it was, with its traceback.
     """
-def simulate_batch(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+def metrics(t: ArrayLike, e: ArrayLike, u: ArrayLike, *, steady_from: float = 5.0, settling_band: float = 0.01) -> list[float]:
+    """The metrics of a run, in the order of `adaptfuzz.metrics.KEYS` (numpy's sums, bit for bit).
+
+    Parameters
+    ----------
+    t : array_like
+        (N,) sample times, s.
+    e : array_like
+        (N, n) tracking error, column 0 = e1.
+    u : array_like
+        (N,) applied input.
+    steady_from : float, default 5.0
+        Start of the steady window, s.
+    settling_band : float, default 0.01
+        The band of the settling time.
+
+    Returns
+    -------
+    list of float
+        The eleven metrics.
+
+    Raises
+    ------
+    ParameterError
+        When t, e and u do not have as many rows.
+    """
+def simulate_batch(runs: Sequence[dict[str, Any]], windows: Sequence[tuple[float, float]] | None = None) -> list[dict[str, Any]]:
     """Run many closed loops in parallel (rayon, GIL released).
 
     Parameters
     ----------
     runs : sequence of dict
         The keyword arguments of `simulate`, one dict per run.
+    windows : sequence of (float, float), optional
+        One ``(steady_from, settling_band)`` per run: each run's metrics are then computed in the
+        core (`metrics`) and its logs dropped there.
 
     Returns
     -------
     list of dict
-        The result dicts, in the order of ``runs``.
+        The result dicts, in the order of ``runs``; with ``windows``, each holds only "status",
+        "diverged_at", "reason" and "metrics" (a list in the order of `adaptfuzz.metrics.KEYS`).
 
     Raises
     ------

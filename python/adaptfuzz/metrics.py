@@ -1,4 +1,4 @@
-"""Performance metrics of a run (numpy only)."""
+"""Performance metrics of a run (computed in the core) and the success verdict."""
 
 from __future__ import annotations
 
@@ -6,17 +6,13 @@ import math
 
 import numpy as np
 
+from . import _core
+
 #: Keys every metrics dict has, in display order.
 KEYS = (
     "rms_e1_steady", "max_abs_e1_steady", "rms_e2_steady", "iae", "ise", "itae", "settling_time",
     "max_abs_u", "u2_integral", "tv_u", "chatter_u",
 )
-
-
-def _trapz(y: np.ndarray, t: np.ndarray, dt: np.ndarray | None = None) -> float:
-    if t.size < 2:
-        return 0.0
-    return float(np.sum(0.5 * (y[1:] + y[:-1]) * (np.diff(t) if dt is None else dt)))
 
 
 def compute(t, e, u, *, steady_from: float = 5.0, settling_band: float = 0.01) -> dict[str, float]:
@@ -60,41 +56,37 @@ def compute(t, e, u, *, steady_from: float = 5.0, settling_band: float = 0.01) -
     >>> m["settling_time"], m["max_abs_u"]
     (2.31, 1.0)
     """
-    t = np.asarray(t, dtype=float)
+    t = np.ascontiguousarray(t, dtype=float)
     e = np.asarray(e, dtype=float)
     e = e.reshape(len(t), -1) if e.ndim != 2 else e
-    u = np.asarray(u, dtype=float)
-    e1 = e[:, 0]
-    a1 = np.abs(e1)
-    steady = t >= steady_from
-    out: dict[str, float] = {}
-    if steady.any():
-        out["rms_e1_steady"] = float(np.sqrt(np.mean(e1[steady] ** 2)))
-        out["max_abs_e1_steady"] = float(np.max(a1[steady]))
-        out["rms_e2_steady"] = float(np.sqrt(np.mean(e[steady, 1] ** 2))) if e.shape[1] > 1 else math.nan
-    else:
-        out["rms_e1_steady"] = out["max_abs_e1_steady"] = out["rms_e2_steady"] = math.inf
-    dt = np.diff(t)        # the time steps, shared by the four integrals
-    out["iae"] = _trapz(a1, t, dt)
-    out["ise"] = _trapz(e1 ** 2, t, dt)
-    out["itae"] = _trapz(t * a1, t, dt)
-    outside = np.nonzero(a1 > settling_band)[0]
-    if outside.size == 0:
-        out["settling_time"] = float(t[0]) if t.size else 0.0
-    elif outside[-1] == t.size - 1:
-        out["settling_time"] = math.inf
-    else:
-        out["settling_time"] = float(t[outside[-1] + 1])
-    out["max_abs_u"] = float(np.max(np.abs(u))) if u.size else 0.0
-    out["u2_integral"] = _trapz(u ** 2, t, dt)
-    out["tv_u"] = float(np.sum(np.abs(np.diff(u))))
-    du = np.diff(u[steady]) if steady.sum() > 2 else np.array([])
-    if du.size > 1:
-        s = np.sign(du)
-        out["chatter_u"] = float(np.mean(s[1:] * s[:-1] < 0))
-    else:
-        out["chatter_u"] = 0.0
-    return out
+    values = _core.metrics(t, e, np.ascontiguousarray(u, dtype=float), steady_from=steady_from, settling_band=settling_band)
+    return dict(zip(KEYS, values))
+
+
+#: The metrics that keep their value after a divergence (they measure what was applied and the
+#: error until then); the others are inf.
+KEPT_AFTER_DIVERGENCE = ("max_abs_u", "tv_u", "u2_integral", "iae", "ise", "itae")
+
+
+def of_status(status: str, metrics: dict[str, float]) -> dict[str, float]:
+    """The metrics a run reports given its status: after a divergence the tracking metrics are inf.
+
+    Parameters
+    ----------
+    status : str
+        The run's status ("ok" when it held).
+    metrics : dict of str to float
+        Its metrics (`compute`).
+
+    Returns
+    -------
+    dict of str to float
+        ``metrics`` itself when the run held, else a copy whose metrics outside
+        `KEPT_AFTER_DIVERGENCE` are inf.
+    """
+    if status == "ok":
+        return metrics
+    return {k: (v if k in KEPT_AFTER_DIVERGENCE else math.inf) for k, v in metrics.items()}
 
 
 #: The ``[metrics]`` key that bounds each metric (the success criteria).

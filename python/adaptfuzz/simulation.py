@@ -149,9 +149,8 @@ def _result(out: dict, experiment: Experiment | None, *, steady_from: float = 5.
         steady_from, settling_band, meta = b.steady_from, b.settling_band, b.controller.meta
     criteria = experiment.built.criteria if experiment is not None else {}
     meta = dict(meta or {})
-    m = metrics.compute(out["t"], out["e"], out["u"], steady_from=steady_from, settling_band=settling_band)
-    if out["status"] != "ok":
-        m = {k: (v if k in ("max_abs_u", "tv_u", "u2_integral", "iae", "ise", "itae") else np.inf) for k, v in m.items()}
+    m = metrics.of_status(out["status"], metrics.compute(out["t"], out["e"], out["u"], steady_from=steady_from,
+                                                         settling_band=settling_band))
     verdict, reasons = metrics.verdict(out["status"], m, criteria, diverged_at=out["diverged_at"], reason=out["reason"])
     return Result(
         t=out["t"], x=out["x"], x_ref=out["x_ref"], e=out["e"], u=out["u"], u_cmd=out["u_cmd"], theta=out["theta"],
@@ -275,7 +274,7 @@ def run_inputs(experiment: Experiment, *, thin: bool = False) -> tuple[dict, tup
     runs : dict
         The core loop's keyword arguments (core objects, which pickle by value).
     window : tuple
-        ``(steady_from, settling_band, meta)`` for the run's metrics (`run_chunk`).
+        ``(steady_from, settling_band, criteria)`` for the run's metrics and verdict (`run_chunk`).
     """
     b = experiment.built
     args = _run_args(experiment)
@@ -283,7 +282,7 @@ def run_inputs(experiment: Experiment, *, thin: bool = False) -> tuple[dict, tup
         st = b.settings
         args["settings"] = _core.Settings(ts=st.ts, t_end=st.t_end, tracked=st.tracked, substeps=st.substeps, bounds=st.bounds,
                                           mode=st.mode, theta_every=max(st.n_steps, 1), wrap=st.wrap)
-    return args, (b.steady_from, b.settling_band, b.controller.meta)
+    return args, (b.steady_from, b.settling_band, b.criteria)
 
 
 def to_result(out: dict, experiment: Experiment) -> Result:
@@ -333,7 +332,8 @@ def run_chunk(runs: list[dict], windows: list[tuple], full: bool = False) -> tup
     runs : list of dict
         The core loop's keyword arguments of each run.
     windows : list of tuple
-        ``(steady_from, settling_band, meta)`` of each run, for its metrics.
+        ``(steady_from, settling_band, criteria)`` of each run, for its metrics (computed in the
+        core, which then keeps no log) and its verdict.
     full : bool, default False
         Return the logs (dicts of arrays) instead of the summaries of `summary`.
 
@@ -346,11 +346,16 @@ def run_chunk(runs: list[dict], windows: list[tuple], full: bool = False) -> tup
     """
     from .version import __version__
 
-    outs = _core.simulate_batch(runs)
     if full:
-        return __version__, outs
-    return __version__, [summary(_result(out, None, steady_from=w[0], settling_band=w[1], meta=w[2]))
-                         for out, w in zip(outs, windows)]
+        return __version__, _core.simulate_batch(runs)
+    outs = _core.simulate_batch(runs, windows=[(w[0], w[1]) for w in windows])
+    found = []
+    for out, (_, _, criteria) in zip(outs, windows):
+        m = metrics.of_status(out["status"], dict(zip(metrics.KEYS, out["metrics"])))
+        verdict, _ = metrics.verdict(out["status"], m, criteria, diverged_at=out["diverged_at"], reason=out["reason"])
+        found.append({"status": out["status"], "diverged_at": out["diverged_at"], "reason": out["reason"], "metrics": m,
+                      "verdict": verdict})
+    return __version__, found
 
 
 def default_chunk(executor=None) -> int:

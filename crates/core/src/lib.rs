@@ -21,6 +21,7 @@ extern crate alloc;
 pub mod control;
 pub mod error;
 pub mod fuzzy;
+pub mod metrics;
 pub mod plant;
 pub mod sim;
 

@@ -15,7 +15,8 @@
 //! 8. `fis`: the general fuzzy system, its variables and rule tables
 //! 9. `controller`: the `Controller` base and the adaptive controllers
 //! 10. `baselines`: the controllers compared with the adaptive law
-//! 11. `sim`: signals, settings, sensor, actuator and the simulation loop
+//! 11. `metrics`: the metrics of a run
+//! 12. `sim`: signals, settings, sensor, actuator and the simulation loop
 
 use pyo3::prelude::*;
 
@@ -30,6 +31,7 @@ mod fuzzy;
 mod fis;
 mod controller;
 mod baselines;
+mod metrics;
 mod sim;
 
 #[pymodule]
@@ -42,6 +44,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     fis::register(m)?;
     controller::register(m)?;
     baselines::register(m)?;
+    metrics::register(m)?;
     sim::register(m)?;
     Ok(())
 }

@@ -6,6 +6,7 @@ use crate::convert::{array1, array2, vec1};
 use crate::errors::{err, value_error};
 use crate::pickling::{equal, kwargs, reduce};
 use crate::plant::{take_failure, Failure, PyPlant};
+use adaptfuzz_core::metrics::Window;
 use adaptfuzz_core::sim::{self, Actuator, ActuatorState, Job, Logs, Sensor, SensorNoise, Settings, Signal, Status, TimeMode};
 use std::sync::Mutex;
 use numpy::PyArray1;
@@ -355,19 +356,24 @@ fn result_dict<'py>(py: Python<'py>, logs: Logs, status: Status, theta_final: &[
     d.set_item("V", array1(py, logs.v))?;
     d.set_item("regressor", array2(py, logs.regressor, if logs.n_psi > 0 { rows } else { 0 }, logs.n_psi)?)?;
     d.set_item("theta_final", array1(py, theta_final.to_vec()))?;
+    set_status(&d, status)?;
+    Ok(d)
+}
+
+/// A run's `status` ("ok" or "diverged"), `diverged_at` (None when it held) and `reason`.
+fn set_status(d: &Bound<'_, PyDict>, status: Status) -> PyResult<()> {
     match status {
         Status::Ok => {
             d.set_item("status", "ok")?;
-            d.set_item("diverged_at", py.None())?;
-            d.set_item("reason", "")?;
+            d.set_item("diverged_at", d.py().None())?;
+            d.set_item("reason", "")
         }
         Status::Diverged { t, reason } => {
             d.set_item("status", "diverged")?;
             d.set_item("diverged_at", t)?;
-            d.set_item("reason", reason)?;
+            d.set_item("reason", reason)
         }
     }
-    Ok(d)
 }
 
 /// Run one closed loop; the controller is copied, so `controller` keeps its Theta-hat(0).
@@ -400,8 +406,18 @@ fn simulate<'py>(
 /// keyword arguments of `simulate`. Returns the result dicts in the order of `runs`; a run whose
 /// inputs the core rejects raises, naming the run's index; so does, as it was, the exception of
 /// a Python plant (the first run's in the order of `runs`).
+///
+/// With `windows`, one `(steady_from, settling_band)` per run, each run's dict holds only its
+/// `status`, `diverged_at`, `reason` and `metrics` (the list of the core's metrics, in the
+/// order of `adaptfuzz.metrics.KEYS`), computed in the core: no log reaches Python.
 #[pyfunction]
-fn simulate_batch<'py>(py: Python<'py>, runs: Vec<Bound<'py, PyDict>>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+#[pyo3(signature = (runs, windows = None))]
+fn simulate_batch<'py>(py: Python<'py>, runs: Vec<Bound<'py, PyDict>>, windows: Option<Vec<(f64, f64)>>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    if let Some(w) = &windows {
+        if w.len() != runs.len() {
+            return Err(value_error("windows", format!("must have one window per run, got {} for {} runs", w.len(), runs.len())));
+        }
+    }
     let mut jobs = Vec::with_capacity(runs.len());
     let mut failures = Vec::with_capacity(runs.len());
     for (i, r) in runs.iter().enumerate() {
@@ -436,6 +452,22 @@ fn simulate_batch<'py>(py: Python<'py>, runs: Vec<Bound<'py, PyDict>>) -> PyResu
         )?;
         jobs.push(j);
         failures.push(failure);
+    }
+    if let Some(w) = windows {
+        let w: Vec<Window> = w.into_iter().map(|(steady_from, settling_band)| Window { steady_from, settling_band }).collect();
+        let outs = py.detach(|| sim::simulate_batch_metrics(&mut jobs, &w));
+        if let Some(e) = failures.iter().find_map(take_failure) {
+            return Err(e);
+        }
+        let mut dicts = Vec::with_capacity(outs.len());
+        for (i, out) in outs.into_iter().enumerate() {
+            let (m, status) = out.map_err(|e| value_error(&format!("runs[{i}].{}", e.field), e.message))?;
+            let d = PyDict::new(py);
+            d.set_item("metrics", m.to_vec())?;
+            set_status(&d, status)?;
+            dicts.push(d);
+        }
+        return Ok(dicts);
     }
     let outs = py.detach(|| sim::simulate_batch(&mut jobs));
     if let Some(e) = failures.iter().find_map(take_failure) {

@@ -14,7 +14,7 @@ from typing import Any, Iterable
 
 from ..errors import ConfigError
 
-__all__ = ["MISSING", "parse_key", "format_key", "get", "apply", "parse_assignment"]
+__all__ = ["MISSING", "parse_key", "format_key", "get", "apply", "copy_tree", "parse_assignment"]
 
 _SEGMENT = re.compile(r"^([A-Za-z_][A-Za-z0-9_\-]*)((?:\[\d+\])*)$")
 
@@ -111,6 +111,34 @@ def get(cfg: Any, key: str | list) -> Any:
     return node
 
 
+_IMMUTABLE = (str, int, float, bool, type(None))
+
+
+def copy_tree(value: Any) -> Any:
+    """A deep copy of a configuration: its tables and lists copied, its scalars shared.
+
+    As `copy.deepcopy`, but several times faster on the tables, lists and scalars that a TOML
+    file gives (a study copies its base once per run); any other value is deep-copied.
+
+    Parameters
+    ----------
+    value : object
+        A table (dict), list or value.
+
+    Returns
+    -------
+    object
+        An independent copy.
+    """
+    if isinstance(value, dict):
+        return {k: copy_tree(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [copy_tree(v) for v in value]
+    if type(value) in _IMMUTABLE:
+        return value
+    return copy.deepcopy(value)
+
+
 def apply(cfg: dict, overrides: dict[str, Any], source: str | None = None) -> dict:
     """A deep copy of ``cfg`` with each dotted key of ``overrides`` set to its value.
 
@@ -142,7 +170,7 @@ def apply(cfg: dict, overrides: dict[str, Any], source: str | None = None) -> di
     >>> apply({"controller": {"design": {"q": [100.0, 1.0]}}}, {"controller.design.q[0]": 50.0})
     {'controller': {'design': {'q': [50.0, 1.0]}}}
     """
-    out = copy.deepcopy(cfg)
+    out = copy_tree(cfg)
     for key, value in overrides.items():
         tokens = parse_key(key, source)
         node: Any = out
@@ -162,7 +190,7 @@ def apply(cfg: dict, overrides: dict[str, Any], source: str | None = None) -> di
             elif not isinstance(child, dict):
                 raise ConfigError(format_key(tokens[: i + 1]), "is not a table, cannot set a key inside it", source)
             node = child
-        node[tokens[-1]] = copy.deepcopy(value)
+        node[tokens[-1]] = copy_tree(value)
     return out
 
 

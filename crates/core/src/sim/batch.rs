@@ -2,6 +2,7 @@
 
 use super::{simulate, Actuator, Logs, Sensor, Settings, Signal, Status};
 use crate::control::Controller;
+use crate::metrics::{self, Window};
 use crate::plant::Plant;
 use alloc::{boxed::Box, vec::Vec};
 use rayon::prelude::*;
@@ -25,6 +26,22 @@ pub fn simulate_batch(jobs: &mut [Job]) -> Vec<crate::Result<(Logs, Status)>> {
         .with_max_len(1)
         .map(|j| {
             simulate(j.plant.as_ref(), j.controller.as_mut(), &j.reference, &j.disturbance, &j.x0, &j.settings, &j.sensor, &j.actuator)
+        })
+        .collect()
+}
+
+/// Run every job as [`simulate_batch`] does, keeping of each run its status and its metrics
+/// ([`metrics::compute`] over `windows[k]`, in the order of [`metrics::KEYS`]) only: the logs are
+/// dropped as soon as a run's metrics are taken, so a batch holds one run's logs per thread.
+pub fn simulate_batch_metrics(jobs: &mut [Job], windows: &[Window]) -> Vec<crate::Result<([f64; 11], Status)>> {
+    debug_assert_eq!(jobs.len(), windows.len());
+    jobs.par_iter_mut()
+        .zip(windows.par_iter())
+        .with_max_len(1)
+        .map(|(j, w)| {
+            let (logs, status) =
+                simulate(j.plant.as_ref(), j.controller.as_mut(), &j.reference, &j.disturbance, &j.x0, &j.settings, &j.sensor, &j.actuator)?;
+            Ok((metrics::compute(&logs.t, &logs.e, logs.n, &logs.u, *w), status))
         })
         .collect()
 }
@@ -67,6 +84,22 @@ mod tests {
             assert_eq!(logs.x, blogs.x);
             assert_eq!(logs.u, blogs.u);
             assert_eq!(j.controller.params(), jobs[k].controller.params());
+        }
+    }
+
+    #[test]
+    fn batch_metrics_equal_the_metrics_of_the_logs() {
+        let gammas = [1.0, 3000.0, 1e9];
+        let windows: Vec<Window> = gammas.iter().map(|_| Window { steady_from: 1.0, settling_band: 0.02 }).collect();
+        let mut jobs: Vec<Job> = gammas.iter().map(|&g| job(g)).collect();
+        let out = simulate_batch_metrics(&mut jobs, &windows);
+        for (k, &g) in gammas.iter().enumerate() {
+            let mut j = job(g);
+            let (logs, status) = simulate(j.plant.as_ref(), j.controller.as_mut(), &j.reference, &j.disturbance, &j.x0, &j.settings, &j.sensor, &j.actuator).unwrap();
+            let (m, bstatus) = out[k].as_ref().unwrap();
+            assert_eq!(&status, bstatus);
+            let want = metrics::compute(&logs.t, &logs.e, logs.n, &logs.u, windows[k]);
+            assert_eq!(m.map(f64::to_bits), want.map(f64::to_bits));
         }
     }
 }
