@@ -189,3 +189,19 @@ def test_workers_without_adaptfuzz_or_of_another_version_are_refused(tmp_path):
         assert not (tmp_path / "x.db").exists() or rows(tmp_path / "x.db") == []
     finally:
         c.stop()
+
+
+def test_tune_on_the_cluster_equals_tune_here(cluster, tmp_path):
+    pytest.importorskip("cmaes", reason="tuning needs the cmaes package (the tune extra)")
+    from test_tune import budget_for, candidates, scenarios, small_study
+
+    study = small_study(tmp_path, training=3, held_out=2, population=4)
+    cli = [sys.executable, "-m", "adaptfuzz", "tune", str(study), "--budget", str(budget_for(2, n=3, population=4)),
+           "--quiet"]
+    subprocess.run([*cli, "--out", str(tmp_path / "here")], check=True, capture_output=True, timeout=300)
+    out = subprocess.run([*cli, "--out", str(tmp_path / "there"), "--scheduler", cluster.address], capture_output=True,
+                         text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    here, there = tmp_path / "here" / "tune.db", tmp_path / "there" / "tune.db"
+    assert candidates(there) == candidates(here) and scenarios(there) == scenarios(here)
+    assert len(scenarios(here)) >= 3 * 4

@@ -239,7 +239,9 @@ def test_packaged_study_loads():
     assert tn.keys == ["controller.gamma", "controller.design.q[0]", "controller.fuzzy.spans[0]", "controller.fuzzy.spans[1]"]
     assert tn.start.config["controller"]["design"]["q"] == [1.0, 1.0] and tn.reference.name == "paper"
     assert tn.n_training == 32 and tn.held_out == 64
-    assert tn.scenarios.draw(3) == adaptfuzz.montecarlo.load("paper-montecarlo").draw(3)   # the Monte Carlo draws
+    from adaptfuzz.studies import montecarlo
+
+    assert tn.scenarios.draw(3) == montecarlo.load("paper-montecarlo").draw(3)   # the Monte Carlo draws
 
 
 # ---------------------------------------------------------------- errors

@@ -3,6 +3,7 @@ tuned experiment, a summary, a before/after table and figures."""
 
 from __future__ import annotations
 
+import contextlib
 import math
 from pathlib import Path
 
@@ -32,12 +33,18 @@ def cmd_tune(args) -> int:
         best = f"{info['best']:.4g}" if math.isfinite(info["best"]) else "none feasible"
         bar.set_postfix_str(f"generation {info['generation']} (restart {info['restart']}), best {best}")
 
-    try:
-        res = tune.run(tn, out / "tune.db", progress=progress if bar is not None else None)
-    finally:
-        if bar is not None:
-            bar.close()
-    tune.evaluate_held_out(res)
+    with contextlib.ExitStack() as stack:
+        executor = None
+        if args.scheduler:
+            from ..studies.executors import dask_executor
+
+            executor = stack.enter_context(dask_executor(args.scheduler))
+        try:
+            res = tune.run(tn, out / "tune.db", progress=progress if bar is not None else None, executor=executor)
+        finally:
+            if bar is not None:
+                bar.close()
+        tune.evaluate_held_out(res, executor=executor)
     files = tune.write_outputs(res, out)
     s = res.summary()
     b, st = s["tuned"], s["start"]
@@ -65,5 +72,7 @@ def add_parser(sub) -> None:
     t.add_argument("--budget", type=int, help="simulations to spend (candidates x training scenarios; default: the study's)")
     t.add_argument("--seed", type=int, help="CMA-ES seed (default: the study's)")
     t.add_argument("--out", metavar="DIR", help="output folder (default: runs/NAME); an existing tune.db there is resumed")
+    t.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="simulate each generation's scenarios on the workers of "
+                   "this Dask scheduler (extra adaptfuzz[dask]); only this process writes the database")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
     t.set_defaults(func=cmd_tune)

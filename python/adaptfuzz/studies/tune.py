@@ -38,7 +38,7 @@ Scenarios are the Monte Carlo draws of :mod:`adaptfuzz.studies.montecarlo` (a dr
 run index, key) only), applied on top of each candidate's values. The search runs CMA-ES (the
 ``cmaes`` package) in the box [0, 1]^d, each coordinate mapped onto its key linearly, logarithmically
 or to integers; each generation is one batch of simulations (candidates x training scenarios)
-through :func:`adaptfuzz.simulate_many` (or an executor). A candidate's value is its objective when it
+through the core's batch (`adaptfuzz.simulation.run_chunk`), here or on an executor. A candidate's value is its objective when it
 satisfies every constraint; otherwise ``PENALTY x (1 + total violation)``, so that infeasible candidates
 rank after every feasible one, and among themselves by how far they miss (feasible-seeking).
 
@@ -792,7 +792,7 @@ def _row(status: str, diverged_at, reason: str, metrics: dict | None) -> dict:
 
 
 def evaluate_configs(items: list[tuple[dict, str | None]]) -> list[dict]:
-    """Simulate configurations as one simulate_many batch (a module-level function, so that an
+    """Simulate configurations as one batch in the core (a module-level function, so that an
     executor's workers can run it).
 
     Parameters
@@ -806,22 +806,24 @@ def evaluate_configs(items: list[tuple[dict, str | None]]) -> list[dict]:
         One row per item: status, diverged_at, reason and every metric; a configuration the loader
         rejects is an "invalid" row with the loader's message.
     """
-    from ..simulation import simulate_many
+    from ..simulation import run_chunk, run_inputs
 
     rows: list[dict | None] = [None] * len(items)
-    exps, where = [], []
+    runs, windows, where = [], [], []
     for i, (cfg, src) in enumerate(items):
         try:
-            exps.append(Experiment(cfg, src))
-            where.append(i)
+            args, window = run_inputs(Experiment(cfg, src), thin=True)
         except AdaptfuzzError as exc:
             rows[i] = _row("invalid", None, str(exc), None)
-
-    def record(k, r):
-        rows[where[k]] = _row(r.status, r.diverged_at, r.reason, r.metrics)
-
-    if exps:
-        simulate_many(exps, on_result=record, keep=False)
+            continue
+        runs.append(args)
+        windows.append(window)
+        where.append(i)
+    if runs:
+        # the metrics are computed in the core, which keeps no log of these runs
+        _, found = run_chunk(runs, windows)
+        for i, f in zip(where, found):
+            rows[i] = _row(f["status"], f["diverged_at"], f["reason"], f["metrics"])
     return rows
 
 
