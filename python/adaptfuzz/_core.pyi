@@ -1266,7 +1266,7 @@ class Lqr(Controller):
 class SlidingMode(Controller):
     """Sliding mode with a boundary layer.
 
-    s = e_n + sum lambda_i e_i, u = (x*^(n) - sum lambda_i e_{i+1}) / b_hat - k sat(s / phi).
+    s = e_n + sum lambda_i e_i, u = (x*^(n) - sum lambda_i e_{i+1}) / b_hat - sign(b_hat) k sat(s / phi).
 
     Parameters
     ----------
@@ -1277,7 +1277,8 @@ class SlidingMode(Controller):
     phi : float
         Boundary-layer width, > 0.
     b_hat : float, default 1.0
-        Estimate of the input gain, nonzero.
+        Estimate of the input gain, nonzero, of the sign of b (negative when the input pushes
+        x_n' the other way); the switching term's sign follows it.
     """
     def __init__(self, *, lambda_: float | ArrayLike, k: float, phi: float, b_hat: float = 1.0) -> None: ...
 

@@ -328,7 +328,7 @@ def error_dynamics(n: int, *, poles=None, lqr_q=None, lqr_r: float = 1.0, q=None
     q : array_like, optional
         Q of eq. (8), diagonal or full (default identity).
     b_hat : float, default 1.0
-        The estimate of the input gain in B.
+        The estimate of the input gain in B, nonzero, of the sign of b (P does not depend on it).
 
     Returns
     -------
@@ -339,7 +339,7 @@ def error_dynamics(n: int, *, poles=None, lqr_q=None, lqr_r: float = 1.0, q=None
     ------
     DesignError
         When both or neither of ``poles`` and ``lqr_q`` are given, their size is not n,
-        ``b_hat`` <= 0, or a design step fails.
+        ``b_hat`` is zero or not finite, or a design step fails.
 
     Examples
     --------

@@ -277,6 +277,15 @@ def test_tunable_gamma_and_b_hat_match_a_core_controller_with_those_values(paper
     with pytest.raises(Exception):
         fmu.set({"gamma": -1.0})
     with pytest.raises(Exception):
+        fmu.set({"b_hat": 0.0})
+    # the sign of the control direction: a negative b_hat is taken and used as the core uses it
+    th3 = fmu.theta()
+    fmu.set({"b_hat": -1.5})
+    u3, _ = fmu.run(error_inputs(res, [STEPS - 1]), STEPS * TS)
+    c = tuned.with_overrides({"controller.b_hat": -1.5, "controller.theta0": th3.tolist()}).built.controller.controller
+    c.reset()
+    assert u3[0] == c.step(np.asarray(res.e[STEPS - 1]), ts=TS)
+    with pytest.raises(Exception):
         fmu.set({"Ts": 0.002})
     with pytest.raises(Exception):
         fmu.set({"theta" if fmu.v3 else "theta[1]": 0.0})

@@ -50,7 +50,8 @@ impl PyLqr {
 }
 
 /// Sliding mode with a boundary layer: s = e_n + sum lambda_i e_i,
-/// u = (x*^(n) - sum lambda_i e_{i+1}) / b_hat - k sat(s / phi).
+/// u = (x*^(n) - sum lambda_i e_{i+1}) / b_hat - sign(b_hat) k sat(s / phi), b_hat nonzero of
+/// the sign of b.
 #[pyclass(name = "SlidingMode", module = "adaptfuzz._core", extends = PyController)]
 pub struct PySlidingMode;
 

@@ -46,7 +46,7 @@ FMI_VERSIONS = ("2", "3")
 _INPUT_WORDS = {"state": "x and xref", "error": "e", "position": "x1 and xref1 (e2 .. en estimated)"}
 _PER_RULE = ("gamma", "lower", "upper")
 _CHECKS = {  # the core's checks of each tunable value (crates/core/src/control/adaptation.rs)
-    "b_hat": "v > 0.0", "gamma": "v > 0.0", "radius": "v > 0.0", "threshold": "v > 0.0",
+    "b_hat": "v != 0.0", "gamma": "v > 0.0", "radius": "v > 0.0", "threshold": "v > 0.0",
     "sigma": "v >= 0.0", "nu": "v >= 0.0", "width": "v >= 0.0", "lower": None, "upper": None,
 }
 _DESCRIPTIONS = {
@@ -633,7 +633,7 @@ static const char *pfx_set_message(int code)
     case -3:
         return "Ts is fixed after initialisation";
     case -4:
-        return "value out of range (Ts, b_hat, gamma, radius, threshold > 0; sigma, nu, width >= 0; finite)";
+        return "value out of range (Ts, gamma, radius, threshold > 0; b_hat nonzero; sigma, nu, width >= 0; finite)";
     default:
         return "unknown value reference";
     }

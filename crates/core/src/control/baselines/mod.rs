@@ -1,9 +1,11 @@
 //! Baseline controllers behind the same [`Controller`](super::Controller) interface as the
 //! paper's adaptive FLS, so that a comparison changes one table of a configuration.
 //!
-//! Sign convention (all of them): e = x - x*, and the plant's input gain on the highest tracked
-//! derivative is positive (eq. 24 and the cart-pole's angle channel), so a positive error calls
-//! for a negative u.
+//! Sign convention (all of them): e = x - x*. The PID and Wang's controller assume the plant's
+//! input gain on the highest tracked derivative positive (eq. 24 and the cart-pole's angle
+//! channel), so a positive error calls for a negative u. The sliding mode takes the sign of that
+//! gain as its `b_hat`'s, the hybrid through its adaptive FLS's `b_hat`; the LQR and feedback
+//! linearisation read it off their model.
 
 pub mod feedback_linearization;
 pub mod hybrid;

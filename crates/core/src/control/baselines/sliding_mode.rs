@@ -8,33 +8,38 @@ use alloc::{format, vec::Vec};
 
 /// Sliding surface s = e_n + lambda_{n-1} e_{n-1} + ... + lambda_1 e_1 and
 ///
-/// u = (x*^(n) - sum_{i<n} lambda_i e_{i+1}) / b_hat - k sat(s / phi),
+/// u = (x*^(n) - sum_{i<n} lambda_i e_{i+1}) / b_hat - sign(b_hat) k sat(s / phi),
 ///
 /// the equivalent control of the nominal model x^(n) = b_hat u (f-hat = 0) plus a switching term
 /// smoothed by a boundary layer of width phi (sat clips to [-1, 1]); inside the layer the law is
-/// linear, u ~ -k s / phi, which removes chattering at the price of a residual |s| <= phi. k must
-/// dominate the model error: k >= (|f| + |d|) / b.
+/// linear, u ~ -sign(b_hat) k s / phi, which removes chattering at the price of a residual
+/// |s| <= phi. b_hat carries the sign of the control direction (the sign of b, which may be
+/// negative): with it, s' = b u + ... gets the term -|b| k sat(s / phi), so s s' < 0 outside the
+/// layer when k dominates the model error, k >= (|f| + |d|) / |b|.
 #[derive(Clone, Debug)]
 pub struct SlidingMode {
     lambda: Vec<f64>,
     k: f64,
     phi: f64,
     b_hat: f64,
+    /// sign(b_hat): the switching term's sign.
+    direction: f64,
     last_s: f64,
 }
 
 impl SlidingMode {
+    /// `lambda`: the surface's coefficients lambda_1 .. lambda_{n-1}, each > 0; `k`, `phi` > 0;
+    /// `b_hat`: finite and nonzero, of the sign of b.
     pub fn new(lambda: Vec<f64>, k: f64, phi: f64, b_hat: f64) -> crate::Result<Self> {
         if let Some(i) = lambda.iter().position(|l| !(l.is_finite() && *l > 0.0)) {
             return Err(Error::new("lambda", format!("element {i} must be > 0, got {}", lambda[i])));
         }
-        Ok(SlidingMode {
-            lambda,
-            k: check::positive("k", k)?,
-            phi: check::positive("phi", phi)?,
-            b_hat: check::positive("b_hat", b_hat)?,
-            last_s: 0.0,
-        })
+        let k = check::positive("k", k)?;
+        let phi = check::positive("phi", phi)?;
+        if check::finite("b_hat", b_hat)? == 0.0 {
+            return Err(Error::new("b_hat", "must be nonzero"));
+        }
+        Ok(SlidingMode { lambda, k, phi, b_hat, direction: b_hat.signum(), last_s: 0.0 })
     }
 
     #[inline]
@@ -52,7 +57,7 @@ impl SlidingMode {
             eq -= self.lambda[i] * e[i + 1];
         }
         self.last_s = s;
-        Ok(eq / self.b_hat - self.k * (s / self.phi).clamp(-1.0, 1.0))
+        Ok(eq / self.b_hat - self.direction * self.k * (s / self.phi).clamp(-1.0, 1.0))
     }
 
     /// The sliding variable s at the last evaluation.
@@ -116,7 +121,26 @@ mod tests {
     }
 
     #[test]
+    fn a_negative_b_hat_mirrors_the_law() {
+        // the same errors with b_hat of the other sign: u negated exactly, s unchanged
+        let i = StepInput { t: 0.0, y: &[0.0; 2], reference: &[0.0, 0.0, 1.0], e: &[0.1, 0.05] };
+        for e in [[0.1, 0.05], [1.0, 0.0], [-0.3, 0.2]] {
+            let i = StepInput { e: &e, ..i };
+            let mut pos = SlidingMode::new(vec![2.0], 10.0, 0.5, 2.0).unwrap();
+            let mut neg = SlidingMode::new(vec![2.0], 10.0, 0.5, -2.0).unwrap();
+            assert_eq!(neg.step(&i, 0.01).unwrap(), -pos.step(&i, 0.01).unwrap());
+            assert_eq!(neg.surface(), pos.surface());
+        }
+        // s = 0.25 inside the layer: u = (1 - 0.1)/(-2) + 10 * 0.5
+        let mut c = SlidingMode::new(vec![2.0], 10.0, 0.5, -2.0).unwrap();
+        assert!((c.step(&i, 0.01).unwrap() - (-0.45 + 5.0)).abs() < 1e-14);
+    }
+
+    #[test]
     fn errors() {
+        assert_eq!(SlidingMode::new(vec![1.0], 1.0, 1.0, 0.0).unwrap_err().to_string(), "b_hat: must be nonzero");
+        assert_eq!(SlidingMode::new(vec![1.0], 1.0, 1.0, -0.0).unwrap_err().to_string(), "b_hat: must be nonzero");
+        assert_eq!(SlidingMode::new(vec![1.0], 1.0, 1.0, f64::NAN).unwrap_err().to_string(), "b_hat: must be finite, got NaN");
         assert_eq!(SlidingMode::new(vec![0.0], 1.0, 1.0, 1.0).unwrap_err().to_string(), "lambda: element 0 must be > 0, got 0");
         assert_eq!(SlidingMode::new(vec![1.0], 1.0, 0.0, 1.0).unwrap_err().to_string(), "phi: must be > 0, got 0");
         let mut c = SlidingMode::new(vec![1.0, 1.0], 1.0, 1.0, 1.0).unwrap();
