@@ -5,6 +5,11 @@ The closed-loop error obeys e_n' + k_n e_n + ... + k_1 e_1 = (input) (eq. 5), i.
 e_1) and B = [0 .. 0 b_hat]^T. P = P^T > 0 solves A^T P + P A = -Q (eq. 8). Note that
 ``scipy.linalg.solve_continuous_lyapunov(a, q)`` solves a X + X a^H = q, so P is
 ``solve_continuous_lyapunov(A.T, -Q)``.
+
+Design on a plant's linearisation takes and gives python-control objects where they fit:
+`statespace` is a plant's linearisation as a ``control.StateSpace`` (extra
+``adaptfuzz[control]``, imported only there), and `lqr` and `place` take either the matrices
+or such a system. The maths is scipy's and numpy's either way.
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ import numpy as np
 
 
 from .errors import DesignError
+from .extras import require
 
 
 def companion_matrix(gains) -> np.ndarray:
@@ -91,48 +97,172 @@ def gains_from_poles(poles) -> np.ndarray:
     >>> gains_from_poles([-5.0, -5.0])
     array([25., 10.])
     """
+    c = _characteristic(poles, hurwitz=True)  # [1, k_n, ..., k_1]
+    return c[1:][::-1].copy()
+
+
+def _characteristic(poles, hurwitz: bool) -> np.ndarray:
+    """The real coefficients [1, c_1 .. c_n] of prod (s - p_i), highest power first; with
+    ``hurwitz``, every pole must have a negative real part."""
     p = np.asarray(poles, dtype=complex)
     if p.ndim != 1 or p.size == 0:
         raise DesignError("poles", f"must be a non-empty list, got {poles!r}")
     if not np.all(np.isfinite(p)):
         raise DesignError("poles", f"must be finite, got {np.real_if_close(p).tolist()}")
-    if np.any(p.real >= 0):
+    if hurwitz and np.any(p.real >= 0):
         raise DesignError("poles", f"must all have negative real parts for A to be Hurwitz, got {np.real_if_close(p).tolist()}")
     coeffs = np.poly(p)
     if np.max(np.abs(coeffs.imag)) > 1e-9 * max(1.0, np.max(np.abs(coeffs.real))):
         raise DesignError("poles", "complex poles must come in conjugate pairs")
-    c = coeffs.real  # [1, k_n, ..., k_1]
+    c = coeffs.real
     if not np.all(np.isfinite(c)) or np.max(np.abs(c)) > 1e150:
         raise DesignError("poles", f"are too large: the gains overflow, got {np.real_if_close(p).tolist()}")
-    return c[1:][::-1].copy()
+    return c
 
 
-def lqr(a, b, q, r: float) -> np.ndarray:
+def lqr(a, b=None, q=None, r=None) -> np.ndarray:
     """State-feedback gains of the continuous-time LQR, u = -K x.
+
+    Called as ``lqr(a, b, q, r)`` on the matrices or, as ``control.lqr`` is, ``lqr(system, q,
+    r)`` on a ``control.StateSpace`` (such as `statespace`'s): then the second and third
+    arguments are q and r, and A and B are the system's.
 
     Parameters
     ----------
-    a : array_like
-        (n, n) state matrix.
-    b : array_like
-        (n, 1) input matrix.
-    q : array_like
-        State weight: its diagonal (length n) or the full (n, n) matrix.
-    r : float
-        Input weight.
+    a : array_like or control.StateSpace
+        (n, n) state matrix; or the system, continuous time (dt = 0), one input.
+    b : array_like, optional
+        (n, 1) input matrix; after a system, the state weight q.
+    q : array_like, optional
+        State weight: its diagonal (length n) or the full (n, n) matrix; after a system given
+        with its q, the input weight r.
+    r : float, optional
+        Input weight (default 1.0).
 
     Returns
     -------
     numpy.ndarray
         K = R^-1 B^T X, X the stabilising solution of the algebraic Riccati equation, length n.
+
+    Raises
+    ------
+    DesignError
+        When the weights are missing or given twice, or the system is not continuous time, has
+        other than one input, or is not a StateSpace (linearise a ``NonlinearIOSystem`` first).
+    numpy.linalg.LinAlgError, ValueError
+        From scipy, when the Riccati equation has no stabilising solution.
+
+    Examples
+    --------
+    >>> from adaptfuzz.design import lqr, statespace
+    >>> from adaptfuzz.plants import Pendulum
+    >>> lqr(statespace(Pendulum()), [10.0, 1.0]).round(3)
+    array([22.014,  5.575])
     """
     import scipy.linalg
 
+    if _is_system(a):
+        if b is not None:  # lqr(system, q[, r]) as control.lqr takes it
+            if q is not None and r is not None:
+                raise DesignError("r", "given twice: lqr(system, q, r) takes the weights after the system")
+            q, r = b, (q if q is not None else r)
+        a, b = _system_matrices(a, continuous=True)
+    elif b is None:
+        raise DesignError("b", "missing: lqr(a, b, q, r), or lqr(system, q, r) with a control.StateSpace")
+    if q is None:
+        raise DesignError("q", "missing: the state weight")
     qm = np.asarray(q, dtype=float)
     qm = np.diag(qm) if qm.ndim == 1 else qm
-    rm = np.array([[float(r)]])
+    rm = np.array([[1.0 if r is None else float(r)]])
     x = scipy.linalg.solve_continuous_are(np.asarray(a, dtype=float), np.asarray(b, dtype=float), qm, rm)
     return np.linalg.solve(rm, np.asarray(b, dtype=float).T @ x).ravel()
+
+
+def place(a, b=None, poles=None) -> np.ndarray:
+    """Pole-placement gains K (u = -K x): the eigenvalues of A - B K are ``poles``.
+
+    Called as ``place(a, b, poles)`` on the matrices or, as ``control.place`` is,
+    ``place(system, poles)`` on a ``control.StateSpace`` (continuous or discrete time: the
+    poles are the user's to choose for either). With one input the gains are unique: Ackermann's
+    formula K = [0 .. 0 1] W^-1 p(A), W = [B, A B, .., A^(n-1) B] the controllability matrix and
+    p the polynomial with roots ``poles``, which takes repeated poles too.
+
+    Parameters
+    ----------
+    a : array_like or control.StateSpace
+        (n, n) state matrix; or the system, of one input.
+    b : array_like, optional
+        (n, 1) input matrix; after a system, the poles.
+    poles : array_like, optional
+        The n closed-loop poles, complex ones in conjugate pairs.
+
+    Returns
+    -------
+    numpy.ndarray
+        K, one gain per state.
+
+    Raises
+    ------
+    DesignError
+        When the poles are missing, given twice, not n, not finite or not in conjugate pairs,
+        (A, B) is not controllable, or there is other than one input, or the system is not a
+        StateSpace.
+
+    Examples
+    --------
+    >>> from adaptfuzz.design import place, statespace
+    >>> from adaptfuzz.plants import Pendulum
+    >>> place(statespace(Pendulum()), [-3.0, -4.0]).round(3)
+    array([18.98 ,  4.783])
+    """
+    field = "b"
+    if _is_system(a):
+        if b is not None:  # place(system, poles) as control.place takes it
+            if poles is not None:
+                raise DesignError("poles", "given twice: place(system, poles) takes the poles after the system")
+            poles = b
+        a, b = _system_matrices(a, continuous=False)
+        field = "system"
+    elif b is None:
+        raise DesignError("b", "missing: place(a, b, poles), or place(system, poles) with a control.StateSpace")
+    if poles is None:
+        raise DesignError("poles", "missing: the closed-loop poles")
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    b = b.reshape(-1, 1) if b.ndim == 1 else b
+    n = a.shape[0] if a.ndim == 2 else 0
+    if a.shape != (n, n) or b.shape != (n, 1):
+        raise DesignError(field, f"A must be n x n and B n x 1 (one input), got A {a.shape} and B {b.shape}")
+    c = _characteristic(poles, hurwitz=False)
+    if c.size != n + 1:
+        raise DesignError("poles", f"must have {n} values (one per state), got {c.size - 1}")
+    w = np.hstack([np.linalg.matrix_power(a, i) @ b for i in range(n)])
+    rank = np.linalg.matrix_rank(w)
+    if rank < n:
+        raise DesignError(field, f"(A, B) is not controllable: the controllability matrix has rank {rank} < {n}")
+    p_of_a = np.zeros((n, n))
+    for coeff in c:  # Horner: p(A) = (..((A + c_1 I) A + c_2 I) A + ..) + c_n I
+        p_of_a = p_of_a @ a + coeff * np.eye(n)
+    last = np.zeros(n)
+    last[-1] = 1.0
+    return np.linalg.solve(w.T, last) @ p_of_a
+
+
+def _is_system(obj) -> bool:
+    """Whether ``obj`` is a python-control system rather than an array: it has ``ninputs``."""
+    return not isinstance(obj, (np.ndarray, list, tuple)) and hasattr(obj, "ninputs")
+
+
+def _system_matrices(system, continuous: bool) -> tuple[np.ndarray, np.ndarray]:
+    """A and B of a python-control StateSpace of one input (and continuous time if asked)."""
+    if not (hasattr(system, "A") and hasattr(system, "B")):
+        raise DesignError("system", f"{type(system).__name__} is not a StateSpace: linearise a nonlinear system first "
+                          "(statespace, control.linearize), convert a transfer function with control.ss")
+    if system.ninputs != 1:
+        raise DesignError("system", f"must have one input, got {system.ninputs}")
+    dt = getattr(system, "dt", 0)
+    if continuous and dt not in (0, None):
+        raise DesignError("system", f"must be continuous-time (dt = 0) for the continuous-time LQR, got dt = {dt}")
+    return np.asarray(system.A, dtype=float), np.asarray(system.B, dtype=float)
 
 
 def linearise(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6):
@@ -173,6 +303,50 @@ def linearise(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6):
         a[:, i] = (plant.derivative(x_eq + d, u_eq) - plant.derivative(x_eq - d, u_eq)) / (2 * h)
     b = (plant.derivative(x_eq, u_eq + h) - plant.derivative(x_eq, u_eq - h)) / (2 * h)
     return a, b.reshape(n, 1)
+
+
+def statespace(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6):
+    """The linearisation of a plant about (x_eq, u_eq) as a ``control.StateSpace``.
+
+    A and B are `linearise`'s central differences of the plant's derivative (the disturbance
+    d = 0), C the identity and D zero. python-control (extra ``adaptfuzz[control]``) is imported
+    here, not with the module.
+
+    Parameters
+    ----------
+    plant : adaptfuzz.plants.Plant
+        Any plant, a core one or a `PythonPlant`.
+    x_eq : array_like, optional
+        The point's state (default zero).
+    u_eq : float, default 0.0
+        The point's input.
+    h : float, default 1e-6
+        `linearise`'s difference step.
+
+    Returns
+    -------
+    control.StateSpace
+        Continuous time, input ``u``, states and outputs labelled by the plant's state names
+        (spaces as underscores), so that x' ~ A (x - x_eq) + B (u - u_eq).
+
+    Raises
+    ------
+    ImportError
+        When python-control is not installed: the message names the extra ``adaptfuzz[control]``.
+
+    Examples
+    --------
+    >>> from adaptfuzz.design import statespace
+    >>> from adaptfuzz.plants import Pendulum
+    >>> ss = statespace(Pendulum())
+    >>> round(float(ss.A[1, 0]), 2), ss.input_labels, ss.state_labels
+    (15.78, ['u'], ['angle', 'angular_velocity'])
+    """
+    ct = require("control", "control")
+    a, b = linearise(plant, x_eq, u_eq, h)
+    n = a.shape[0]
+    labels = [name.replace(" ", "_") for name in plant.state_names]
+    return ct.ss(a, b, np.eye(n), np.zeros((n, 1)), inputs=["u"], states=labels, outputs=labels)
 
 
 def lqr_gains(q, r: float = 1.0) -> np.ndarray:

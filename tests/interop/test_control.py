@@ -102,12 +102,14 @@ def test_a_state_space_plant_and_its_errors():
 
 
 def test_design_on_state_space_objects():
+    # one implementation: the interop names are adaptfuzz.design's functions (tests/test_design.py)
+    assert (afc.linearise, afc.lqr, afc.place) == (design.statespace, design.lqr, design.place)
     p = Pendulum(mc=1.0, mp=0.1, l=0.5)
     ss = afc.linearise(p)
     a, b = design.linearise(p)
     np.testing.assert_array_equal(ss.A, a)
     np.testing.assert_array_equal(ss.B, b)
-    np.testing.assert_allclose(afc.lqr(ss, [100.0, 1.0], 0.01), design.lqr(a, b, [100.0, 1.0], 0.01), rtol=1e-9)
+    np.testing.assert_allclose(afc.lqr(ss, [100.0, 1.0], 0.01), np.ravel(ct.lqr(ss, np.diag([100.0, 1.0]), 0.01)[0]), rtol=1e-9)
     k = afc.place(ss, [-3.0, -4.0])
     np.testing.assert_allclose(np.sort(np.linalg.eigvals(a - b @ k[None, :]).real), [-4.0, -3.0], atol=1e-9)
 

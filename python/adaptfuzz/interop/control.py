@@ -14,7 +14,9 @@
   ``control.interconnect``, to run with ``control.input_output_response``;
 - :func:`as_plant`: a python-control system as an adaptfuzz plant for simulate, compare and
   Monte Carlo (in TOML: ``[plant] type = "python-control"``, ``system = "module:attribute"``);
-- :func:`linearise`, :func:`lqr`, :func:`place`: design on ``control.StateSpace`` objects.
+- :func:`linearise`, :func:`lqr`, :func:`place`: design on ``control.StateSpace`` objects; they are
+  :func:`adaptfuzz.design.statespace`, :func:`adaptfuzz.design.lqr` and
+  :func:`adaptfuzz.design.place`, named here too.
 """
 
 from __future__ import annotations
@@ -352,108 +354,9 @@ def as_plant(system):
     return _core.PythonPlant(f=f, dim=dim, state_names=names)
 
 
-def linearise(plant, x_eq=None, u_eq: float = 0.0):
-    """The linearisation of a core plant at (x_eq, u_eq) as a ``control.StateSpace``.
-
-    A and B are `adaptfuzz.design.linearise`'s central differences of the plant's derivative
-    (the disturbance d = 0), C the identity and D zero.
-
-    Parameters
-    ----------
-    plant : adaptfuzz.plants.Plant
-        The core plant.
-    x_eq : array_like, optional
-        The state to linearise about (default zero).
-    u_eq : float, default 0.0
-        The input there.
-
-    Returns
-    -------
-    control.StateSpace
-        Continuous time, input ``u``, states and outputs the plant's state, so that x' ~ A (x -
-        x_eq) + B (u - u_eq).
-
-    Raises
-    ------
-    ImportError
-        When python-control is not installed (extra ``adaptfuzz[control]``).
-
-    Examples
-    --------
-    >>> from adaptfuzz.interop.control import linearise
-    >>> from adaptfuzz.plants import Pendulum
-    >>> ss = linearise(Pendulum())
-    >>> round(float(ss.A[1, 0]), 2), ss.input_labels
-    (15.78, ['u'])
-    """
-    ct = _ct()
-    a, b = design.linearise(plant, x_eq, u_eq)
-    labels = _state_labels(plant)
-    return ct.ss(a, b, np.eye(a.shape[0]), np.zeros((a.shape[0], b.shape[1])), inputs=["u"], states=labels, outputs=labels)
-
-
-def lqr(system, q, r: float = 1.0) -> np.ndarray:
-    """LQR state-feedback gains K (u = -K x) of a StateSpace, by ``control.lqr``.
-
-    Parameters
-    ----------
-    system : control.StateSpace
-        A system of one input, such as `linearise`'s.
-    q : array_like
-        The state weight Q: its diagonal (a list, one value per state) or the full matrix.
-    r : float, default 1.0
-        The input weight R.
-
-    Returns
-    -------
-    numpy.ndarray
-        K, one gain per state.
-
-    Raises
-    ------
-    ImportError
-        When python-control is not installed (extra ``adaptfuzz[control]``).
-
-    Examples
-    --------
-    >>> from adaptfuzz.interop.control import linearise, lqr
-    >>> from adaptfuzz.plants import Pendulum
-    >>> lqr(linearise(Pendulum()), [10.0, 1.0]).round(3)
-    array([22.014,  5.575])
-    """
-    ct = _ct()
-    qm = np.asarray(q, dtype=float)
-    qm = np.diag(qm) if qm.ndim == 1 else qm
-    k, _, _ = ct.lqr(system, qm, np.array([[float(r)]]))
-    return np.asarray(k, dtype=float).ravel()
-
-
-def place(system, poles) -> np.ndarray:
-    """Pole-placement gains K (u = -K x) of a StateSpace, by ``control.place``.
-
-    Parameters
-    ----------
-    system : control.StateSpace
-        A system of one input, such as `linearise`'s.
-    poles : array_like
-        The closed-loop poles of A - B K, one per state.
-
-    Returns
-    -------
-    numpy.ndarray
-        K, one gain per state.
-
-    Raises
-    ------
-    ImportError
-        When python-control is not installed (extra ``adaptfuzz[control]``).
-
-    Examples
-    --------
-    >>> from adaptfuzz.interop.control import linearise, place
-    >>> from adaptfuzz.plants import Pendulum
-    >>> place(linearise(Pendulum()), [-3.0, -4.0]).round(3)
-    array([18.98 ,  4.783])
-    """
-    ct = _ct()
-    return np.asarray(ct.place(system.A, system.B, poles), dtype=float).ravel()
+#: A core plant's linearisation at (x_eq, u_eq) as a ``control.StateSpace``: `adaptfuzz.design.statespace`.
+linearise = design.statespace
+#: LQR gains of a StateSpace, ``lqr(system, q, r=1.0)``: `adaptfuzz.design.lqr`, which takes one as control.lqr does.
+lqr = design.lqr
+#: Pole-placement gains of a StateSpace, ``place(system, poles)``: `adaptfuzz.design.place`.
+place = design.place
