@@ -96,6 +96,62 @@ def test_policy_options_are_the_builders_and_errors_name_them():
         ag.policy(gym.make("CartPole-v1"), angle=2, rate=3)
 
 
+class _TwoActions(gym.Env):
+    """A stand-in environment with a two-entry action space of unequal bounds (never stepped)."""
+
+    observation_space = gym.spaces.Box(-np.inf, np.inf, shape=(4,), dtype=np.float64)
+    action_space = gym.spaces.Box(np.array([-1.0, -0.5], np.float32), np.array([1.0, 2.0], np.float32), dtype=np.float32)
+    dt = 0.02
+
+
+def _policy_case(case):
+    if case == "pendulum-preset":
+        return gym.make("Pendulum-v1"), {}
+    if case == "pendulum-callable":
+        return gym.make("Pendulum-v1"), dict(angle=lambda o: float(np.arctan2(o[1], o[0])), rate=2)
+    if case == "inverted-pendulum-preset":
+        pytest.importorskip("mujoco")
+        return gym.make("InvertedPendulum-v5"), {}
+    if case == "two-actions-cart":
+        return _TwoActions(), dict(angle=0, rate=1, cart=(2, 3), direction=-1, sets=3, theta0="zeros", gamma=10.0)
+    return _TwoActions(), dict(angle=ag.Atan2(sin=0, cos=2), rate=lambda o: 2.0 * o[1], sets=3, gamma=10.0)
+
+
+@pytest.mark.parametrize("case", ["pendulum-preset", "pendulum-callable", "inverted-pendulum-preset", "two-actions-cart",
+                                  "two-actions-atan2-callable-rate"])
+def test_policy_is_the_plain_reading_of_the_observation(case):
+    # the compiled per-call path against the rule written plainly: e = [angle - x*_angle, rate], u = direction *
+    # step(e), every entry of the action u clipped into the space; on arrays, lists and tuples alike
+    import copy
+
+    env, kwargs = _policy_case(case)
+    pol = ag.policy(env, **kwargs)
+    twin = copy.deepcopy(pol.controller)
+    space = env.action_space
+    rng = np.random.default_rng(1)
+    previous = None
+    for k in range(60):
+        scale = 3.0 if k % 10 == 9 else 0.4            # now and then far enough to saturate
+        obs = rng.uniform(-scale, scale, env.observation_space.shape).astype(env.observation_space.dtype)
+        given = (obs, obs.tolist(), tuple(obs.tolist()))[k % 3]
+        angle, rate = pol.angle, pol.rate
+        e = [(angle(given) if callable(angle) else float(obs[angle])) - pol.reference(obs),   # a function gets
+             float(rate(given)) if callable(rate) else float(obs[rate])]                       # the obs as given
+        expected = np.clip(np.full(space.shape, pol.direction * twin.step(e, ts=pol.ts)), space.low, space.high)
+        a = pol(given)
+        assert a.dtype == space.dtype and a.shape == space.shape and space.contains(a)
+        np.testing.assert_array_equal(a, expected.astype(space.dtype))
+        if previous is not None:                        # a fresh array each call: an earlier action is kept
+            assert a is not previous[0] and np.array_equal(previous[0], previous[1])
+        previous = (a, a.copy())
+    np.testing.assert_array_equal(pol.controller.theta, twin.theta)
+
+
+def test_atan2_reads_the_angle_from_its_cosine_and_sine():
+    assert ag.Atan2(sin=1, cos=0)(np.array([np.cos(2.5), np.sin(2.5), 0.0], dtype=np.float32)) == pytest.approx(2.5, abs=1e-6)
+    assert ag.PRESETS["Pendulum-v1"]["angle"] == ag.Atan2(sin=1, cos=0)
+
+
 def _successes(env_id, seeds, reset_options=None):
     env = gym.make(env_id)
     pol = ag.policy(env)

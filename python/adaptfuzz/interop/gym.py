@@ -39,15 +39,38 @@ from ..config.external import GymStepper
 from ..errors import ConfigError
 from . import require
 
-__all__ = ["policy", "Policy", "PRESETS", "AdaptfuzzEnv", "ENV_IDS", "register_envs", "plant", "GymStepper"]
+__all__ = ["policy", "Policy", "Atan2", "PRESETS", "AdaptfuzzEnv", "ENV_IDS", "register_envs", "plant", "GymStepper"]
 
 gym = require("gymnasium", "gym")
 spaces = gym.spaces
 
 
-def _pendulum_angle(obs) -> float:
-    o1, o0 = obs[1], obs[0]
-    return math.atan2(o1, o0)
+@dataclass(frozen=True)
+class Atan2:
+    """An angle observed as its cosine and sine: theta = atan2(obs[sin], obs[cos]).
+
+    As ``angle`` of `policy`, read from the observation's values without numpy (cheaper than
+    a function of the observation); called, it is that function.
+
+    Parameters
+    ----------
+    sin : int
+        The observation index of sin(theta).
+    cos : int
+        The observation index of cos(theta).
+
+    Examples
+    --------
+    >>> from adaptfuzz.interop.gym import Atan2
+    >>> round(Atan2(sin=1, cos=0)([0.0, 1.0, 0.5]), 4)
+    1.5708
+    """
+
+    sin: int
+    cos: int
+
+    def __call__(self, obs) -> float:
+        return math.atan2(float(obs[self.sin]), float(obs[self.cos]))
 
 
 #: Presets of the balancing tasks, by environment id: how to read the angle and its rate, the
@@ -55,7 +78,7 @@ def _pendulum_angle(obs) -> float:
 PRESETS: dict[str, dict[str, Any]] = {
     # Pendulum-v1: theta = 0 upright, theta'' = 15 sin theta + 3 u, |u| <= 2, Ts = 0.05 s; balances
     # within |theta| < ~0.4 rad (the torque limit), from Theta-hat(0) = the paper's rule table.
-    "Pendulum-v1": dict(angle=_pendulum_angle, rate=2, direction=1,
+    "Pendulum-v1": dict(angle=Atan2(sin=1, cos=0), rate=2, direction=1,
                         options=dict(sets=5, spans=[0.5, 3.0], poles=[-3.0, -3.0], q=[10.0, 1.0], gamma=50.0,
                                      theta0="table", table_scale=1.0)),
     # MuJoCo InvertedPendulum-v5: obs [x, theta, x', theta'], a push of +x tips the pole to -theta.
@@ -82,9 +105,11 @@ class Policy:
         The controller, stepped once per call (``policy.controller``).
     ts : float
         The environment's step time, s: the controller's sampling period.
-    angle, rate : int or callable
-        The observation index (or a function of the observation) of the balanced angle and of
-        its rate.
+    angle : int, Atan2 or callable
+        The observation index of the balanced angle, its cosine and sine (`Atan2`), or a
+        function of the observation.
+    rate : int or callable
+        The observation index (or a function of the observation) of the angle's rate.
     low, high : numpy.ndarray
         The action space's bounds.
     dtype : numpy.dtype
@@ -121,34 +146,55 @@ class Policy:
 
     def _compile(self) -> Callable:
         """obs -> action with the fewest Python and numpy operations per call, everything bound
-        as locals: an index reads the observation as a list (cheaper than numpy scalars), the
-        cart loop's gains are pre-signed floats, a single action value is clipped on floats. A
-        function of the observation gets the observation as given."""
-        step, ts, sign, dtype = self.controller.step, self.ts, self.direction, self.dtype
-        lo, hi, shape, low, high = self._lo, self._hi, self.shape, self.low, self.high
-        one = tuple(shape) == (1,)
+        as locals. With indices (and `Atan2`) the observation is read as a list of floats, one
+        ``tolist()`` (cheaper than numpy scalars); the cart loop's gains are pre-signed floats;
+        a single action value is clipped on floats and written into a copy of a preallocated
+        array (cheaper than building one: each call still returns a fresh array). A function of
+        the observation gets the observation as given."""
+        step, ts, sign = self.controller.step, self.ts, self.direction
+        lo, hi, low, high = self._lo, self._hi, self.low, self.high
+        new = np.zeros(self.shape, dtype=self.dtype).copy
+        one = tuple(self.shape) == (1,)
         e = [0.0, 0.0]
         angle, rate, cart, lean, kx, kv = self.angle, self.rate, self.cart, self.lean, self._kx, self._kv
         ic, iv = cart if cart is not None else (0, 0)
-        index = not callable(angle) and not callable(rate)
+        polar = isinstance(angle, Atan2)
+        isin, icos = (angle.sin, angle.cos) if polar else (0, 0)
+        ndarray, atan2, clip = np.ndarray, math.atan2, np.clip
 
-        def act(obs):
-            if index:
-                o = obs.tolist() if type(obs) is np.ndarray else list(obs)
-                e0 = o[angle]
-                e[1] = o[rate]
-            else:
-                o = obs
+        def output(u):
+            a = new()
+            if one:
+                a[0] = lo if u < lo else (hi if u > hi else u)
+                return a
+            a.fill(u)
+            return clip(a, low, high, out=a)
+
+        if callable(rate) or (callable(angle) and not polar):
+            def act(obs):
                 e0 = float(angle(obs) if callable(angle) else obs[angle])
                 e[1] = float(rate(obs) if callable(rate) else obs[rate])
+                if cart is not None:
+                    r = kx * float(obs[ic]) + kv * float(obs[iv])
+                    e0 -= lean if r > lean else (-lean if r < -lean else r)
+                e[0] = e0
+                return output(sign * step(e, ts=ts))
+            return act
+
+        def act(obs):
+            o = obs.tolist() if type(obs) is ndarray else obs
+            e0 = atan2(o[isin], o[icos]) if polar else o[angle]
             if cart is not None:
                 r = kx * o[ic] + kv * o[iv]
                 e0 -= lean if r > lean else (-lean if r < -lean else r)
             e[0] = e0
+            e[1] = o[rate]
             u = sign * step(e, ts=ts)
             if one:
-                return np.array((lo if u < lo else (hi if u > hi else u),), dtype=dtype)
-            return np.clip(np.full(shape, u, dtype=dtype), low, high)
+                a = new()
+                a[0] = lo if u < lo else (hi if u > hi else u)
+                return a
+            return output(u)
         return act
 
     def reference(self, obs) -> float:
@@ -198,10 +244,13 @@ def policy(env, experiment=None, *, angle=None, rate=None, cart=None, direction=
     experiment : Experiment, str or Path, optional
         Start the controller from this experiment's controller table (see
         :func:`adaptfuzz.build_controller`).
-    angle, rate : int or callable
-        The observation index (or a function of the observation) of the balanced angle and of its
-        rate. Without ``angle``, the preset of the environment's id (:data:`PRESETS`) gives
-        angle, rate, cart, direction and the controller's options (options given here win).
+    angle : int, Atan2 or callable
+        The observation index of the balanced angle, its cosine and sine (`Atan2`), or a
+        function of the observation. Without ``angle``, the preset of the environment's id
+        (:data:`PRESETS`) gives angle, rate, cart, direction and the controller's options
+        (options given here win).
+    rate : int or callable
+        The observation index (or a function of the observation) of the angle's rate.
     cart : (int, int), optional
         Observation indices of the cart's position and velocity: adds the outer loop that keeps
         the cart near the centre (see :class:`Policy`).
