@@ -147,3 +147,12 @@ def test_toml_sliding_mode_takes_b_hat_of_either_sign_and_refuses_zero():
     assert given.ok and given.metrics["rms_e1_steady"] < 2e-2
     with pytest.raises(ConfigError, match=r"controller.b_hat: must be nonzero$"):
         exp.with_overrides({"controller.b_hat": 0.0})
+
+
+def test_toml_sliding_mode_without_b_hat_on_a_model_whose_input_gain_is_zero():
+    # the DC motor tracked on angle and speed: the voltage acts on the current, not on the speed
+    cfg = {"name": "dc-motor", "plant": {"type": "dc-motor"}, "reference": {"type": "sine", "amplitude": 1.0},
+           "controller": {"type": "sliding-mode"}, "simulation": {"ts": 1e-3, "t_end": 1.0}}
+    with pytest.raises(ConfigError, match=r"dc-motor: controller.b_hat: missing, and the model's linearised input gain on the "
+                                          r"last tracked state is 0 \(the input does not act on it directly\): give b_hat$"):
+        adaptfuzz.Experiment.from_dict(cfg, source="dc-motor")

@@ -325,6 +325,9 @@ def sliding_mode(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> Controll
     else:
         _, b = _tracked_linearisation(model(tbl, path, ctx, pb), pb)
         b_hat = float(b[-1, 0])
+        if b_hat == 0:
+            raise ctx.error(f"{path}.b_hat", "missing, and the model's linearised input gain on the last tracked state is 0 "
+                            "(the input does not act on it directly): give b_hat")
     lam = tbl.get("lambda", 5.0)
     lam = numbers(f"{path}.lambda", lam, ctx) if isinstance(lam, list) else [number(f"{path}.lambda", lam, ctx)]
     kw = {"lambda_": lam, "k": number(f"{path}.k", tbl.get("k", 30.0), ctx), "phi": number(f"{path}.phi", tbl.get("phi", 0.1), ctx),
