@@ -1,36 +1,12 @@
 //! The paper's closed loop per control step (one RK4 substep), and the grid fuzzy system alone.
 
-use adaptfuzz_core::control::{AdaptiveFuzzyController, Controller, StepInput};
-use adaptfuzz_core::fuzzy::{GridFls, TNorm, TriangularPartition};
-use adaptfuzz_core::plant::{Friction, Pendulum, StribeckFriction};
-use adaptfuzz_core::sim::{simulate, Actuator, Sensor, Settings, Signal};
+mod paper;
+
+use adaptfuzz_core::control::{Controller, StepInput};
+use adaptfuzz_core::sim::{simulate, Actuator, Sensor};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use std::f64::consts::PI;
+use paper::{paper_controller, paper_setup, X0};
 use std::hint::black_box;
-
-fn paper_controller() -> AdaptiveFuzzyController {
-    let fls = GridFls::new(
-        vec![TriangularPartition::uniform(5, 0.5).unwrap(), TriangularPartition::uniform(5, 2.0).unwrap()],
-        TNorm::AlgebraicProduct,
-    )
-    .unwrap();
-    // P of poles (-5, -5), Q = diag(100, 1)
-    let p = vec![22.6, 2.0, 2.0, 0.25];
-    let theta0: Vec<f64> = (0..25).map(|i| 0.01 * ((i * 7 % 11) as f64 / 5.0 - 1.0)).collect();
-    AdaptiveFuzzyController::new(fls, p, 1.0, vec![3000.0], theta0).unwrap()
-}
-
-fn paper_setup() -> (Pendulum, Signal, Signal, Settings) {
-    let plant = Pendulum::new(1.0, 0.1, 0.5, 9.8, Some(Friction::Stribeck(StribeckFriction::new(0.01, 0.005, 0.005, 0.1).unwrap()))).unwrap();
-    let reference = Signal::Sine { amplitude: PI / 6.0, omega: 1.0, phase: 0.0, offset: 0.0 };
-    let disturbance = Signal::Sum(vec![
-        Signal::Sine { amplitude: 0.5, omega: 2.0, phase: 0.0, offset: 0.0 },
-        Signal::Step { time: 10.0, before: 0.0, after: 0.5 },
-    ]);
-    let mut settings = Settings::new(1e-3, 1, 20.0, vec![0, 1]).unwrap();
-    settings.bounds = vec![(0, PI / 2.0)];
-    (plant, reference, disturbance, settings)
-}
 
 fn bench_loop(c: &mut Criterion) {
     let (plant, reference, disturbance, settings) = paper_setup();
@@ -40,7 +16,7 @@ fn bench_loop(c: &mut Criterion) {
     g.bench_function("paper_20s_1kHz_rk4x1", |b| {
         b.iter(|| {
             let mut ctl = paper_controller();
-            let out = simulate(&plant, &mut ctl, &reference, &disturbance, &[PI / 12.0, 0.0], &settings, &Sensor::default(), &Actuator::default()).unwrap();
+            let out = simulate(&plant, &mut ctl, &reference, &disturbance, &X0, &settings, &Sensor::default(), &Actuator::default()).unwrap();
             black_box(out)
         })
     });
