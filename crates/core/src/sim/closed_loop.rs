@@ -199,7 +199,7 @@ impl Actuator {
 
     /// One control period: the command `u_cmd` through the delay line, the rate limit over `ts`
     /// and the saturation; returns the input applied over the period.
-    #[inline]
+    #[inline(always)]
     pub fn apply(&self, state: &mut ActuatorState, u_cmd: f64, ts: f64) -> f64 {
         let (d, k) = (self.delay, state.k);
         let delayed = if d == 0 {
@@ -388,17 +388,25 @@ pub fn simulate(
     let ts = settings.ts;
     let h = ts / settings.substeps as f64;
     let mut status = Status::Ok;
+    // periods until the next logged row, and logged rows until the next Theta-hat row (counters
+    // rather than a remainder per period)
+    let (mut to_log, mut to_theta) = (0usize, 0usize);
 
     for k in 0..=n_steps {
         let t = k as f64 * ts;
         if has_noise {
             sensor.sample_noise(&mut noise, &mut obs.noise);
         }
-        // Theta-hat as used at t_k (before this period's update), on every theta_every-th logged row
-        let logged = k % log_every == 0 || k == n_steps;
-        if logged && logs.rows % theta_every == 0 {
-            logs.theta_t.push(t);
-            logs.theta.extend_from_slice(controller.params());
+        // row k is logged when k is a multiple of log_every, and at the end; Theta-hat as used at
+        // t_k (before this period's update) on every theta_every-th logged row
+        let logged = to_log == 0 || k == n_steps;
+        to_log = if to_log == 0 { log_every - 1 } else { to_log - 1 };
+        if logged {
+            if to_theta == 0 {
+                logs.theta_t.push(t);
+                logs.theta.extend_from_slice(controller.params());
+            }
+            to_theta = if to_theta == 0 { theta_every - 1 } else { to_theta - 1 };
         }
         let (u_cmd, u) = if continuous {
             // u at the sample instant is the first stage's; the stage closure updates monitors.
@@ -467,8 +475,8 @@ pub fn simulate(
                 axpy(&mut zs, &z, h, &k3);
                 plant.derivative(t0 + h, &zs, u, disturbance.value(t0 + h), &mut k4);
             }
-            for i in 0..nz {
-                z[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+            for (i, zi) in z.iter_mut().enumerate() {
+                *zi += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
             }
             if continuous {
                 controller.constrain(&mut z[nx..]);
@@ -478,13 +486,12 @@ pub fn simulate(
             controller.params_mut().copy_from_slice(&z[nx..]);
         }
         let t_next = (k + 1) as f64 * ts;
-        if failed.is_none() {
+        // one pass over the state and the bounds while the run is sound; the reason only on failure
+        let sound = failed.is_none() && z.iter().all(|v| v.is_finite()) && settings.bounds.iter().all(|&(i, b)| z[i].abs() <= b);
+        if !sound && failed.is_none() {
             if let Some(i) = z.iter().position(|v| !v.is_finite()) {
                 failed = Some(if i < nx { format!("state {i} is not finite") } else { format!("theta[{}] is not finite", i - nx) });
-            }
-        }
-        if failed.is_none() {
-            if let Some(&(i, b)) = settings.bounds.iter().find(|&&(i, b)| z[i].abs() > b) {
+            } else if let Some(&(i, b)) = settings.bounds.iter().find(|&&(i, b)| z[i].abs() > b) {
                 failed = Some(format!("|x[{i}]| = {:.6} exceeds its bound {b:.6}", z[i].abs()));
             }
         }
@@ -500,12 +507,13 @@ pub fn simulate(
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn log_row(logs: &mut Logs, t: f64, x: &[f64], r: &[f64], settings: &Settings, u_cmd: f64, u: f64, controller: &dyn Controller) {
+    let n = logs.n;
     logs.t.push(t);
     logs.x.extend_from_slice(x);
-    for j in 0..logs.n {
-        logs.x_ref.push(r[j]);
-        let e = x[settings.tracked[j]] - r[j];
-        logs.e.push(if settings.wrap.contains(&j) { wrap_angle(e) } else { e });
+    logs.x_ref.extend_from_slice(&r[..n]);
+    for (j, (&i, &rj)) in settings.tracked.iter().zip(&r[..n]).enumerate() {
+        let e = x[i] - rj;
+        logs.e.push(if !settings.wrap.is_empty() && settings.wrap.contains(&j) { wrap_angle(e) } else { e });
     }
     logs.u_cmd.push(u_cmd);
     logs.u.push(u);
@@ -532,7 +540,7 @@ struct Observer<'a> {
 
 impl Observer<'_> {
     /// Measure `x` at `t`: y = quantise(x + noise), r = x*, x*', ..., e = y[tracked] - x*.
-    #[inline]
+    #[inline(always)]
     fn observe(&mut self, t: f64, x: &[f64]) {
         for i in 0..x.len() {
             self.y[i] = measure(self.sensor, self.has_quant, x[i] + self.noise[i], i);
@@ -573,10 +581,10 @@ fn measure(sensor: &Sensor, has_quant: bool, v: f64, i: usize) -> f64 {
     v
 }
 
-#[inline]
+#[inline(always)]
 fn axpy(out: &mut [f64], z: &[f64], a: f64, k: &[f64]) {
-    for i in 0..out.len() {
-        out[i] = z[i] + a * k[i];
+    for ((o, &zi), &ki) in out.iter_mut().zip(z).zip(k) {
+        *o = zi + a * ki;
     }
 }
 

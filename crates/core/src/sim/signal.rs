@@ -27,15 +27,31 @@ impl Signal {
     #[inline]
     pub fn value(&self, t: f64) -> f64 {
         match self {
+            // a sum of constants, sines and steps (the usual disturbance) in one flat loop
+            Signal::Sum(parts) => parts.iter().map(|s| s.leaf_value(t)).sum(),
+            Signal::Scaled(k, s) => k * s.leaf_value(t),
+            leaf => leaf.leaf_value(t),
+        }
+    }
+
+    /// The value of a constant, sine or step inline; of a sum or a scaled signal through
+    /// [`Signal::value`].
+    #[inline(always)]
+    fn leaf_value(&self, t: f64) -> f64 {
+        match self {
             Signal::Constant(c) => *c,
             // amplitude * omega^0 * sin is amplitude * sin exactly
             Signal::Sine { amplitude, omega, phase, offset } => amplitude * (omega * t + phase).sin() + offset,
             Signal::Step { time, before, after } => {
                 if t < *time { *before } else { *after }
             }
-            Signal::Sum(parts) => parts.iter().map(|s| s.value(t)).sum(),
-            Signal::Scaled(k, s) => k * s.value(t),
+            nested => nested.nested_value(t),
         }
+    }
+
+    #[inline(never)]
+    fn nested_value(&self, t: f64) -> f64 {
+        self.value(t)
     }
 
     /// The `order`-th time derivative at `t` (order 0 is the value).
