@@ -47,8 +47,9 @@ def c_loop():
         return None
     exe = Path(tempfile.mkdtemp()) / "paper_loop"
     subprocess.run([cc, "-O2", "-o", str(exe), str(HERE / "c" / "paper_loop.c"), "-lm"], check=True)
+    # "cpu MEDIAN BEST wall MEDIAN BEST CHECKSUM": the median in wall time, as the other rows
     out = subprocess.run([str(exe), "101"], capture_output=True, text=True, check=True).stdout.split()
-    return float(out[0]), float(out[1])
+    return float(out[4]), float(out[5])
 
 
 def criterion(group, name):
