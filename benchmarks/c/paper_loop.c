@@ -1,7 +1,8 @@
 /* The paper's closed loop hand-written in C: the floor the core is compared with in
  * benchmarks/bench_paper.py. Same maths as the core's sampled-data loop with one RK4 substep:
  * pendulum eq. (24) with hinge Stribeck friction (eq. 25), the disturbance 0.5 sin 2t plus a step
- * at 10 s evaluated at the RK4 stages (t, t + h/2, t + h), the reference x1* = (pi/6) sin t and its
+ * at 10 s evaluated at the RK4 stages (t, t + h/2, t + h; the value at t + h serves the next period
+ * when its start is that instant to the bit), the reference x1* = (pi/6) sin t and its
  * derivative, the 5x5 triangular grid's regressor (the four firing rules), eq. (14) and (16), the
  * monitors E1 and V = E^T P E / 2, and the logs the core keeps (t, x, x*, e, u_cmd, u, E1, V and
  * Theta-hat every row, one array each, allocated per run). Tight: constants and reciprocals hoisted
@@ -79,6 +80,9 @@ static double run(int n, double *theta, Logs *g) {
     const Model p = {G, MP * L / m, 1.0 / (MP * L), 1.0 / m, MP * L / m, 4.0 / 3.0 * L, 1.0 / VS};
     const double gs = -gamma * ts, h2 = 0.5 * h, h6 = h / 6.0;
     double x0 = M_PI / 12.0, x1 = 0.0;
+    /* the disturbance at the last stage, reused when the next period starts at that instant to
+     * the bit (as the core does) */
+    double t_end = -1.0, d_end = 0.0;
     for (int k = 0; k <= n; k++) {
         double t = k * ts, sr, cr;
         sincos(t, &sr, &cr);
@@ -99,14 +103,16 @@ static double run(int n, double *theta, Logs *g) {
         g->e[2 * k] = e1; g->e[2 * k + 1] = e2; g->u_cmd[k] = u; g->u[k] = u; g->e1[k] = E1; g->v[k] = v;
         if (k == n) break;
         /* RK4 over [t, t + h) with u held, the disturbance at each stage time */
-        double dm = dist(t + h2);
-        double a1 = accel(&p, x0, x1, u, dist(t));
+        double dm = dist(t + h2), d0 = t == t_end ? d_end : dist(t);
+        double a1 = accel(&p, x0, x1, u, d0);
         double z1 = x1 + h2 * a1;
         double a2 = accel(&p, x0 + h2 * x1, z1, u, dm);
         double z2 = x1 + h2 * a2;
         double a3 = accel(&p, x0 + h2 * z1, z2, u, dm);
         double z3 = x1 + h * a3;
-        double a4 = accel(&p, x0 + h * z2, z3, u, dist(t + h));
+        t_end = t + h;
+        d_end = dist(t_end);
+        double a4 = accel(&p, x0 + h * z2, z3, u, d_end);
         x0 += h6 * (x1 + 2.0 * (z1 + z2) + z3);
         x1 += h6 * (a1 + 2.0 * (a2 + a3) + a4);
         if (!isfinite(x0) || !isfinite(x1) || fabs(x0) > M_PI / 2) return -1.0;

@@ -391,6 +391,9 @@ pub fn simulate(
     // periods until the next logged row, and logged rows until the next Theta-hat row (counters
     // rather than a remainder per period)
     let (mut to_log, mut to_theta) = (0usize, 0usize);
+    // (time, value) of the disturbance at the last RK4 stage, reused when the next stage falls on
+    // the same instant to the bit (t_k + Ts and (k + 1) Ts often do): a signal is a function of t
+    let mut d_end = (f64::NAN, 0.0);
 
     for k in 0..=n_steps {
         let t = k as f64 * ts;
@@ -466,14 +469,16 @@ pub fn simulate(
                     break;
                 }
             } else {
-                plant.derivative(t0, &z, u, disturbance.value(t0), &mut k1);
+                let d0 = if t0.to_bits() == d_end.0.to_bits() { d_end.1 } else { disturbance.value(t0) };
+                plant.derivative(t0, &z, u, d0, &mut k1);
                 axpy(&mut zs, &z, 0.5 * h, &k1);
                 let dm = disturbance.value(t0 + 0.5 * h);
                 plant.derivative(t0 + 0.5 * h, &zs, u, dm, &mut k2);
                 axpy(&mut zs, &z, 0.5 * h, &k2);
                 plant.derivative(t0 + 0.5 * h, &zs, u, dm, &mut k3);
                 axpy(&mut zs, &z, h, &k3);
-                plant.derivative(t0 + h, &zs, u, disturbance.value(t0 + h), &mut k4);
+                d_end = (t0 + h, disturbance.value(t0 + h));
+                plant.derivative(t0 + h, &zs, u, d_end.1, &mut k4);
             }
             for (i, zi) in z.iter_mut().enumerate() {
                 *zi += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
