@@ -101,14 +101,9 @@ def main():
     if crit_step:
         rows.append(("adaptive FLS controller step (u and update)", f"{crit_step / 1024:.1f} ns", "criterion"))
 
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
+    from results import cpu_name, reproduce, write_section
+
+    cpu = cpu_name()
     lines = [
         f"Machine: {cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, numpy {__import__('numpy').__version__}. "
         f"Date: {date.today().isoformat()}. Shared, noisy machine: read the ratios.",
@@ -119,16 +114,9 @@ def main():
         "|---|---|---|",
         *[f"| {a} | {b_} | {n} |" for a, b_, n in rows],
         "",
-        "Reproduce:",
-        "",
-        "```",
-        "python3 -m pip install .",
-        "cargo bench -p adaptfuzz-core --bench closed_loop",
-        "python3 benchmarks/bench_paper.py",
-        "```",
+        *reproduce("python3 -m pip install .", "cargo bench -p adaptfuzz-core --bench closed_loop", "python3 benchmarks/bench_paper.py"),
         "",
     ]
-    from results import write_section
 
     section = "\n".join(lines)
     write_section("bench_paper", section)

@@ -18,3 +18,21 @@ def write_section(name: str, text: str, path: Path = RESULTS) -> None:
     else:
         new = old.rstrip() + "\n\n" + section + "\n"
     path.write_text(new)
+
+
+def cpu_name() -> str:
+    """The processor's model name from /proc/cpuinfo, else what platform knows."""
+    import platform
+
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def reproduce(*commands: str) -> list[str]:
+    """The lines of a section's "Reproduce:" block running `commands`."""
+    return ["Reproduce:", "", "```", *commands, "```"]

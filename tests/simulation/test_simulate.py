@@ -49,3 +49,17 @@ def test_core_objects_defaults_and_errors():
         adaptfuzz.simulate()
     with pytest.raises(ConfigError, match="an experiment is an Experiment, a packaged name or a TOML path, got int"):
         adaptfuzz.simulate(3)
+
+
+def test_thinned_theta_log_is_every_mth_row_of_the_full_one_and_leaves_the_run_unchanged():
+    full = adaptfuzz.simulate("paper")
+    thin = adaptfuzz.simulate("paper", simulation__theta_every=100)
+    # Theta-hat on rows 0, 100, 200, ... (t = 0, 0.1 s, ...); every other log and the metrics as before
+    np.testing.assert_array_equal(thin.theta_t, full.t[::100])
+    np.testing.assert_array_equal(thin.theta, full.theta[::100])
+    np.testing.assert_array_equal(thin.x, full.x)
+    np.testing.assert_array_equal(thin.u, full.u)
+    assert thin.theta.shape == (len(full.t[::100]), 25)
+    assert thin.metrics["rms_e1_steady"] == full.metrics["rms_e1_steady"]
+    with pytest.raises(ValueError, match="theta_every: must be >= 1, got 0"):
+        Settings(ts=1e-3, t_end=1.0, tracked=[0, 1], theta_every=0)
