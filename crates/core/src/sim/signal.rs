@@ -149,7 +149,11 @@ impl Signal {
             Signal::Scaled(k, s) => {
                 s.fill(t, out);
                 for o in out.iter_mut() {
-                    *o = k * *o;
+                    // k * value, the operand order of Signal::derivative (a NaN's payload follows it)
+                    #[allow(clippy::assign_op_pattern)]
+                    {
+                        *o = k * *o;
+                    }
                 }
             }
         }
