@@ -60,7 +60,7 @@ def test_theta_norm_panel_is_labelled(figures, tmp_path):
 def test_a_log_axis_within_a_decade_is_labelled_along_its_length():
     from adaptfuzz.plotting.montecarlo import _label_log
 
-    fig, ax = _figure.plt.subplots()
+    fig, ax = _figure.subplots()
     ax.set_yscale("log")
     ax.plot([0, 1], [9.2e-4, 1.6e-3])
     _label_log(ax.yaxis, [9.2e-4, 1.6e-3])
@@ -68,4 +68,3 @@ def test_a_log_axis_within_a_decade_is_labelled_along_its_length():
     labels = [t.get_text() for t in ax.get_yticklabels() if t.get_text()]
     inside = [v for v in ax.yaxis.get_majorticklocs() if 9.2e-4 <= v <= 1.6e-3]
     assert len(inside) >= 3 and max(inside) > 1.3e-3 and len(labels) >= 3
-    _figure.plt.close(fig)

@@ -1,19 +1,72 @@
-"""matplotlib on the Agg backend (files, no display) and the one way figures are saved."""
+"""Figures on matplotlib's Agg canvas (files, no display, no pyplot and no global backend switch),
+the one way they are saved, and long lines thinned to what the saved pixels can show."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+__all__ = ["DPI", "figure", "subplots", "save", "thin", "plot"]
 
-__all__ = ["plt", "save"]
+#: Resolution of the saved figures (dots per inch). Figures are created at it, so that the layout
+#: is measured with the text sizes the file is drawn with (and matplotlib's text caches serve both).
+DPI = 110
+
+#: Thinning buckets per pixel of the figure's width: two, so that a bucket is at most half a pixel
+#: column of any axes in the figure.
+BUCKETS_PER_PIXEL = 2
 
 
-def save(fig, path, dpi: int = 110) -> Path:
-    """Write a figure to a file and close it.
+def figure(figsize=None, dpi: int = DPI) -> Figure:
+    """A figure on its own Agg canvas.
+
+    Parameters
+    ----------
+    figsize : (float, float), optional
+        Width and height, inches (default: matplotlib's).
+    dpi : int, default DPI
+        Resolution the figure is laid out at (give the one it is saved at).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (no pyplot state: it is freed when no longer referenced).
+    """
+    fig = Figure(figsize=figsize, dpi=dpi)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def subplots(nrows: int = 1, ncols: int = 1, *, figsize=None, dpi: int = DPI, **kwargs):
+    """A figure on its own Agg canvas and a grid of axes, as ``pyplot.subplots``.
+
+    Parameters
+    ----------
+    nrows, ncols : int, default 1
+        The grid.
+    figsize : (float, float), optional
+        Width and height, inches (default: matplotlib's).
+    dpi : int, default DPI
+        Resolution the figure is laid out at.
+    **kwargs
+        Passed to `matplotlib.figure.Figure.subplots` (sharex, squeeze, gridspec_kw, ...).
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        The figure.
+    ax : matplotlib.axes.Axes or numpy.ndarray of them
+        The axes.
+    """
+    fig = figure(figsize, dpi)
+    return fig, fig.subplots(nrows, ncols, **kwargs)
+
+
+def save(fig, path, dpi: int = DPI) -> Path:
+    """Write a figure to a file.
 
     Parameters
     ----------
@@ -21,7 +74,7 @@ def save(fig, path, dpi: int = 110) -> Path:
         The figure.
     path : str or Path
         The file (its suffix gives the format).
-    dpi : int, default 110
+    dpi : int, default DPI
         Resolution.
 
     Returns
@@ -31,5 +84,96 @@ def save(fig, path, dpi: int = 110) -> Path:
     """
     path = Path(path)
     fig.savefig(path, dpi=dpi)
-    plt.close(fig)
     return path
+
+
+def thin(x, y, buckets: int) -> np.ndarray:
+    """The indices of the points of a line that its drawing at ``buckets`` columns can show.
+
+    The x range is cut into ``buckets`` equal columns; of each column the first and the last
+    point, the smallest and the largest y are kept (the M4 rule: a line drawn through them covers
+    the same pixels as the line through every point, when a column is at most a pixel wide), and
+    so are the points that are not finite and their neighbours (the gaps of a line stay where
+    they were, with the same ends). Peaks, steps and the envelope of a fast oscillation are kept
+    exactly.
+
+    Parameters
+    ----------
+    x : array_like
+        (n,) abscissae, non-decreasing (a line that is not is returned whole).
+    y : array_like
+        (n,) ordinates.
+    buckets : int
+        Columns, >= 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        Increasing indices into ``x`` and ``y``; every index when thinning would keep most points.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.linspace(0.0, 1.0, 10_001)
+    >>> keep = thin(t, np.sin(40 * t), 100)
+    >>> keep.size < 401, np.max(np.sin(40 * t[keep])) == np.max(np.sin(40 * t))
+    (True, True)
+    """
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    n = x.size
+    if n <= 4 * buckets or n != y.size or not np.all(np.isfinite(x)) or x[-1] <= x[0] or np.any(np.diff(x) < 0):
+        return np.arange(n)
+    col = np.minimum(((x - x[0]) * (buckets / (x[-1] - x[0]))).astype(np.int64), buckets - 1)
+    starts = np.flatnonzero(np.r_[True, col[1:] != col[:-1]])
+    sizes = np.diff(np.r_[starts, n])
+    which = np.repeat(np.arange(starts.size), sizes)   # the bucket of each point
+    bad = ~np.isfinite(y)
+    lo = np.where(bad, np.inf, y)
+    hi = np.where(bad, -np.inf, y)
+    keep = np.zeros(n, dtype=bool)
+    keep[starts] = True
+    keep[starts + sizes - 1] = True
+    for values, reduce in ((lo, np.minimum), (hi, np.maximum)):
+        at = np.flatnonzero(values == reduce.reduceat(values, starts)[which])
+        first = np.r_[True, which[at[1:]] != which[at[:-1]]]   # the first extreme of each bucket
+        keep[at[first]] = True
+    if bad.any():
+        near = np.flatnonzero(bad)
+        keep[near] = True
+        keep[np.maximum(near - 1, 0)] = True
+        keep[np.minimum(near + 1, n - 1)] = True
+    return np.flatnonzero(keep)
+
+
+def plot(ax, x, y, *fmt, **kwargs) -> list:
+    """``ax.plot(x, y, *fmt, **kwargs)`` with each line thinned to the figure's pixels (`thin`).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes.
+    x : array_like
+        (n,) abscissae.
+    y : array_like
+        (n,) or (n, k) ordinates: one line per column, as ``ax.plot`` draws them.
+    *fmt : str
+        A format string ("--", "o").
+    **kwargs
+        Line properties.
+
+    Returns
+    -------
+    list of matplotlib.lines.Line2D
+        The lines.
+    """
+    x = np.asarray(x)
+    y = np.asarray(y)
+    fig = ax.get_figure()
+    buckets = max(1, int(BUCKETS_PER_PIXEL * fig.get_figwidth() * fig.dpi))
+    columns = y.reshape(y.shape[0], -1) if y.ndim > 1 else y[:, None]
+    lines = []
+    for j in range(columns.shape[1]):
+        keep = thin(x, columns[:, j], buckets)
+        lines += ax.plot(x[keep], columns[keep, j], *fmt, **kwargs)
+    return lines

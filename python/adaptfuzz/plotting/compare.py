@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._figure import plt, save
+from ._figure import plot, save, subplots
 
 
 def overlay(runs: dict, path, title: str = ""):
@@ -27,7 +27,7 @@ def overlay(runs: dict, path, title: str = ""):
     Path
         ``path``.
     """
-    fig, ax = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True)
+    fig, ax = subplots(2, 1, figsize=(10, 6.5), sharex=True)
     first = next(iter(runs.values()), None)
     b = first.experiment.built if first is not None and first.experiment is not None else None
     e_unit = b.plant.state_units[b.plant.tracked[0]] if b else ""
@@ -36,11 +36,11 @@ def overlay(runs: dict, path, title: str = ""):
     for i, (name, r) in enumerate(runs.items()):
         lab = name if r.ok else f"{name} (diverged at {r.diverged_at:.2f} s)"
         lab += "" if r.passed else " [fail]"
-        ax[0].plot(r.t, r.e[:, 0], lw=1.0, label=lab, color=f"C{i}")
+        plot(ax[0], r.t, r.e[:, 0], lw=1.0, label=lab, color=f"C{i}")
         clipped = float(np.mean(np.abs(r.u) >= sat * (1 - 1e-12))) if np.isfinite(sat) and r.u.size else 0.0
         share = f"{100 * clipped:.0f} %" if clipped >= 0.01 else "< 1 %"
         ulab = name + (f" (clipped at the limit {share} of the time)" if clipped > 0 else "")
-        ax[1].plot(r.t, r.u, lw=0.7, label=ulab, color=f"C{i}", alpha=0.8)
+        plot(ax[1], r.t, r.u, lw=0.7, label=ulab, color=f"C{i}", alpha=0.8)
     us = np.concatenate([r.u for r in runs.values()]) if runs else np.zeros(1)
     lo, hi = np.percentile(us, [0.5, 99.5])
     pad = 0.15 * max(hi - lo, 1e-9)

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from functools import partial
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
-from ._figure import plt, save
+from ._figure import figure, plot, save, subplots
 
 SET_LABELS_5 = ("NL", "NS", "Z", "PS", "PL")
 
@@ -37,7 +39,7 @@ def fig6(result, path):
     units = [b.state_units[i] for i in tr] if b else [""] * len(tr)
     wrap = set(b.wrap) if b else set()
     t = result.t
-    fig = plt.figure(figsize=(11, 8))
+    fig = figure((11, 8))
     outer = fig.add_gridspec(2, 2, height_ratios=[1.0, 1.15])
     top = [fig.add_subplot(outer[0, 0]), fig.add_subplot(outer[0, 1])]
     errs = outer[1, 0].subgridspec(2, 1, hspace=0.08)
@@ -50,8 +52,8 @@ def fig6(result, path):
             y = y.copy()
             y[1:][np.abs(np.diff(y)) > np.pi] = np.nan
         note = " (wrapped to the reference ± π)" if j in wrap else ""
-        a.plot(t, y, label=f"{names[j]} $x_{j + 1}${note}", lw=1.4)
-        a.plot(t, result.x_ref[:, j], "--", label=f"reference $x_{j + 1}^*$", lw=1.2)
+        plot(a, t, y, label=f"{names[j]} $x_{j + 1}${note}", lw=1.4)
+        plot(a, t, result.x_ref[:, j], "--", label=f"reference $x_{j + 1}^*$", lw=1.2)
         a.set_ylabel(f"{names[j]} [{units[j]}]")
         a.set_title(f"({'ab'[j]}) {names[j]}")
         a.legend(loc="upper right", fontsize=8)
@@ -65,7 +67,8 @@ def fig6(result, path):
             continue
         ae = np.abs(result.e[:, j])
         pos = ae > 0
-        a.semilogy(t[pos], ae[pos], lw=1.0, color=f"C{j}")
+        a.set_yscale("log")
+        plot(a, t[pos], ae[pos], lw=1.0, color=f"C{j}")
         a.set_ylabel(f"$|e_{j + 1}|$ [{units[j]}]")
         if steady is not None and len(t) and steady < t[-1]:
             a.axvspan(steady, t[-1], color="0.9", zorder=0, label="steady window" if j == 0 else None)
@@ -78,7 +81,7 @@ def fig6(result, path):
             if a.get_legend_handles_labels()[0]:
                 a.legend(loc="upper right", fontsize=7)
     ax_e[-1].set_xlabel("time [s]")
-    ax_u.plot(t, result.u, lw=1.0, color="C3")
+    plot(ax_u, t, result.u, lw=1.0, color="C3")
     unit = b.input_unit if b else ""
     ax_u.set_title("(d) control input $u$")
     ax_u.set_ylabel(f"u [{unit}]")
@@ -112,7 +115,7 @@ def membership(fls, path, names=("e1", "e2"), units=("rad", "rad/s")):
         ``path``.
     """
     parts = fls.partitions
-    fig, ax = plt.subplots(1, len(parts), figsize=(5 * len(parts), 3.2), squeeze=False)
+    fig, ax = subplots(1, len(parts), figsize=(5 * len(parts), 3.2), squeeze=False)
     for i, p in enumerate(parts):
         bp = p.breakpoints
         lo, hi = bp[0], bp[-1]
@@ -157,7 +160,7 @@ def friction(model, path, vmax: float = 1.0, v_unit: str = "rad/s", f_unit: str 
     v = np.linspace(-vmax, vmax, 2001)
     v = v[v != 0.0]
     f = model.force(v)
-    fig, ax = plt.subplots(figsize=(6, 3.8))
+    fig, ax = subplots(figsize=(6, 3.8))
     ax.plot(v[v < 0], f[v < 0], color="C0")
     ax.plot(v[v > 0], f[v > 0], color="C0")
     ax.plot([0], [0], "o", color="C0", mfc="white", label="F(0) = 0 (sign(0) = 0)")
@@ -188,8 +191,8 @@ def theta(result, path):
         ``path``.
     """
     th = result.theta
-    fig, ax = plt.subplots(1, 2, figsize=(12, 4), gridspec_kw={"width_ratios": [2, 1]})
-    ax[0].plot(result.theta_t, th, lw=0.8)
+    fig, ax = subplots(1, 2, figsize=(12, 4), gridspec_kw={"width_ratios": [2, 1]})
+    plot(ax[0], result.theta_t, th, lw=0.8)
     ax[0].set_xlabel("time [s]")
     ax[0].set_ylabel(r"$\hat\theta_l$ [N]")
     ax[0].set_title(rf"consequents $\hat\Theta$ ({th.shape[1]} rules)")
@@ -216,12 +219,49 @@ def theta(result, path):
     return save(fig, path)
 
 
+def run_figures(result, out: Path) -> list[tuple[Path, Callable[[], Path]]]:
+    """Every figure a run supports, each with the call that draws it, in the order `write_run` draws them.
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+    out : Path
+        The folder the figures go to.
+
+    Returns
+    -------
+    list of (Path, callable)
+        The file of each figure and a function of no arguments that draws it there and returns the file.
+    """
+    from .stability import figures as stability_figures
+    from .swingup import swingup_strip
+
+    out = Path(out)
+    jobs = [(out / "fig6.png", partial(fig6, result, out / "fig6.png"))]
+    fls = result.meta.get("fls")
+    b = result.experiment.built.plant if result.experiment is not None else None
+    if fls is not None:
+        units = b.state_units if b is not None else []
+        jobs.append((out / "membership.png", partial(
+            membership, fls, out / "membership.png", names=[f"e{i + 1}" for i in range(fls.n_inputs)],
+            units=[units[i] if i < len(units) else "" for i in range(fls.n_inputs)])))
+    if b is not None and b.friction is not None:
+        jobs.append((out / "friction.png", partial(friction, b.friction, out / "friction.png")))
+    if result.theta.shape[1] > 0:
+        jobs.append((out / "theta.png", partial(theta, result, out / "theta.png")))
+    if b is not None and b.has_cart:
+        jobs.append((out / "frames.png", partial(swingup_strip, result, out / "frames.png")))
+    return jobs + stability_figures(result, out)
+
+
 def write_run(result, out: Path) -> list[Path]:
     """Every figure a run supports, into a folder.
 
     fig6.png; membership.png (grid fuzzy systems); friction.png (plants with friction); theta.png
     (adaptive controllers); frames.png (a cart-pole); and the stability monitors' figures
-    (`adaptfuzz.plotting.stability.write`).
+    (`adaptfuzz.plotting.stability.write`). `adaptfuzz.plotting.parallel.FigureProcesses` draws
+    the same figures side by side.
 
     Parameters
     ----------
@@ -244,21 +284,4 @@ def write_run(result, out: Path) -> list[Path]:
     >>> sorted(p.name for p in files)[:3]
     ['fig6.png', 'friction.png', 'lyapunov.png']
     """
-    from .stability import write as write_stability
-    from .swingup import swingup_strip
-
-    out = Path(out)
-    written = [fig6(result, out / "fig6.png")]
-    fls = result.meta.get("fls")
-    b = result.experiment.built.plant if result.experiment is not None else None
-    if fls is not None:
-        units = b.state_units if b is not None else []
-        written.append(membership(fls, out / "membership.png", names=[f"e{i + 1}" for i in range(fls.n_inputs)],
-                                  units=[units[i] if i < len(units) else "" for i in range(fls.n_inputs)]))
-    if b is not None and b.friction is not None:
-        written.append(friction(b.friction, out / "friction.png"))
-    if result.theta.shape[1] > 0:
-        written.append(theta(result, out / "theta.png"))
-    if b is not None and b.has_cart:
-        written.append(swingup_strip(result, out / "frames.png"))
-    return written + write_stability(result, out)
+    return [draw() for _, draw in run_figures(result, out)]

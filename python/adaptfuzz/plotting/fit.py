@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._figure import plt, save
+from ._figure import save, subplots
 
 __all__ = ["fit_report"]
 
@@ -41,7 +41,7 @@ def fit_report(before, after, X, y, path: str | Path, *, held=None, title: str =
     y = np.asarray(y, dtype=float).reshape(-1)
     n = X.shape[1]
     ncol = max(2, n)
-    fig, axes = plt.subplots(2, ncol, figsize=(4.3 * ncol, 7.2), squeeze=False)
+    fig, axes = subplots(2, ncol, figsize=(4.3 * ncol, 7.2), squeeze=False)
     lo, hi = float(min(y.min(), *(held[1] if held else y))), float(max(y.max(), *(held[1] if held else y)))
     for ax, system, name in ((axes[0, 0], before, "start"), (axes[0, 1], after, "fitted")):
         p = np.asarray(system.evaluate(X), dtype=float).reshape(-1)

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._figure import plt, save
+from ._figure import save, subplots
 
 __all__ = ["gamma_sweep"]
 
@@ -30,7 +30,7 @@ def gamma_sweep(study: dict, path) -> Path:
     g = np.array([r["gamma"] for r in rows])
     rms = np.array([r["rms_e1_steady"] for r in rows])
     ok = np.array([r["status"] == "ok" for r in rows])
-    fig, ax = plt.subplots(figsize=(7, 4.2))
+    fig, ax = subplots(figsize=(7, 4.2))
     ax.loglog(g[ok], rms[ok], "o-", label="holds (status ok)")
     if (~ok).any():
         ymax = np.nanmax(rms[ok]) if ok.any() else 1.0

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._figure import plt
+from ._figure import save, subplots
 
 __all__ = ["write_figures"]
 
@@ -58,7 +58,7 @@ def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carl
     out.mkdir(parents=True, exist_ok=True)
     ok = [r for r in rows if r["status"] == "ok"]
     labels = {"rms_e1_steady": r"steady RMS $|e_1|$ [rad]", "max_abs_u": r"max $|u|$ [N]"}
-    fig, axes = plt.subplots(2, 2, figsize=(9, 6))
+    fig, axes = subplots(2, 2, figsize=(9, 6))
     for j, k in enumerate(("rms_e1_steady", "max_abs_u")):
         v = np.sort(np.array([r[k] for r in ok], dtype=float))
         v = v[np.isfinite(v)]
@@ -78,13 +78,12 @@ def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carl
     fig.suptitle(f"{title}: distributions (ECDF lines at 5, 50, 95 %)", fontsize=10)
     fig.tight_layout()
     p1 = out / "montecarlo-distributions.png"
-    fig.savefig(p1, dpi=110)
-    plt.close(fig)
+    save(fig, p1)
 
     keys = [k for k in (rows[0]["params"] if rows else []) if k not in skip_keys]  # a seed is no axis
     ncol = min(3, max(1, len(keys)))
     nrow = max(1, math.ceil(len(keys) / ncol))
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.3 * nrow), squeeze=False)
+    fig, axes = subplots(nrow, ncol, figsize=(4.2 * ncol, 3.3 * nrow), squeeze=False)
     finite = [r[metric] for r in ok if math.isfinite(r[metric])]
     top = (max(finite) * 2 if finite else 1.0)
     colours = {"ok": "C0", "diverged": "C3", "invalid": "C7"}
@@ -115,8 +114,7 @@ def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carl
     fig.suptitle(f"{title}: {metric} against each varied key", fontsize=10)
     fig.tight_layout()
     p2 = out / "montecarlo-scatter.png"
-    fig.savefig(p2, dpi=110)
-    plt.close(fig)
+    save(fig, p2)
     return [p1, p2]
 
 

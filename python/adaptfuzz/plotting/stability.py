@@ -3,12 +3,14 @@ persistent-excitation eigenvalues (Remark 1) and ||Theta-hat|| over time (drift)
 
 from __future__ import annotations
 
+from functools import partial
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
 from ..analysis import excitation, theta_norm
-from ._figure import plt, save
+from ._figure import plot, save, subplots
 
 
 def lyapunov(result, path):
@@ -26,10 +28,11 @@ def lyapunov(result, path):
     Path
         ``path``.
     """
-    fig, ax = plt.subplots(1, 2, figsize=(11, 3.8))
+    fig, ax = subplots(1, 2, figsize=(11, 3.8))
     v = np.asarray(result.V)
     pos = v > 0
-    ax[0].semilogy(result.t[pos], v[pos], lw=1.2)
+    ax[0].set_yscale("log")
+    plot(ax[0], result.t[pos], v[pos], lw=1.2)
     rise = float(np.max(np.diff(v))) if v.size > 1 else 0.0
     full = result.theta_true is not None
     label = "E^T P E + (|b|/|b_hat|) Θ̃^T Γ^-1 Θ̃" if full else "E part of V"
@@ -37,7 +40,7 @@ def lyapunov(result, path):
     ax[0].set_xlabel("time [s]")
     ax[0].set_ylabel("V")
     ax[0].grid(alpha=0.3, which="both")
-    ax[1].plot(result.theta_t, theta_norm(result.theta), lw=1.2, color="C2")
+    plot(ax[1], result.theta_t, theta_norm(result.theta), lw=1.2, color="C2")
     # grid consequents are forces (the input's unit); the Theorem 1 estimates have mixed units
     fuzzy = result.meta.get("fls") is not None and result.experiment is not None
     ax[1].set_title(f"norm of the {'consequents' if fuzzy else 'parameter estimates'} ||Θ̂||(t)")
@@ -65,10 +68,10 @@ def estimates(result, path):
         ``path``.
     """
     truth = np.asarray(result.theta_true)
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig, ax = subplots(figsize=(8, 4))
     names = ["h = 1/b"] + [f"h a_{i}" for i in range(1, truth.size)]
     for i in range(truth.size):
-        ax.plot(result.theta_t, result.theta[:, i], lw=1.2, color=f"C{i}", label=f"{names[i]} estimate")
+        plot(ax, result.theta_t, result.theta[:, i], lw=1.2, color=f"C{i}", label=f"{names[i]} estimate")
         ax.axhline(truth[i], ls="--", lw=1.0, color=f"C{i}")
     err = np.max(np.abs(result.theta_final - truth) / np.maximum(np.abs(truth), 1e-300))
     ax.set_title(f"estimates (solid) against the true parameters (dashed); final largest relative error {err:.1e}", fontsize=9)
@@ -104,7 +107,7 @@ def pe(result, path, window: float | None = None):
     window = window or min(10.0, 0.25 * (t[-1] - t[0]))
     every = max(1, t.size // 400)
     t0, lo, hi = excitation(t, result.regressor, window, every=every)
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig, ax = subplots(figsize=(8, 4))
     ax.semilogy(t0, np.maximum(lo, 1e-300), label="α0 = λ_min", lw=1.2)
     ax.semilogy(t0, hi, label="α1 = λ_max", lw=1.2)
     ax.set_title(f"persistent excitation (Remark 1): eigenvalues of ∫ Ψ Ψ^T dt over windows of {window:g} s", fontsize=9)
@@ -132,12 +135,13 @@ def theta_norms(runs, path, radius: float | None = None):
     Path
         ``path``.
     """
-    fig, ax = plt.subplots(1, 2, figsize=(13, 4.6), gridspec_kw={"width_ratios": [1.6, 1]})
+    fig, ax = subplots(1, 2, figsize=(13, 4.6), gridspec_kw={"width_ratios": [1.6, 1]})
     labels, values, colors = [], [], []
     for i, (label, r) in enumerate(runs):
         n = theta_norm(r.theta)
         status = "" if r.ok else f" (lost at {r.diverged_at:.0f} s)"
-        (line,) = ax[0].semilogy(r.theta_t, np.maximum(n, 1e-12), lw=1.1, label=label + status)
+        ax[0].set_yscale("log")
+        (line,) = plot(ax[0], r.theta_t, np.maximum(n, 1e-12), lw=1.1, label=label + status)
         rms = r.metrics.get("rms_e1_steady", np.nan)
         labels.append(label + ("" if r.ok else " (lost)"))
         values.append(rms if r.ok and np.isfinite(rms) else np.nan)
@@ -158,6 +162,33 @@ def theta_norms(runs, path, radius: float | None = None):
     return save(fig, path)
 
 
+def figures(result, out: Path) -> list[tuple[Path, Callable[[], Path]]]:
+    """The stability monitors' figures a run supports (those `write` draws), not yet drawn.
+
+    Parameters
+    ----------
+    result : Result
+        A run (adaptive controllers have V and Theta-hat; known true parameters and a logged
+        regressor add their figures).
+    out : Path
+        Where they will be written.
+
+    Returns
+    -------
+    list of (Path, callable)
+        Each figure's file, and the call of no arguments that writes it.
+    """
+    out = Path(out)
+    jobs = []
+    if result.V is not None and len(result.V) > 1 and result.theta.shape[1] > 0:
+        jobs.append((out / "lyapunov.png", partial(lyapunov, result, out / "lyapunov.png")))
+    if result.theta_true is not None:
+        jobs.append((out / "estimates.png", partial(estimates, result, out / "estimates.png")))
+    if result.regressor is not None and result.regressor.size and result.t[-1] > 0:
+        jobs.append((out / "excitation.png", partial(pe, result, out / "excitation.png")))
+    return jobs
+
+
 def write(result, out: Path) -> list[Path]:
     """The stability monitors' figures a run supports, into a folder.
 
@@ -176,12 +207,4 @@ def write(result, out: Path) -> list[Path]:
     list of Path
         The files written.
     """
-    out = Path(out)
-    written = []
-    if result.V is not None and len(result.V) > 1 and result.theta.shape[1] > 0:
-        written.append(lyapunov(result, out / "lyapunov.png"))
-    if result.theta_true is not None:
-        written.append(estimates(result, out / "estimates.png"))
-    if result.regressor is not None and result.regressor.size and result.t[-1] > 0:
-        written.append(pe(result, out / "excitation.png"))
-    return written
+    return [draw() for _, draw in figures(result, out)]

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._figure import plt, save
+from matplotlib.patches import Rectangle
+
+from ._figure import save, subplots
 
 __all__ = ["swingup_strip"]
 
@@ -36,12 +38,12 @@ def swingup_strip(result, path, frames: int = 12):
     up = np.nonzero(np.abs(angle) < 0.05)[0]
     last = n - 1 if up.size == 0 else min(n - 1, int(np.searchsorted(result.t, result.t[up[0]] + 1.0)))
     idx = np.linspace(0, last, frames - 1).astype(int).tolist() + [n - 1]
-    fig, axs = plt.subplots(1, frames, figsize=(1.6 * frames, 2.6))
+    fig, axs = subplots(1, frames, figsize=(1.6 * frames, 2.6))
     for a, k in zip(axs, idx):
         x, th = result.x[k, 0], result.x[k, 2]
         # angle counter-clockwise from upright: tip at (x - 2L sin th, 2L cos th)
         a.plot([x - 0.6, x + 0.6], [-0.12, -0.12], color="0.6", lw=1)
-        a.add_patch(plt.Rectangle((x - 0.2, -0.1), 0.4, 0.2, color="C0"))
+        a.add_patch(Rectangle((x - 0.2, -0.1), 0.4, 0.2, color="C0"))
         a.plot([x, x - l2 * np.sin(th)], [0.0, l2 * np.cos(th)], color="C3", lw=2.5)
         a.set_xlim(x - 1.2, x + 1.2)
         a.set_ylim(-1.2, 1.2)

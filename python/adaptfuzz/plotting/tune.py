@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._figure import plt, save
+from ._figure import save, subplots
 
 __all__ = ["convergence_figure", "heldout_figure"]
 
@@ -37,7 +37,7 @@ def convergence_figure(candidates: list[dict], path: str | Path, *, parameters, 
     -------
     Path
     """
-    fig, (ax, bx) = plt.subplots(2, 1, figsize=(8.5, 7.0), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
+    fig, (ax, bx) = subplots(2, 1, figsize=(8.5, 7.0), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
     search = [c for c in candidates if c["kind"] == "search"]
     start = next((c for c in candidates if c["kind"] == "start"), None)
     ev = np.array([c["evaluations"] for c in search], dtype=float)
@@ -111,7 +111,7 @@ def heldout_figure(rows: dict[str, list[dict]], path: str | Path, *, metric: str
     """
     labels = {"start": "start", "tuned": "tuned", "reference": "reference", **(labels or {})}
     colours = {"start": "C1", "tuned": "C0", "reference": "C2"}
-    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8), gridspec_kw={"width_ratios": [3, 3, 1.6]})
+    fig, axes = subplots(1, 3, figsize=(12, 3.8), gridspec_kw={"width_ratios": [3, 3, 1.6]})
     for j, (key, xlabel) in enumerate(((metric, metric), ("max_abs_u", "max |u|"))):
         ax = axes[j]
         for name, rs in rows.items():
