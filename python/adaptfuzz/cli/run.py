@@ -3,6 +3,7 @@ trajectory.npz when large) and its figures."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import time
@@ -13,9 +14,10 @@ import numpy as np
 from ..config.paths import folder
 from ..errors import ConfigError
 from ..metrics import KEYS
+from ..plotting.parallel import FigureProcesses
 from .common import add_set, experiment_of
 
-__all__ = ["write_outputs", "print_metrics", "add_parser"]
+__all__ = ["write_outputs", "write_csv", "print_metrics", "add_parser"]
 
 
 def _json_value(v):
@@ -29,13 +31,17 @@ def _json_value(v):
 CSV_MAX_VALUES = 2_000_000
 
 
-def write_outputs(result, out: Path, figures: bool = True, trajectory: str = "auto") -> list[Path]:
+def write_outputs(result, out: Path, figures: bool = True, trajectory: str = "auto",
+                  drawing: FigureProcesses | None = None) -> list[Path]:
     """metrics.json, the trajectory and the figures of a run into ``out``. ``trajectory``: "csv",
     "npz" (numpy savez, one named array per column), "none", or "auto" (CSV up to
-    CSV_MAX_VALUES values, npz beyond)."""
+    CSV_MAX_VALUES values, npz beyond). ``drawing``: started figure processes, which draw the
+    figures while the other files are written (without them, the figures are drawn here)."""
     if trajectory not in ("auto", "csv", "npz", "none"):
         raise ConfigError("--trajectory", f"must be auto, csv, npz or none, got {trajectory!r}")
     folder(out, "--out")
+    if figures and drawing is not None:
+        drawing.submit(result, out)
     written = []
     info = {
         "experiment": result.experiment.name if result.experiment else None,
@@ -59,18 +65,32 @@ def write_outputs(result, out: Path, figures: bool = True, trajectory: str = "au
     kind = ("csv" if values <= CSV_MAX_VALUES else "npz") if trajectory == "auto" else trajectory
     if kind == "csv":
         p = out / "trajectory.csv"
-        np.savetxt(p, np.hstack(cols), delimiter=",", header=",".join(header), comments="", fmt="%.9g")
+        write_csv(p, np.hstack(cols), header)
         written.append(p)
     elif kind == "npz":
         p = out / "trajectory.npz"
         data = np.hstack(cols)
         np.savez(p, **{h: data[:, j] for j, h in enumerate(header)})
         written.append(p)
-    if figures:
+    if figures and drawing is not None:
+        written += drawing.wait()
+    elif figures:
         from ..plotting.experiment import write_run
 
         written += write_run(result, out)
     return written
+
+
+def write_csv(path: Path, data: np.ndarray, header: list[str], rows: int = 4096) -> None:
+    """``np.savetxt(path, data, delimiter=",", header=",".join(header), comments="", fmt="%.9g")``,
+    byte for byte, formatting ``rows`` rows with one ``%`` rather than one a row (faster by half)."""
+    n, m = data.shape
+    line = ",".join(["%.9g"] * m) + "\n"
+    with open(path, "w") as f:
+        f.write(",".join(header) + "\n")
+        for i in range(0, n, rows):
+            block = data[i:i + rows]
+            f.write((line * block.shape[0]) % tuple(block.ravel().tolist()))
 
 
 def print_metrics(result) -> None:
@@ -85,14 +105,16 @@ def print_metrics(result) -> None:
 
 
 def cmd_run(args) -> int:
-    from ..simulation import simulate
+    # the figure processes start first: they import matplotlib while the experiment loads and runs
+    with FigureProcesses() if not args.no_figures else contextlib.nullcontext() as drawing:
+        from ..simulation import simulate
 
-    exp = experiment_of(args)
-    t0 = time.perf_counter()
-    result = simulate(exp)
-    t_sim = time.perf_counter() - t0
-    out = Path(args.out) if args.out else Path("runs") / exp.name
-    files = write_outputs(result, out, figures=not args.no_figures, trajectory=args.trajectory)
+        exp = experiment_of(args)
+        t0 = time.perf_counter()
+        result = simulate(exp)
+        t_sim = time.perf_counter() - t0
+        out = Path(args.out) if args.out else Path("runs") / exp.name
+        files = write_outputs(result, out, figures=not args.no_figures, trajectory=args.trajectory, drawing=drawing)
     print_metrics(result)
     if exp.config.get("compare"):
         from ..studies.variants import write_variants
