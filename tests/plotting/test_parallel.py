@@ -85,6 +85,11 @@ def test_a_bad_number_of_processes_names_the_variable(monkeypatch, value):
         default_processes()
 
 
-def test_without_the_variable_the_usable_cores_draw(monkeypatch):
+@pytest.mark.skipif(not hasattr(os, "sched_getaffinity"), reason="the usable cores are known on Linux")
+@pytest.mark.parametrize("cores, load, expected", [(2, 0.0, 2), (2, 0.4, 2), (2, 0.6, 1), (2, 1.0, 1), (2, 9.0, 1),
+                                                   (6, 0.0, 4), (6, 2.6, 3), (6, 5.0, 1), (1, 0.0, 1)])
+def test_without_the_variable_the_idle_cores_draw(monkeypatch, cores, load, expected):
     monkeypatch.delenv("ADAPTFUZZ_FIGURE_PROCESSES", raising=False)
-    assert 1 <= default_processes() <= parallel.MAX_PROCESSES
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: set(range(cores)))
+    monkeypatch.setattr(os, "getloadavg", lambda: (load, 0.0, 0.0))
+    assert parallel.MAX_PROCESSES == 4 and default_processes() == expected

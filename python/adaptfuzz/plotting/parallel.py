@@ -10,8 +10,9 @@ costliest first, until none is left. `~FigureProcesses.wait` returns their files
 `adaptfuzz.plotting.experiment.write_run` writes them, or raises what a drawing raised.
 
 The files are those `write_run` writes, byte for byte. Without ``fork`` (only Linux forks here:
-macOS's system libraries are not safe to fork) or with one usable core, or when the environment
-variable ``ADAPTFUZZ_FIGURE_PROCESSES`` is 1, the figures are drawn in the calling process.
+macOS's system libraries are not safe to fork), with one usable core or one left idle by the
+machine's load (`default_processes`), or when the environment variable
+``ADAPTFUZZ_FIGURE_PROCESSES`` is 1, the figures are drawn in the calling process.
 """
 
 from __future__ import annotations
@@ -40,7 +41,9 @@ MAX_PROCESSES = 4
 
 def default_processes() -> int:
     """The processes that draw a run's figures: ``ADAPTFUZZ_FIGURE_PROCESSES`` when set, else the
-    usable cores, at most `MAX_PROCESSES`.
+    usable cores that the machine's load leaves idle (cores minus the 1-minute load average,
+    rounded), at most `MAX_PROCESSES`: on a machine whose other work holds all but one core, a
+    second process only competes with the first (measured: no faster, and more CPU time).
 
     Returns
     -------
@@ -65,7 +68,11 @@ def default_processes() -> int:
         cores = len(os.sched_getaffinity(0))
     except AttributeError:   # not on Linux
         cores = os.cpu_count() or 1
-    return max(1, min(cores, MAX_PROCESSES))
+    try:
+        idle = int(cores - os.getloadavg()[0] + 0.5)
+    except (AttributeError, OSError):   # no load average here
+        idle = cores
+    return max(1, min(cores, idle, MAX_PROCESSES))
 
 
 class FigureProcesses:
