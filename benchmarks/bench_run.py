@@ -132,6 +132,20 @@ laid out at the resolution they are saved at, and lines longer than the figure i
 to the first, last, smallest and largest point of each half-pixel column; the trajectory CSV is
 formatted many rows at a time.
 
+Where the time goes (CPU seconds, measured on this machine under load with `python -X importtime` and
+`cProfile`; `python -c "import time, adaptfuzz.cli; ..."` around each import): Python, numpy and `adaptfuzz.cli`
+0.26 s; `scipy.linalg` 0.18-0.30 s (the Lyapunov solve of the design; scipy's array-API layer touches every numpy
+submodule, numpy.f2py alone 0.09 s); matplotlib 0.44-0.56 s; the five figures 1.4-1.8 s drawn in one process
+(tight layout 40-45 %, drawing 35 %, PNG 8 %, building 12 %); simulation 0.01 s; the trajectory CSV 0.05 s (0.08 s
+with `np.savetxt`). The figures' time is matplotlib's ticks and text, not their points: 337 tick objects (the minor
+ticks and grid lines of three log axes), about 25 mathtext parses of 4-5 ms and a 150 ms grammar build per
+process; thinning and laying out at the saved resolution take 7-10 % off. Thinned lines alone (same layout)
+differ from the full lines in 1.6 % of pixels at most, by at most 58 of 255, mean 0.06
+(tests/plotting/test_thin.py checks the same on a dense random walk). Two processes draw side by side only when
+cores are idle: with one core held by other work they were no faster and used more CPU, so the default follows the
+load average. One second end to end is not reached: it would need the figures under about 0.5 s of CPU per
+core after 0.5 s of imports, which these five figures are not without a visible change.
+
 Files of the last runs, {rev} against this revision: metrics.json {"identical" if same["metrics.json"] else "DIFFERENT"},
 trajectory.csv {"identical" if same["trajectory.csv"] else "DIFFERENT"}; figures (the layout is measured at the saved
 resolution, which moves some edges by a pixel):
