@@ -454,8 +454,12 @@ class PythonPlant(Plant):
     know of themselves.
 
     The callable is called once per RK4 stage, so the plant is slower than the core's models, but
-    runs in the same loop. An exception raised by ``f`` during a run leaves `simulate` (and the batch
-    runner) as that exception, with its traceback; the run is not recorded as diverged.
+    runs in the same loop. With ``advance`` the plant steps itself: the sampled-data loop calls
+    ``advance(t, x, u, d, h)`` once per control period (u and d held, d sampled at t, h = Ts) and
+    takes its result as the state at t + h instead of integrating ``f`` (a co-simulation unit with
+    its own solver); the continuous mode still integrates ``f``. An exception raised by ``f`` or
+    ``advance`` during a run leaves `simulate` (and the batch runner) as that exception, with its
+    traceback; the run is not recorded as diverged.
 
     Parameters
     ----------
@@ -478,20 +482,27 @@ class PythonPlant(Plant):
         Divergence bounds (state index, bound > 0).
     wrapped : list of int, default []
         The states that are angles (their tracking error is wrapped into (-pi, pi]).
+    advance : callable, optional
+        ``advance(t, x, u, d, h)`` returning the state at t + h as ``dim`` numbers (None: the loop
+        integrates ``f``).
 
     Raises
     ------
     ParameterError
-        When ``f`` is not callable, ``dim`` is 0, a name or unit list does not have ``dim``
+        When ``f`` or ``advance`` is not callable, ``dim`` is 0, a name or unit list does not have ``dim``
         entries, or an index is not below ``dim``, ``tracked`` is empty or a bound is not > 0.
     """
     def __init__(self, f: Callable[[float, _Vector, float, float], ArrayLike], *, dim: int,
                  state_names: Sequence[str] | None = None, state_units: Sequence[str] | None = None,
                  input_name: str = ..., input_unit: str = ..., tracked: Sequence[int] | None = None,
-                 bounds: Sequence[tuple[int, float]] = ..., wrapped: Sequence[int] = ...) -> None: ...
+                 bounds: Sequence[tuple[int, float]] = ..., wrapped: Sequence[int] = ...,
+                 advance: Callable[[float, _Vector, float, float, float], ArrayLike] | None = None) -> None: ...
     @property
     def f(self) -> Callable[[float, _Vector, float, float], ArrayLike]:
         """The callable f(t, x, u, d)."""
+    @property
+    def advance(self) -> Callable[[float, _Vector, float, float, float], ArrayLike] | None:
+        """The callable advance(t, x, u, d, h) that steps the plant over a control period (None: the loop integrates f)."""
 
 # ------------------------------------------------------------------ adaptation
 

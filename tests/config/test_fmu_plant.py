@@ -1,5 +1,6 @@
-"""FMU plants: the paper's pendulum as a model-exchange FMU (built here, tests/pendulum_fmu.py) runs through
-the core loop and gives the native pendulum's run; simulate, compare and Monte Carlo take it; errors name the key."""
+"""FMU plants: the paper's pendulum as a model-exchange or co-simulation FMU (built here, tests/pendulum_fmu.py)
+runs through the core loop and gives the native pendulum's run; simulate, compare and Monte Carlo take it; errors
+name the key."""
 
 import copy
 import os
@@ -188,8 +189,6 @@ def test_runs_in_parallel_threads_give_the_serial_results(paper, fmus):
 # ------------------------------------------------------------------ what is refused, with the key
 
 @pytest.mark.parametrize("extra, key, message", [
-    ({"interface": "co-simulation"}, "plant.interface", r"a co-simulation FMU advances its state only through fmi2DoStep.*"
-                                                          r"this FMU has model exchange: leave out plant.interface$"),
     ({"interface": "simulation"}, "plant.interface", r"must be one of model-exchange, co-simulation, got 'simulation'$"),
     ({"states": ["phi"]}, "plant.states", r"must list each of the FMU's 2 continuous states once.*missing: omega"),
     ({"states": ["phi", "theta"]}, "plant.states", r"not states of the FMU: theta; missing: omega"),
@@ -210,12 +209,6 @@ def test_bad_tables_name_the_key(paper, fmus, extra, key, message):
     with pytest.raises(ConfigError, match=message) as info:
         with_fmu(paper, fmus["both"], **extra)
     assert info.value.key == key
-
-
-def test_a_co_simulation_only_fmu_is_refused(paper, fmus):
-    with pytest.raises(ConfigError, match=r"plant.path: a co-simulation FMU advances its state only through fmi2DoStep with its "
-                                          r"own solver: it cannot give x' at the loop's RK4 stages; export the model with model exchange"):
-        with_fmu(paper, fmus["cs"])
 
 
 def test_event_indicators_are_refused_unless_ignored(paper, fmus):
@@ -252,29 +245,108 @@ def test_the_test_fmu_is_valid_and_carries_the_papers_parameters(fmus):
     assert starts == PAPER
 
 
-def test_the_co_simulation_interface_stepped_with_the_loops_held_u_gives_the_loops_states(paper, fmus):
-    """What a loop mode in which the plant steps itself would see: fmi2DoStep over each period with the held u
-    (one RK4 step, as the loop's) lands on the loop's next state. The disturbance is left out: the loop
-    evaluates d at the RK4 stages, a co-simulation step holds its inputs over the step."""
-    from fmpy import extract
-    from fmpy.fmi2 import FMU2Slave
-    cfg = copy.deepcopy(paper.with_overrides(SHORT).config)
+# ------------------------------------------------------------------ co-simulation: the plant steps itself
+
+def without_disturbance(exp: Experiment) -> Experiment:
+    cfg = copy.deepcopy(exp.config)
     del cfg["disturbance"]
-    native = adaptfuzz.simulate(Experiment.from_dict(cfg, paper.source))
-    md = fmpy.read_model_description(str(fmus["cs"]))
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmus["cs"])), modelIdentifier=md.coSimulation.modelIdentifier)
-    slave.instantiate()
-    slave.setupExperiment(startTime=0.0)
-    slave.setReal([vr["phi"], vr["omega"]], list(native.x[0]))
-    slave.enterInitializationMode()
-    slave.exitInitializationMode()
-    ts, steps = 1e-3, len(native.t) - 1
-    x = np.empty((steps, 2))
-    for k in range(steps):
-        slave.setReal([vr["F"]], [native.u[k]])
-        slave.doStep(currentCommunicationPoint=k * ts, communicationStepSize=ts)
-        x[k] = slave.getReal([vr["phi"], vr["omega"]])
-    slave.terminate()
-    slave.freeInstance()
-    np.testing.assert_allclose(x, native.x[1:], rtol=0, atol=ATOL)
+    return Experiment.from_dict(cfg, exp.source)
+
+
+@pytest.mark.parametrize("substeps", [1, 10])
+def test_the_paper_run_through_the_co_simulation_fmu_is_the_native_run(paper, fmus, substeps):
+    """fmi2DoStep over each period with the held u: with the FMU's inner RK4 at the loop's step (its ``substeps``
+    parameter equal to simulation.substeps) the run is the native run bit for bit (measured 0 over 20 s)."""
+    base = without_disturbance(paper).with_overrides({"simulation.substeps": substeps})
+    native = adaptfuzz.simulate(base)
+    exp = with_fmu(base, fmus["cs"], parameters={"mp": 0.1, "substeps": substeps})
+    plant = exp.built.plant.plant
+    assert plant.advance is not None and exp.built.plant.kind == "fmu"
+    run = adaptfuzz.simulate(exp)
+    assert run.status == native.status == "ok"
+    np.testing.assert_allclose(run.x, native.x, rtol=0, atol=ATOL)
+    np.testing.assert_allclose(run.u, native.u, rtol=0, atol=ATOL)
+    np.testing.assert_allclose(run.theta, native.theta, rtol=0, atol=ATOL)
+
+
+def test_the_co_simulation_fmu_holds_the_disturbance_over_the_period(paper, fmus):
+    """With the paper's disturbance the FMU takes d(t_k) held over the period, where the native loop evaluates d at
+    its RK4 stages: the runs differ by the disturbance's sampling only (measured: largest |x_fmu - x_native|
+    3.2e-4 rad over 20 s, where the native run with 10 substeps differs from its own 1-substep run by 4.1e-4;
+    steady RMS |e1| 8.16328e-4 against 8.16331e-4)."""
+    short = paper.with_overrides(SHORT)
+    native = adaptfuzz.simulate(short)
+    run = adaptfuzz.simulate(with_fmu(short, fmus["both"], interface="co-simulation"))
+    assert run.status == "ok"
+    gap = np.max(np.abs(run.x - native.x))
+    assert 0 < gap < 1e-3, gap
+    assert run.metrics["rms_e1_steady"] == pytest.approx(native.metrics["rms_e1_steady"], rel=1e-3)
+
+
+def test_compare_and_monte_carlo_through_the_co_simulation_fmu(paper, fmus, tmp_path):
+    base = without_disturbance(paper.with_overrides(SHORT))
+    rows_native, _ = compare(base, ["adaptive-fuzzy", "pid"], ["nominal", "saturation"])
+    rows_fmu, _ = compare(with_fmu(base, fmus["cs"]), ["adaptive-fuzzy", "pid"], ["nominal", "saturation"])
+    assert [(r["scenario"], r["controller"], r["status"]) for r in rows_fmu] == \
+        [(r["scenario"], r["controller"], r["status"]) for r in rows_native]
+    for a, b in zip(rows_fmu, rows_native):
+        for k in ("rms_e1_steady", "max_abs_u", "iae", "tv_u"):
+            assert a[k] == pytest.approx(b[k], rel=1e-9, abs=1e-15), (a["scenario"], a["controller"], k)
+    study = {"runs": 4, "seed": 5, "vary_theta0_seed": True, "vary": {"plant.parameters.mp": {"uniform": [0.05, 0.3]}}}
+    mc = montecarlo.load(with_fmu(base, fmus["cs"]), study=study)
+    assert montecarlo.run(mc, tmp_path / "mc.sqlite", chunk=2) == {"done": 0, "ran": 4, "todo": 0}
+    _, rows = montecarlo.read_rows(tmp_path / "mc.sqlite")
+    assert len(rows) == 4 and all(r["status"] == "ok" for r in rows)
+    for r in rows:
+        p = r["params"]
+        native = adaptfuzz.simulate(base.with_overrides({"plant.mp": p["plant.parameters.mp"], "controller.seed": p["controller.seed"]}))
+        for k in ("rms_e1_steady", "max_abs_u", "iae"):
+            assert r[k] == pytest.approx(native.metrics[k], rel=1e-9), (r["run"], k)
+
+
+def test_runs_sharing_one_co_simulation_plant_each_continue_on_their_own_instance(paper, fmus):
+    """simulate_many with one experiment three times (one FmuCoSimulation, rayon threads): each run's steps find the
+    instance its last step left, and the results are the serial ones; so does a plant unpickled elsewhere."""
+    exps = [with_fmu(without_disturbance(paper.with_overrides({**SHORT, "controller.seed": s})), fmus["cs"]) for s in range(2)]
+    exps += [exps[0], exps[0]]
+    serial = [adaptfuzz.simulate(e).x for e in exps]
+    for r, x in zip(adaptfuzz.simulate_many(exps), serial):
+        np.testing.assert_array_equal(r.x, x)
+    plant = exps[1].built.plant.plant
+    again = pickle.loads(pickle.dumps(plant))
+    assert type(again.advance).__name__ == "FmuCoSimulation" and again.advance.state_vrs == plant.advance.state_vrs
+    np.testing.assert_array_equal(again.advance(0.0, [0.2, 0.1], 1.5, 0.0, 1e-3), plant.advance(0.0, [0.2, 0.1], 1.5, 0.0, 1e-3))
+
+
+def test_a_co_simulation_fmu_gives_no_derivative(paper, fmus):
+    """The continuous mode, and designs on the plant's model, need x': the error says the FMU runs sampled only."""
+    message = (r"plant.interface: a co-simulation FMU advances itself over each control period \(fmi2DoStep\) and gives no "
+               r"x': it runs in the sampled-data mode only \(simulation.mode = \"sampled\"\)")
+    cont = with_fmu(paper.with_overrides({**SHORT, "simulation.mode": "continuous"}), fmus["cs"])
+    with pytest.raises(ConfigError, match=message):
+        adaptfuzz.simulate(cont)
+    plant = with_fmu(paper, fmus["cs"]).built.plant.plant
+    with pytest.raises(ConfigError, match=message):
+        plant.derivative([0.1, 0.0], 0.0)
+
+
+@pytest.mark.parametrize("fmu, extra, key, message", [
+    ("me", {"interface": "co-simulation"}, "plant.interface", r"the FMU has no co-simulation interface$"),
+    ("cs", {"interface": "model-exchange"}, "plant.interface", r"the FMU has no model-exchange interface$"),
+    ("cs", {"states": ["phi", "F"]}, "plant.states[1]", r"'F' is a input Real, not a Real output or local$"),
+    ("cs", {"states": ["phi", "theta"]}, "plant.states[1]", r"the FMU has no variable 'theta'; its Real outputs: phi, omega$"),
+    ("cs", {"states": ["phi", "phi"]}, "plant.states", r"lists a variable twice: \['phi', 'phi'\]$"),
+    ("cs", {"ignore_events": True}, "plant.ignore_events", r"applies to model exchange only"),
+])
+def test_bad_co_simulation_tables_name_the_key(paper, fmus, fmu, extra, key, message):
+    with pytest.raises(ConfigError, match=message) as info:
+        with_fmu(paper, fmus[fmu], **extra)
+    assert info.value.key == key
+
+
+def test_state_variables_the_fmu_does_not_take_stop_the_run_with_the_key(paper, fmus):
+    """der(phi) is computed by the FMU: setting it as a start value fails, and the run says which key to fix."""
+    exp = with_fmu(without_disturbance(paper.with_overrides(SHORT)), fmus["cs"], states=["der(phi)", "omega"])
+    with pytest.raises(ConfigError, match=r"plant.states: the FMU failed to initialise at x = \[") as info:
+        adaptfuzz.simulate(exp)
+    assert info.value.key == "plant.states"

@@ -330,12 +330,15 @@ impl PyCompanionPlant {
     }
 }
 
-/// x' = f(t, x, u, d) computed by a Python callable (one call per RK4 stage). The first exception
-/// of a run, or a result that is not `dim` numbers, is kept in `failure`; from then on every
-/// derivative is NaN without calling back, so the loop ends the run at that step, and the binding
-/// raises the kept exception (with the plant's traceback) instead of returning the run.
+/// x' = f(t, x, u, d) computed by a Python callable (one call per RK4 stage), or, when `advance`
+/// is given, the state after one control period from `advance(t, x, u, d, h)` (one call per
+/// period in the sampled-data mode). The first exception of a run, or a result that is not `dim`
+/// numbers, is kept in `failure`; from then on every derivative or advanced state is NaN without
+/// calling back, so the loop ends the run at that step, and the binding raises the kept exception
+/// (with the plant's traceback) instead of returning the run.
 struct CallbackPlant {
     f: Py<PyAny>,
+    advance: Option<Py<PyAny>>,
     dim: usize,
     /// The callable's name, for messages.
     name: String,
@@ -358,20 +361,38 @@ impl CallbackPlant {
     /// One evaluation of the callable into `dx`, with its exception or a clear error.
     fn call(&self, py: Python<'_>, t: f64, x: &[f64], u: f64, d: f64, dx: &mut [f64]) -> PyResult<()> {
         let r = self.f.bind(py).call1((t, array1(py, x.to_vec()), u, d))?;
-        let field = format!("PythonPlant({})", self.name);
-        let v = vec1(&r, &field).map_err(|_| value_error(&field, format!("must return a sequence of {} numbers, got {}", self.dim, type_name(&r))))?;
-        if v.len() != dx.len() {
-            return Err(value_error(&field, format!("must return {} numbers (dim), got {}", dx.len(), v.len())));
+        self.numbers(&r, "", dx)
+    }
+
+    /// `r` as `out.len()` numbers into `out`, or the error naming the callable.
+    fn numbers(&self, r: &Bound<'_, PyAny>, which: &str, out: &mut [f64]) -> PyResult<()> {
+        let field = format!("PythonPlant({}){which}", self.name);
+        let v = vec1(r, &field).map_err(|_| value_error(&field, format!("must return a sequence of {} numbers, got {}", self.dim, type_name(r))))?;
+        if v.len() != out.len() {
+            return Err(value_error(&field, format!("must return {} numbers (dim), got {}", out.len(), v.len())));
         }
-        dx.copy_from_slice(&v);
+        out.copy_from_slice(&v);
         Ok(())
+    }
+
+    /// `work` through the callbacks unless an earlier one failed; NaN into `out` on a failure.
+    fn guarded(&self, out: &mut [f64], work: impl FnOnce(Python<'_>, &mut [f64]) -> PyResult<()>) {
+        let mut failure = self.failure.lock().unwrap_or_else(|p| p.into_inner());
+        if failure.is_none() {
+            match Python::attach(|py| work(py, out)) {
+                Ok(()) => return,
+                Err(e) => *failure = Some(e),
+            }
+        }
+        out.iter_mut().for_each(|v| *v = f64::NAN);
     }
 }
 
 impl Clone for CallbackPlant {
     /// The same callable with a failure slot of its own (one per run).
     fn clone(&self) -> Self {
-        CallbackPlant { f: Python::attach(|py| self.f.clone_ref(py)), dim: self.dim, name: self.name.clone(), facts: self.facts.clone(), failure: Failure::default() }
+        let (f, advance) = Python::attach(|py| (self.f.clone_ref(py), self.advance.as_ref().map(|a| a.clone_ref(py))));
+        CallbackPlant { f, advance, dim: self.dim, name: self.name.clone(), facts: self.facts.clone(), failure: Failure::default() }
     }
 }
 
@@ -380,14 +401,17 @@ impl Plant for CallbackPlant {
         self.dim
     }
     fn derivative(&self, t: f64, x: &[f64], u: f64, d: f64, dx: &mut [f64]) {
-        let mut failure = self.failure.lock().unwrap_or_else(|p| p.into_inner());
-        if failure.is_none() {
-            match Python::attach(|py| self.call(py, t, x, u, d, dx)) {
-                Ok(()) => return,
-                Err(e) => *failure = Some(e),
-            }
-        }
-        dx.iter_mut().for_each(|v| *v = f64::NAN);
+        self.guarded(dx, |py, dx| self.call(py, t, x, u, d, dx));
+    }
+    fn advance(&self, t: f64, x: &mut [f64], u: f64, d: f64, h: f64) -> bool {
+        let Some(advance) = &self.advance else {
+            return false;
+        };
+        self.guarded(x, |py, x| {
+            let r = advance.bind(py).call1((t, array1(py, x.to_vec()), u, d, h))?;
+            self.numbers(&r, ".advance", x)
+        });
+        true
     }
     fn state_names(&self) -> Vec<String> {
         self.facts.state_names.clone()
@@ -419,8 +443,11 @@ impl Plant for CallbackPlant {
 /// A user plant from a Python callable f(t, x, u, d) -> x' (length `dim`), with the facts the
 /// core's plants know of themselves: state names and units, the input's name and unit, the
 /// tracked states (default the first two, the first for dim 1), divergence bounds and the
-/// states that are angles. An exception raised by `f` during a run leaves `simulate` (and the
-/// batch runner) as that exception.
+/// states that are angles. With `advance`, a callable advance(t, x, u, d, h) -> the state at
+/// t + h, the plant steps itself: the sampled-data loop calls it once per control period with u
+/// and d held (d sampled at t, h = Ts) instead of integrating f (a co-simulation unit with its
+/// own solver); the continuous mode still integrates f. An exception raised by `f` or `advance`
+/// during a run leaves `simulate` (and the batch runner) as that exception.
 #[pyclass(name = "PythonPlant", module = "adaptfuzz._core", extends = PyPlant, frozen)]
 pub struct PyPythonPlant {
     f: Py<PyAny>,
@@ -446,7 +473,7 @@ fn per_state(v: Option<Vec<String>>, field: &str, dim: usize, default: impl Fn(u
 #[pymethods]
 impl PyPythonPlant {
     #[new]
-    #[pyo3(signature = (f, *, dim, state_names = None, state_units = None, input_name = "u".to_string(), input_unit = String::new(), tracked = None, bounds = Vec::new(), wrapped = Vec::new()))]
+    #[pyo3(signature = (f, *, dim, state_names = None, state_units = None, input_name = "u".to_string(), input_unit = String::new(), tracked = None, bounds = Vec::new(), wrapped = Vec::new(), advance = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -459,9 +486,14 @@ impl PyPythonPlant {
         tracked: Option<Vec<usize>>,
         bounds: Vec<(usize, f64)>,
         wrapped: Vec<usize>,
+        advance: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         if !f.is_callable() {
             return Err(value_error("f", "must be callable as f(t, x, u, d)"));
+        }
+        let advance = advance.filter(|a| !a.is_none());
+        if advance.is_some_and(|a| !a.is_callable()) {
+            return Err(value_error("advance", "must be None or callable as advance(t, x, u, d, h)"));
         }
         if dim == 0 {
             return Err(value_error("dim", "must be >= 1, got 0"));
@@ -489,14 +521,22 @@ impl PyPythonPlant {
             .unwrap_or_else(|_| type_name(f));
         let args = kwargs!(py, "f" => f, "dim" => dim, "state_names" => &facts.state_names, "state_units" => &facts.state_units,
             "input_name" => &facts.input_name, "input_unit" => &facts.input_unit, "tracked" => &facts.tracked, "bounds" => &facts.bounds,
-            "wrapped" => &facts.wrapped);
-        let cb = CallbackPlant { f: f.clone().unbind(), dim, name, facts: Arc::new(facts), failure: Failure::default() };
+            "wrapped" => &facts.wrapped, "advance" => advance);
+        let advance = advance.map(|a| a.clone().unbind());
+        let cb = CallbackPlant { f: f.clone().unbind(), advance, dim, name, facts: Arc::new(facts), failure: Failure::default() };
         let base = PyPlant { inner: Box::new(cb.clone()), args: args.unbind(), python: Some(cb) };
         Ok(PyClassInitializer::from(base).add_subclass(Self { f: f.clone().unbind() }))
     }
     #[getter]
     fn f(&self, py: Python<'_>) -> Py<PyAny> {
         self.f.clone_ref(py)
+    }
+    /// The callable that advances the plant over a control period (None: the loop integrates f).
+    #[getter]
+    fn advance(slf: &Bound<'_, Self>) -> Option<Py<PyAny>> {
+        let base = slf.as_super().get();
+        let py = slf.py();
+        base.python.as_ref().and_then(|cb| cb.advance.as_ref().map(|a| a.clone_ref(py)))
     }
 }
 

@@ -1,15 +1,20 @@
-"""``[plant] type = "fmu"``: a plant given as a model-exchange FMU (FMI 2.0), through fmpy.
+"""``[plant] type = "fmu"``: a plant given as an FMI 2.0 FMU, model exchange or co-simulation, through fmpy.
 
-The loop integrates the FMU's continuous states with its own fixed-step RK4, exactly as it integrates
-a core plant: at each RK4 stage it calls ``f(t, x, u, d)``, which sets the FMU's time, continuous
-states and inputs and returns ``fmi2GetDerivatives`` (:class:`FmuModel`, the callback of a
-:class:`adaptfuzz.plants.PythonPlant`). So simulate, compare, Monte Carlo and every study run an
-FMU plant through the same loop and the same Result as a native plant.
+Model exchange: the loop integrates the FMU's continuous states with its own fixed-step RK4, exactly as
+it integrates a core plant: at each RK4 stage it calls ``f(t, x, u, d)``, which sets the FMU's time,
+continuous states and inputs and returns ``fmi2GetDerivatives`` (:class:`FmuModel`, the callback of a
+:class:`adaptfuzz.plants.PythonPlant`).
 
-Only model exchange can be integrated that way. A co-simulation FMU carries its own solver and
-advances its state only through ``fmi2DoStep``: it cannot give x' at the loop's RK4 stages, nor take
-the loop's state back, so it is refused with a message; most tools export both interfaces in one FMU,
-and then model exchange is taken.
+Co-simulation: the FMU carries its own solver and advances only through ``fmi2DoStep``, so the plant
+steps itself: once per control period the sampled-data loop calls ``advance(t, x, u, d, Ts)``, which
+sets u and d (held over the period, d sampled at t), calls ``fmi2DoStep`` over Ts and reads the state
+variables the table names (:class:`FmuCoSimulation`, the ``advance`` of a PythonPlant). It gives no
+x', so the continuous mode and designs on the plant's model (a linearisation) stop with a ConfigError
+that says so. An FMU with both interfaces is run through model exchange unless the table says
+``interface = "co-simulation"``.
+
+Either way simulate, compare, Monte Carlo and every study run an FMU plant through the same loop and
+the same Result as a native plant.
 
 The table (docs/export.md, "FMU plants")::
 
@@ -28,6 +33,7 @@ The table (docs/export.md, "FMU plants")::
     input_name = "force"               # default: the input's description, else its name
     input_unit = "N"                   # default: the input's unit
     ignore_events = false              # integrate an FMU that declares event indicators as a smooth model
+    interface = "co-simulation"        # default: model exchange when the FMU has it
     [plant.parameters]                 # FMU parameters set before initialisation
     mp = 0.1
 
@@ -54,7 +60,7 @@ from .registry import register
 from .tables import Context, call_core, check_keys, table
 from .values import number
 
-__all__ = ["FmuModel", "KEYS", "INTERFACES", "ROLES"]
+__all__ = ["FmuModel", "FmuCoSimulation", "KEYS", "INTERFACES", "ROLES"]
 
 #: The keys of an ``[plant] type = "fmu"`` table.
 KEYS = ["type", "path", "interface", "states", "input", "disturbance", "parameters", "tracked", "angles", "bounds",
@@ -64,8 +70,9 @@ INTERFACES = ("model-exchange", "co-simulation")
 #: The roles of a state (PlantBuild.roles): a position or angle, its rate, or neither.
 ROLES = (POSITION, VELOCITY, "")
 
-_COSIM = ("a co-simulation FMU advances its state only through fmi2DoStep with its own solver: it cannot give x' "
-          "at the loop's RK4 stages; export the model with model exchange (most tools write both in one FMU)")
+_NO_DERIVATIVE = ("a co-simulation FMU advances itself over each control period (fmi2DoStep) and gives no x': it runs "
+                  "in the sampled-data mode only (simulation.mode = \"sampled\"); the continuous mode and designs on the "
+                  "plant's model need an FMU with model exchange")
 
 
 def _fmpy():
@@ -108,7 +115,29 @@ def _read(path: Path):
 
 # ----------------------------------------------------------------- the callback the loop integrates
 
-class FmuModel:
+class _FmuInputs:
+    """What both FMU callbacks hold: the file, the inputs' value references, the parameters, where errors point."""
+
+    def __init__(self, path: str, input_vr: int, disturbance_vr: int | None, parameters: list[tuple[int, str, float]],
+                 where: str, source: str | None):
+        self.path = str(path)
+        self.input_vr = int(input_vr)
+        self.disturbance_vr = None if disturbance_vr is None else int(disturbance_vr)
+        self.parameters = [(int(vr), str(kind), float(v)) for vr, kind, v in parameters]
+        self.where = where
+        self.source = source
+        self._lock = threading.Lock()
+
+    def _error(self, key: str, reason: str) -> ConfigError:
+        return ConfigError(f"{self.where}.{key}", reason, self.source)
+
+    def _check_disturbance(self, t: float, d: float) -> None:
+        if self.disturbance_vr is None and d != 0.0:
+            raise self._error("disturbance", f"the experiment's disturbance is {d:g} at t = {t:g}, but no FMU input "
+                                             "takes it: name the FMU input with this key (or remove [disturbance])")
+
+
+class FmuModel(_FmuInputs):
     """x' = f(t, x, u, d) of an FMI 2.0 model-exchange FMU: the callable of a PythonPlant.
 
     Each call sets the FMU's time, its continuous states (``order[i]`` is the FMU's index of the
@@ -141,14 +170,8 @@ class FmuModel:
 
     def __init__(self, path: str, order: list[int], input_vr: int, disturbance_vr: int | None,
                  parameters: list[tuple[int, str, float]], where: str = "plant", source: str | None = None):
-        self.path = str(path)
+        super().__init__(path, input_vr, disturbance_vr, parameters, where, source)
         self.order = [int(i) for i in order]
-        self.input_vr = int(input_vr)
-        self.disturbance_vr = None if disturbance_vr is None else int(disturbance_vr)
-        self.parameters = [(int(vr), str(kind), float(v)) for vr, kind, v in parameters]
-        self.where = where
-        self.source = source
-        self._lock = threading.Lock()
         self._fmu = None
         self._idx = np.asarray(self.order, dtype=np.intp)
         n = len(self.order)
@@ -165,9 +188,6 @@ class FmuModel:
     def __repr__(self) -> str:
         return f"FmuModel({self.path!r}, states={len(self.order)})"
 
-    def _error(self, key: str, reason: str) -> ConfigError:
-        return ConfigError(f"{self.where}.{key}", reason, self.source)
-
     def _start(self):
         fmpy = _fmpy()
         from fmpy.fmi2 import FMU2Model  # noqa: PLC0415
@@ -177,9 +197,7 @@ class FmuModel:
         try:
             fmu.instantiate()
             fmu.setupExperiment(startTime=0.0)
-            setters = {"Real": fmu.setReal, "Integer": fmu.setInteger, "Boolean": fmu.setBoolean}
-            for vr, kind, v in self.parameters:
-                setters[kind]([vr], [int(v) if kind != "Real" else v])
+            _set_parameters(fmu, self.parameters)
             fmu.enterInitializationMode()
             fmu.exitInitializationMode()
             while fmu.newDiscreteStates()[0]:
@@ -198,9 +216,7 @@ class FmuModel:
     def __call__(self, t: float, x, u: float, d: float):
         with self._lock:
             fmu = self._fmu or self._start()
-            if self.disturbance_vr is None and d != 0.0:
-                raise self._error("disturbance", f"the experiment's disturbance is {d:g} at t = {t:g}, but no FMU input "
-                                                 "takes it: name the FMU input with this key (or remove [disturbance])")
+            self._check_disturbance(t, d)
             self._x[self._idx] = x
             self._in[0] = u
             if self.disturbance_vr is not None:
@@ -216,12 +232,141 @@ class FmuModel:
             return self._dx[self._idx]
 
 
+def _set_parameters(fmu, parameters) -> None:
+    """Set (value reference, type, value) parameters on an instantiated FMU."""
+    setters = {"Real": fmu.setReal, "Integer": fmu.setInteger, "Boolean": fmu.setBoolean}
+    for vr, kind, v in parameters:
+        setters[kind]([vr], [int(v) if kind != "Real" else v])
+
+
 def _free(fmu) -> None:
     try:
         fmu.terminate()
     except Exception:  # noqa: BLE001 - a failing terminate still frees the instance
         pass
     fmu.freeInstance()
+
+
+# ----------------------------------------------------------------- the step of a co-simulation plant
+
+class FmuCoSimulation(_FmuInputs):
+    """advance(t, x, u, d, h) of an FMI 2.0 co-simulation FMU: the ``advance`` of a PythonPlant.
+
+    Each call sets u and d (held over the step), calls ``fmi2DoStep`` over h and returns the values of
+    the state variables (``state_vrs[i]``: the value reference of the loop's state i). An instance
+    continues from where its last step ended: a call whose (t, x) is that end (t to 1e-9 relative,
+    x bit for bit) steps it on, with the FMU's own communication time. Any other call, a run's first
+    step among them, initialises an instance at (t, x): reset (or instantiate), the parameters, x as
+    the state variables' start values, initialisation; an FMU that does not take x there is an error.
+    A few instances are kept (the least recently used is initialised anew), so that runs sharing one
+    plant in the batch runner's threads each continue on an instance of their own; a lock makes each
+    step whole, since fmpy releases the GIL inside the FMI functions. An FMI error, or a non-zero d
+    with no disturbance input, raises ConfigError naming the plant table's key; the loop then ends the
+    run and simulate raises it.
+
+    :meth:`derivative` is the PythonPlant's ``f``: it raises a ConfigError, since the FMU gives no x'.
+    Pickles as its arguments.
+
+    Parameters
+    ----------
+    path : str
+        The .fmu file.
+    state_vrs : list of int
+        The value references of the state variables, in the loop's order.
+    input_vr, disturbance_vr, parameters, where, source
+        As for :class:`FmuModel`: the value references of the inputs u and d (None: no d), the
+        (value reference, type, value) parameters, the plant table's key and the experiment file.
+    """
+
+    #: The instances kept at once (one per run stepping concurrently).
+    POOL = 8
+
+    def __init__(self, path: str, state_vrs: list[int], input_vr: int, disturbance_vr: int | None,
+                 parameters: list[tuple[int, str, float]], where: str = "plant", source: str | None = None):
+        super().__init__(path, input_vr, disturbance_vr, parameters, where, source)
+        self.state_vrs = [int(v) for v in state_vrs]
+        self._pool: list[list] = []  # [end time, end state bytes, instance, its time], most recently used last
+        self._inputs = [self.input_vr] + ([] if self.disturbance_vr is None else [self.disturbance_vr])
+
+    def __reduce__(self):
+        return (FmuCoSimulation, (self.path, self.state_vrs, self.input_vr, self.disturbance_vr, self.parameters,
+                                  self.where, self.source))
+
+    def __repr__(self) -> str:
+        return f"FmuCoSimulation({self.path!r}, states={len(self.state_vrs)})"
+
+    def derivative(self, t: float, x, u: float, d: float):
+        """The PythonPlant's ``f``: a co-simulation FMU gives no x' (the continuous mode and designs on the
+        plant's model need it).
+
+        Parameters
+        ----------
+        t : float
+            Time, s.
+        x : array_like
+            The state.
+        u : float
+            The input.
+        d : float
+            The disturbance.
+
+        Raises
+        ------
+        ConfigError
+            Always, naming ``plant.interface`` and saying that the plant runs sampled-data only.
+        """
+        raise self._error("interface", _NO_DERIVATIVE)
+
+    def _initialised(self, t: float, x: np.ndarray) -> list:
+        """A pool entry initialised at (t, x): a new instance while the pool has room, else the least recently used."""
+        fmpy = _fmpy()
+        from fmpy.fmi2 import FMU2Slave  # noqa: PLC0415
+        if len(self._pool) < self.POOL:
+            md, unzip = _read(Path(self.path))
+            slave = FMU2Slave(guid=md.guid, unzipDirectory=unzip, modelIdentifier=md.coSimulation.modelIdentifier,
+                              instanceName="adaptfuzz-plant")
+            try:
+                slave.instantiate()
+            except Exception as exc:  # fmpy raises a bare Exception when fmi2Instantiate returns NULL
+                raise self._error("path", f"cannot instantiate the FMU's co-simulation: {exc}") from None
+            weakref.finalize(self, _free, slave)
+        else:
+            slave = self._pool.pop(0)[2]
+            try:
+                slave.reset()
+            except fmpy.fmi1.FMICallException as exc:
+                raise self._error("path", f"the FMU failed to reset: {exc}") from None
+        try:
+            slave.setupExperiment(startTime=t)
+            _set_parameters(slave, self.parameters)
+            slave.setReal(self.state_vrs, list(x))
+            slave.enterInitializationMode()
+            slave.exitInitializationMode()
+            got = np.asarray(slave.getReal(self.state_vrs), dtype=float)
+        except fmpy.fmi1.FMICallException as exc:
+            raise self._error("states", f"the FMU failed to initialise at x = {list(x)}: {exc}") from None
+        if not np.array_equal(got, x):
+            raise self._error("states", f"the FMU did not take the state x = {list(x)} at initialisation (it reads "
+                                        f"{list(got)}): name variables whose start value sets the co-simulation's state")
+        return [t, x.tobytes(), slave, t]
+
+    def __call__(self, t: float, x, u: float, d: float, h: float):
+        x = np.asarray(x, dtype=float)
+        with self._lock:
+            self._check_disturbance(t, d)
+            key = x.tobytes()
+            i = next((i for i, e in enumerate(self._pool)
+                      if e[1] == key and abs(e[0] - t) <= 1e-9 * max(1.0, abs(t))), None)
+            entry = self._initialised(t, x) if i is None else self._pool.pop(i)
+            slave = entry[2]
+            try:
+                slave.setReal(self._inputs, [u] if self.disturbance_vr is None else [u, d])
+                slave.doStep(currentCommunicationPoint=entry[3], communicationStepSize=h)
+                out = np.asarray(slave.getReal(self.state_vrs), dtype=float)
+            except Exception as exc:
+                raise self._error("path", f"the FMU failed at t = {t:g}: {exc}") from None
+            self._pool.append([t + h, out.tobytes(), slave, entry[3] + h])
+            return out
 
 
 # ----------------------------------------------------------------- the table
@@ -293,30 +438,9 @@ def _variable(md, name, key: str, ctx: Context, causality: tuple[str, ...], what
     return var
 
 
-@register("plant", "fmu")
-def fmu_plant(tbl: dict, path: str, ctx: Context) -> PlantBuild:
-    """An FMU plant: a PythonPlant whose callback is the FMU's model exchange (:class:`FmuModel`)."""
-    check_keys(tbl, KEYS, path, ctx)
-    file = _resolve(tbl.get("path"), f"{path}.path", ctx)
-    md, _ = _read(file)
-    if not md.fmiVersion.startswith("2."):
-        raise ctx.error(f"{path}.path", f"an FMI {md.fmiVersion} FMU; the FMU plant reads FMI 2.0 model exchange")
-    interface = tbl.get("interface", "model-exchange" if md.modelExchange is not None else "co-simulation")
-    if interface not in INTERFACES:
-        raise ctx.error(f"{path}.interface", f"must be one of {', '.join(INTERFACES)}, got {interface!r}")
-    if interface == "co-simulation":
-        key = f"{path}.interface" if "interface" in tbl else f"{path}.path"
-        raise ctx.error(key, _COSIM + ("" if md.modelExchange is None else "; this FMU has model exchange: "
-                                       "leave out plant.interface"))
-    if md.modelExchange is None:
-        raise ctx.error(f"{path}.interface", "the FMU has no model exchange interface")
-    if not isinstance(tbl.get("ignore_events", False), bool):
-        raise ctx.error(f"{path}.ignore_events", f"must be true or false, got {tbl['ignore_events']!r}")
-    if md.numberOfEventIndicators and not tbl.get("ignore_events", False):
-        raise ctx.error(f"{path}.ignore_events", f"the FMU declares {md.numberOfEventIndicators} event indicator(s); the loop's "
-                        "fixed-step RK4 does not locate events: set ignore_events = true to integrate it as the "
-                        "core integrates its own switching models (friction signs switch between stages)")
-
+def _model_exchange_states(md, tbl: dict, path: str, ctx: Context):
+    """(the state variables in the loop's order, order): the FMU's continuous states as ``states`` lists
+    them, each once; ``order[i]`` is the FMU's index of the loop's state i."""
     # the continuous states: the variables whose derivatives ModelStructure lists, in the FMU's order
     fmu_states = [u.variable.derivative for u in md.derivatives]
     fmu_names = [v.name for v in fmu_states]
@@ -334,7 +458,61 @@ def fmu_plant(tbl: dict, path: str, ctx: Context) -> PlantBuild:
         raise ctx.error(f"{path}.states", f"must list each of the FMU's {n} continuous states once, in the loop's order "
                         f"({detail}the FMU's: {', '.join(fmu_names)})")
     order = [fmu_names.index(s) for s in states]
-    by_state = [fmu_states[i] for i in order]
+    return [fmu_states[i] for i in order], order
+
+
+def _co_simulation_states(md, tbl: dict, path: str, ctx: Context) -> list:
+    """The variables that hold a co-simulation FMU's state as ``states`` names them, in the loop's order:
+    Real outputs or locals, each once (a co-simulation FMU need not list derivatives)."""
+    if "states" not in tbl:
+        outputs = [v.name for v in md.modelVariables if v.type == "Real" and v.causality == "output"]
+        raise ctx.error(f"{path}.states", "missing; name the Real outputs (or locals) that hold the FMU's state; its "
+                        f"Real outputs: {', '.join(outputs) or 'none'}")
+    states = _names(tbl, "states", None, ctx, path)
+    if not states:
+        raise ctx.error(f"{path}.states", "must name at least one state variable")
+    if len(set(states)) != len(states):
+        raise ctx.error(f"{path}.states", f"lists a variable twice: {states!r}")
+    variables = {v.name: v for v in md.modelVariables}
+    for k, name in enumerate(states):
+        var = variables.get(name)
+        if var is None:
+            outputs = [v.name for v in md.modelVariables if v.type == "Real" and v.causality == "output"]
+            raise ctx.error(f"{path}.states[{k}]", f"the FMU has no variable {name!r}; its Real outputs: {', '.join(outputs) or 'none'}")
+        if var.causality not in ("output", "local") or var.type != "Real":
+            raise ctx.error(f"{path}.states[{k}]", f"{name!r} is a {var.causality} {var.type}, not a Real output or local")
+    return [variables[name] for name in states]
+
+
+@register("plant", "fmu")
+def fmu_plant(tbl: dict, path: str, ctx: Context) -> PlantBuild:
+    """An FMU plant: a PythonPlant whose callback is the FMU's model exchange (:class:`FmuModel`), or whose
+    ``advance`` is its co-simulation step (:class:`FmuCoSimulation`)."""
+    check_keys(tbl, KEYS, path, ctx)
+    file = _resolve(tbl.get("path"), f"{path}.path", ctx)
+    md, _ = _read(file)
+    if not md.fmiVersion.startswith("2."):
+        raise ctx.error(f"{path}.path", f"an FMI {md.fmiVersion} FMU; the FMU plant reads FMI 2.0")
+    interface = tbl.get("interface", "model-exchange" if md.modelExchange is not None else "co-simulation")
+    if interface not in INTERFACES:
+        raise ctx.error(f"{path}.interface", f"must be one of {', '.join(INTERFACES)}, got {interface!r}")
+    cosim = interface == "co-simulation"
+    if (md.coSimulation if cosim else md.modelExchange) is None:
+        raise ctx.error(f"{path}.interface", f"the FMU has no {interface} interface")
+    if not isinstance(tbl.get("ignore_events", False), bool):
+        raise ctx.error(f"{path}.ignore_events", f"must be true or false, got {tbl['ignore_events']!r}")
+    if cosim and "ignore_events" in tbl:
+        raise ctx.error(f"{path}.ignore_events", "applies to model exchange only: a co-simulation FMU handles its "
+                                                 "events inside fmi2DoStep")
+    if not cosim and md.numberOfEventIndicators and not tbl.get("ignore_events", False):
+        raise ctx.error(f"{path}.ignore_events", f"the FMU declares {md.numberOfEventIndicators} event indicator(s); the loop's "
+                        "fixed-step RK4 does not locate events: set ignore_events = true to integrate it as the "
+                        "core integrates its own switching models (friction signs switch between stages)")
+    if cosim:
+        by_state, order = _co_simulation_states(md, tbl, path, ctx), None
+    else:
+        by_state, order = _model_exchange_states(md, tbl, path, ctx)
+    n = len(by_state)
 
     if "input" not in tbl:
         inputs = [v.name for v in md.modelVariables if v.causality == "input"]
@@ -385,10 +563,15 @@ def fmu_plant(tbl: dict, path: str, ctx: Context) -> PlantBuild:
     for key, default in (("input_name", u_var.description or u_var.name), ("input_unit", _unit(u_var))):
         if not isinstance(tbl.get(key, default), str):
             raise ctx.error(f"{path}.{key}", f"must be a string, got {tbl[key]!r}")
-    model = FmuModel(str(file), order, u_var.valueReference, None if d_var is None else d_var.valueReference, params,
-                     path, ctx.source)
+    d_vr = None if d_var is None else d_var.valueReference
+    if cosim:
+        step = FmuCoSimulation(str(file), [v.valueReference for v in by_state], u_var.valueReference, d_vr, params,
+                               path, ctx.source)
+        callbacks = {"f": step.derivative, "advance": step}
+    else:
+        callbacks = {"f": FmuModel(str(file), order, u_var.valueReference, d_vr, params, path, ctx.source)}
     facts = {"tracked": tracked, "bounds": bounds, "state_names": names, "state_units": units, "wrapped": angles,
              "input_name": tbl.get("input_name", u_var.description or u_var.name), "input_unit": tbl.get("input_unit", _unit(u_var))}
-    plant = call_core(_core.PythonPlant, {"f": model, "dim": n, **facts}, path, ctx)
+    plant = call_core(_core.PythonPlant, {**callbacks, "dim": n, **facts}, path, ctx)
     return PlantBuild(plant, "fmu", roles)
 

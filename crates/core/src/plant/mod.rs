@@ -61,6 +61,16 @@ pub trait Plant: Send + Sync + PlantClone {
     /// A copy with every friction model removed, the nominal plant that model-based baselines
     /// are designed on (a plant without a friction model returns a copy of itself).
     fn without_friction(&self) -> Box<dyn Plant>;
+
+    /// Sampled-data mode: advance `x` in place from `t` over one control period `h` with `u` and
+    /// `d` held (zero-order hold, `d` sampled at `t`), for a plant that steps itself, such as a
+    /// co-simulation unit with its own solver; returns true when it did. The default returns
+    /// false and leaves `x` alone: the loop then integrates [`derivative`](Self::derivative) with
+    /// its fixed-step RK4, as it does for every core model. A plant that fails leaves a
+    /// non-finite `x`, which ends the run. The continuous mode never calls it.
+    fn advance(&self, _t: f64, _x: &mut [f64], _u: f64, _d: f64, _h: f64) -> bool {
+        false
+    }
 }
 
 /// The names and units of the internal states that friction models append to a plant's state
@@ -113,6 +123,53 @@ mod tests {
         fn without_friction(&self) -> Box<dyn Plant> {
             self.box_clone()
         }
+    }
+
+    /// x' = u stepped exactly over each period by the plant itself: x(t + h) = x + u h.
+    #[derive(Clone)]
+    struct Stepping;
+
+    impl Plant for Stepping {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn derivative(&self, _t: f64, _x: &[f64], _u: f64, _d: f64, dx: &mut [f64]) {
+            dx.fill(f64::NAN); // never called in the sampled-data mode
+        }
+        fn tracked_states(&self) -> Vec<usize> {
+            alloc::vec![0, 1]
+        }
+        fn without_friction(&self) -> Box<dyn Plant> {
+            self.box_clone()
+        }
+        fn advance(&self, _t: f64, x: &mut [f64], u: f64, d: f64, h: f64) -> bool {
+            x[0] += x[1] * h + 0.5 * (u + d) * h * h;
+            x[1] += (u + d) * h;
+            true
+        }
+    }
+
+    #[test]
+    fn the_sampled_data_loop_lets_a_plant_advance_itself() {
+        use crate::control::baselines::Lqr;
+        use crate::sim::{simulate, Actuator, Sensor, Settings, Signal};
+        // a double integrator under u = -x1 - 2 x2, d = 0.5 held from t_k; the loop's substeps
+        // do not apply to a plant that steps itself
+        let mut c = Lqr::new(alloc::vec![1.0, 2.0], alloc::vec![], alloc::vec![], 0.0, alloc::vec![]).unwrap();
+        let s = Settings::new(0.01, 4, 0.05, alloc::vec![0, 1]).unwrap();
+        let (zero, d) = (Signal::Constant(0.0), Signal::Constant(0.5));
+        let x0 = [0.2, -0.1];
+        let (logs, status) = simulate(&Stepping, &mut c, &zero, &d, &x0, &s, &Sensor::default(), &Actuator::default()).unwrap();
+        assert_eq!(status, crate::sim::Status::Ok);
+        let mut x = x0;
+        for k in 0..5 {
+            assert_eq!(logs.x[2 * k..2 * k + 2], x);
+            let u = -x[0] - 2.0 * x[1];
+            assert_eq!(logs.u[k], u);
+            Stepping.advance(0.0, &mut x, u, 0.5, 0.01);
+        }
+        // every core model is integrated by the loop
+        assert!(!Pendulum::default().advance(0.0, &mut [0.1, 0.0], 1.0, 0.0, 0.01));
     }
 
     #[test]

@@ -436,9 +436,10 @@ pub fn simulate(
         }
 
 
-        // integrate over [t_k, t_k+1)
+        // integrate over [t_k, t_k+1), unless the plant advances itself over the period
         let mut failed: Option<String> = None;
-        for s in 0..settings.substeps {
+        let advanced = !continuous && plant.advance(t, &mut z, u, disturbance.value(t), ts);
+        for s in 0..if advanced { 0 } else { settings.substeps } {
             let t0 = t + s as f64 * h;
             if continuous {
                 let res = (|| -> crate::Result<()> {
