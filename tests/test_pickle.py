@@ -31,6 +31,20 @@ def _fis():
     })
 
 
+def _fis2():
+    """Two inputs (e, de), three rules on each: for the estimator, which needs n >= 2."""
+    terms = [{"name": n, "kind": "Triangle", "params": p} for n, p in
+             [("N", [-2.0, -1.0, 0.0]), ("Z", [-1.0, 0.0, 1.0]), ("P", [0.0, 1.0, 2.0])]]
+    return _core.FuzzySystem({
+        "name": "two",
+        "inputs": [{"name": "e", "range": (-1.0, 1.0), "terms": terms}, {"name": "de", "range": (-1.0, 1.0), "terms": terms}],
+        "outputs": [{"name": "u", "range": (-5.0, 5.0), "defuzzifier": "WeightedAverage", "terms": [{"name": c, "kind": "Constant", "params": [v]}
+                                                                  for c, v in [("a", -1.0), ("b", 0.0), ("c", 1.0)]]}],
+        "rule_blocks": [{"conjunction": "AlgebraicProduct", "disjunction": "AlgebraicSum", "rules": [
+            "if e is N and de is N then u is a", "if e is Z then u is b", "if e is P or de is P then u is c"]}],
+    })
+
+
 def _afc(**kw):
     return _core.AdaptiveFuzzyController(fls=_fls(), p=[[2.0, 0.5], [0.5, 1.0]], b_hat=1.5, gamma=[100.0] * 9,
                                          theta0=np.linspace(-1, 1, 9), **kw)
@@ -180,6 +194,24 @@ def test_a_controller_pickled_mid_run_resumes_identically(name):
 def test_the_filtered_dead_zone_resumes_identically():
     _, _, outs = _resume(lambda: _afc(modification=_core.Modification.dead_zone(width=0.01, tau_f=0.02)))
     assert [x for x, _ in outs] == [y for _, y in outs]
+
+
+@pytest.mark.parametrize("make", [
+    lambda: Experiment.load("paper-encoder").built.controller.controller,
+    lambda: _afc(estimator=_core.Estimator.high_gain(epsilon=0.05)),
+    lambda: _core.AdaptiveGeneralController(system=_fis2(), p=[[2.0, 0.5], [0.5, 1.0]], b_hat=1.0, gamma=2.0,
+                                            estimator=_core.Estimator.difference(tau=0.02)),
+], ids=["paper-encoder", "high-gain", "general-difference"])
+def test_a_position_only_controller_resumes_identically(make):
+    """The pickle carries the error estimator's memory (its last inputs and estimates): the copy's outputs are the
+    original's to the bit; a controller given only the running Theta-hat restarts its estimate and differs."""
+    a, b, outs = _resume(make)
+    assert [x for x, _ in outs] == [y for _, y in outs]
+    assert len(a.__reduce__()[2]["state"]) == 1 + 2 * 2   # the law's E1 filter, then 2 n values of memory
+    fresh = make()
+    fresh.__setstate__({"theta": a.theta})
+    e = _errors(80)[:2]
+    assert fresh.step(e, ts=0.01, t=0.8, reference=[0.0] * 3) != a.step(e, ts=0.01, t=0.8, reference=[0.0] * 3)
 
 
 def test_a_swing_up_resumes_in_its_phase():

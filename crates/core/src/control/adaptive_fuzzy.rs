@@ -1,7 +1,7 @@
 //! The paper's adaptive fuzzy logic controller (Section 3, Theorem 3, Algorithm 1).
 
 use super::adaptation::Modification;
-use super::estimator::{step_with_estimate, ErrorEstimator, Estimator};
+use super::estimator::{set_state_with_memory, state_with_memory, step_with_estimate, ErrorEstimator, Estimator};
 use super::filtered_error::FilteredError;
 use super::law::{AdaptiveLaw, Regressor};
 use super::{Controller, StepInput};
@@ -141,11 +141,12 @@ impl Controller for AdaptiveFuzzyController {
             est.reset();
         }
     }
+    /// The adaptive law's state (the filtered dead zone's E1), then the estimator's memory.
     fn state(&self) -> Vec<f64> {
-        self.law.state()
+        state_with_memory(&self.law, self.estimator.as_ref())
     }
     fn set_state(&mut self, state: &[f64]) -> crate::Result<()> {
-        self.law.set_state(state)
+        set_state_with_memory(&mut self.law, self.estimator.as_mut(), state)
     }
     fn check_continuous(&self) -> crate::Result<()> {
         if self.estimator.is_some() {
@@ -275,6 +276,42 @@ mod tests {
         assert_eq!(est.estimator().unwrap().order(), 2);
         let err = ctl().with_estimator(Estimator::HighGain { epsilon: 0.1, alpha: vec![1.0] }).unwrap_err().to_string();
         assert_eq!(err, "estimator.alpha: must have 2 elements (one per tracked state), got 1");
+    }
+
+    #[test]
+    fn the_state_carries_the_estimators_memory() {
+        // a copy made mid-run from Theta-hat and the state continues bit for bit; without the
+        // memory it would restart its difference (no derivative at its first sample)
+        let ts = 1e-3;
+        let e1 = |k: usize| [0.1 * (0.01 * k as f64).sin(), f64::NAN];
+        let step = |c: &mut AdaptiveFuzzyController, k: usize| c.step(&StepInput { t: 0.0, y: &e1(k), reference: &[0.0; 3], e: &e1(k) }, ts).unwrap();
+        for kind in [Estimator::Difference { tau: 0.02 }, Estimator::HighGain { epsilon: 0.01, alpha: vec![] }] {
+            let mut a = ctl().with_estimator(kind.clone()).unwrap();
+            for k in 0..40 {
+                step(&mut a, k);
+            }
+            let state = a.state();
+            assert_eq!(state.len(), 1 + 4);
+            let mut b = ctl().with_estimator(kind).unwrap();
+            b.params_mut().copy_from_slice(a.params());
+            b.set_state(&state).unwrap();
+            for k in 40..80 {
+                assert_eq!(step(&mut a, k).to_bits(), step(&mut b, k).to_bits(), "step {k}");
+            }
+            assert_eq!(a.params(), b.params());
+            let before = b.state();
+            let e = b.set_state(&state[..4]).unwrap_err();
+            assert_eq!(e.to_string(), "state: must have 5 elements (the adaptive law's 1, then the estimator's memory of 4), got 4");
+            let mut bad = state.clone();
+            bad[4] = 0.5;
+            let e = b.set_state(&bad).unwrap_err();
+            assert_eq!(e.to_string(), "state: the estimator's memory: the last value (started) must be 0 or 1, got 0.5");
+            bad[4] = 1.0;
+            bad[0] = f64::NAN;
+            assert!(b.set_state(&bad).is_err());
+            assert_eq!(b.state(), before);
+        }
+        assert_eq!(ctl().state().len(), 1);
     }
 
     #[test]

@@ -10,7 +10,7 @@
 //! modifications of [`Modification`] apply as to the grid controller.
 
 use super::adaptation::Modification;
-use super::estimator::{step_with_estimate, ErrorEstimator, Estimator};
+use super::estimator::{set_state_with_memory, state_with_memory, step_with_estimate, ErrorEstimator, Estimator};
 use super::filtered_error::FilteredError;
 use super::law::{AdaptiveLaw, Regressor};
 use super::{Controller, StepInput};
@@ -156,11 +156,12 @@ impl Controller for AdaptiveGeneralController {
             est.reset();
         }
     }
+    /// The adaptive law's state (the filtered dead zone's E1), then the estimator's memory.
     fn state(&self) -> Vec<f64> {
-        self.law.state()
+        state_with_memory(&self.law, self.estimator.as_ref())
     }
     fn set_state(&mut self, state: &[f64]) -> crate::Result<()> {
-        self.law.set_state(state)
+        set_state_with_memory(&mut self.law, self.estimator.as_mut(), state)
     }
 }
 

@@ -23,6 +23,7 @@
 //! Only divisions, products and sums of IEEE doubles, in a fixed order: the exported C
 //! (`adaptfuzz export c`) computes the same values bit for bit.
 
+use super::law::AdaptiveLaw;
 use crate::error::check;
 use crate::Error;
 use alloc::{format, vec, vec::Vec};
@@ -239,6 +240,37 @@ impl ErrorEstimator {
         self.started = true;
         Ok(&self.out)
     }
+}
+
+/// A controller's [`state`](super::Controller::state): its adaptive law's state, then the
+/// estimator's memory when it has one (see [`ErrorEstimator::save_memory`]).
+pub(crate) fn state_with_memory(law: &AdaptiveLaw, estimator: Option<&ErrorEstimator>) -> Vec<f64> {
+    let mut state = law.state();
+    if let Some(est) = estimator {
+        let n = state.len();
+        state.resize(n + est.memory_len(), 0.0);
+        // the length is the estimator's own: saving cannot fail
+        let _ = est.save_memory(&mut state[n..]);
+    }
+    state
+}
+
+/// Restore what [`state_with_memory`] gave, the law's state and the estimator's memory together:
+/// on an error neither changes.
+pub(crate) fn set_state_with_memory(law: &mut AdaptiveLaw, estimator: Option<&mut ErrorEstimator>, state: &[f64]) -> crate::Result<()> {
+    let Some(est) = estimator else {
+        return law.set_state(state);
+    };
+    let n = law.state().len();
+    let want = n + est.memory_len();
+    if state.len() != want {
+        return Err(Error::new("state", format!("must have {want} elements (the adaptive law's {n}, then the estimator's memory of {}), got {}", est.memory_len(), state.len())));
+    }
+    let mut restored = est.clone();
+    restored.load_memory(&state[n..]).map_err(|e| Error::new("state", format!("the estimator's memory: {}", e.message)))?;
+    law.set_state(&state[..n])?;
+    *est = restored;
+    Ok(())
 }
 
 /// One sampled-data step of controller `ctl` on the error it uses: `e` itself when `slot` holds
