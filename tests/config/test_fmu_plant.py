@@ -5,6 +5,7 @@ name the key."""
 import copy
 import os
 import pickle
+import re
 import shutil
 import sys
 import textwrap
@@ -111,6 +112,16 @@ def test_compare_nominal_through_the_fmu(paper, fmus):
     for a, b in zip(rows_fmu, rows_native):
         for k in ("rms_e1_steady", "max_abs_u", "iae", "tv_u"):
             assert a[k] == pytest.approx(b[k], rel=1e-9, abs=1e-15), (a["controller"], k)
+
+
+@pytest.mark.parametrize("scenario, what", [("mass+50%", "the pole mass mp"), ("friction-x3", "the friction levels fc, fv, fs")])
+def test_compare_refuses_the_scenarios_that_edit_native_tables(paper, fmus, scenario, what):
+    """The FMU's parameters are its own: mass+50% and friction-x3 name the scenario and the plant, not a nominal run."""
+    exp = with_fmu(paper.with_overrides(SHORT), fmus["both"])
+    with pytest.raises(ConfigError, match=rf"--scenarios: scenario '{re.escape(scenario)}' scales {what}.*which the 'fmu' "
+                                          rf"\(.*both/pendulum.fmu\) plant of 'paper' does not have: leave the scenario out; vary the "
+                                          rf"FMU's parameters by name in a study \(plant.parameters.NAME\)$"):
+        compare(exp, ["adaptive-fuzzy"], [scenario])
 
 
 def test_monte_carlo_through_the_fmu(paper, fmus, tmp_path):

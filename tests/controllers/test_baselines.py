@@ -45,6 +45,23 @@ def test_adaptive_fls_with_all_three_at_once():
     assert r.ok and r.metrics["rms_e1_steady"] < 2e-3
 
 
+@pytest.mark.parametrize("name, scenario, message", [
+    ("wang", "friction-x3", r"^wang.toml: --scenarios: scenario 'friction-x3' scales the friction levels fc, fv, fs of a friction "
+                            r"table \(friction, wheel_friction, hinge_friction\), which the 'pendulum' plant of 'wang' does not "
+                            r"have: leave the scenario out$"),
+    ("theorem1", "mass+50%", r"^theorem1.toml: --scenarios: scenario 'mass\+50%' scales the pole mass mp, which the 'companion' "
+                             r"plant of 'theorem1' does not have: leave the scenario out$"),
+])
+def test_a_scenario_that_cannot_perturb_the_plant_is_an_error(name, scenario, message):
+    """A frictionless pendulum under friction-x3, a companion plant under mass+50%: no run equal to the nominal one
+    under another name."""
+    exp = Experiment.load(name)
+    with pytest.raises(ConfigError, match=message):
+        cmp.scenario_config(exp, scenario, cmp.controller_table(exp, "pid"))
+    with pytest.raises(ConfigError, match=message):
+        cmp.compare(exp, ["pid"], ["nominal", scenario])
+
+
 def test_comparison_table_is_reproducible(tmp_path):
     argv = ["compare", "paper", "--controllers", "adaptive-fuzzy,pid,lqr", "--scenarios", "nominal,noise", "--no-figures"]
     assert main(argv + ["--out", str(tmp_path / "a")]) == 0

@@ -7,6 +7,10 @@ experiment's unperturbed plant table), as a real controller designed on a datash
 - ``nominal``: the experiment as written;
 - ``mass+50%``: pole mass mp x 1.5;
 - ``friction-x3``: every eq. (25) level (fc, fv, fs) of every friction table of the plant x 3;
+  on a plant that has no pole mass (a DC motor, a companion-form or Python plant, an FMU) or no
+  friction level to scale, these two are a ConfigError naming the scenario and the plant rather
+  than a run equal to the nominal one (an FMU's parameters are varied by name in a study:
+  ``plant.parameters.NAME``);
 - ``noise``: seeded Gaussian measurement noise, std 0.002 on positions/angles and 0.02 on
   their rates (by the state's role, ``PlantBuild.roles``), seed 1;
 - ``saturation``: actuator saturation at 10 (the plant's input unit); PID's anti-windup limit
@@ -94,6 +98,15 @@ def controller_table(exp: Experiment, name: str) -> dict:
     return copy.deepcopy(PRESETS[name])
 
 
+def _inapplicable(exp: Experiment, scenario: str, what: str) -> ConfigError:
+    """The error of a scenario that cannot perturb the experiment's plant."""
+    tbl = exp.config.get("plant", {})
+    plant = f"{tbl.get('type', 'pendulum')!r}" + (f" ({tbl['path']})" if tbl.get("type") == "fmu" and "path" in tbl else "")
+    hint = "; vary the FMU's parameters by name in a study (plant.parameters.NAME)" if tbl.get("type") == "fmu" else ""
+    return ConfigError("--scenarios", f"scenario {scenario!r} {what}, which the {plant} plant of {exp.name!r} does not have: "
+                                      f"leave the scenario out{hint}", exp.source)
+
+
 def scenario_config(exp: Experiment, scenario: str, controller: dict) -> dict:
     """The experiment's configuration for one scenario and controller table.
 
@@ -117,7 +130,8 @@ def scenario_config(exp: Experiment, scenario: str, controller: dict) -> dict:
     Raises
     ------
     ConfigError
-        When the scenario is unknown or a perturbed value is no number.
+        When the scenario is unknown, cannot perturb the plant (``mass+50%`` on a plant without a
+        pole mass, ``friction-x3`` on one without a friction level) or a perturbed value is no number.
     """
     cfg = copy.deepcopy(exp.config)
     nominal_plant = copy.deepcopy(cfg["plant"])
@@ -129,13 +143,15 @@ def scenario_config(exp: Experiment, scenario: str, controller: dict) -> dict:
     if scenario == "nominal":
         pass
     elif scenario == "mass+50%":
+        if "mp" not in exp.built.plant.plant.arguments:
+            raise _inapplicable(exp, scenario, "scales the pole mass mp")
         plant["mp"] = 1.5 * _level(plant.get("mp", 0.1), "plant.mp", exp)
     elif scenario == "friction-x3":
-        for k in FRICTION_KEYS:
-            if isinstance(plant.get(k), dict):
-                for lvl in ("fc", "fv", "fs"):
-                    if lvl in plant[k]:
-                        plant[k][lvl] = 3.0 * _level(plant[k][lvl], f"plant.{k}.{lvl}", exp)
+        scaled = [(k, lvl) for k in FRICTION_KEYS if isinstance(plant.get(k), dict) for lvl in ("fc", "fv", "fs") if lvl in plant[k]]
+        if not scaled:
+            raise _inapplicable(exp, scenario, f"scales the friction levels fc, fv, fs of a friction table ({', '.join(FRICTION_KEYS)})")
+        for k, lvl in scaled:
+            plant[k][lvl] = 3.0 * _level(plant[k][lvl], f"plant.{k}.{lvl}", exp)
     elif scenario == "noise":
         std = [NOISE_STD.get(role, 0.0) for role in exp.built.plant.roles]
         cfg["sensor"] = {**cfg.get("sensor", {}), "noise_std": std, "seed": 1}
