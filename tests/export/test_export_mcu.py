@@ -36,7 +36,8 @@ ARM_FLAGS = ["-std=c99", "-Os", *CPU, "-ffunction-sections", "-fdata-sections", 
 STEPS = 20000
 CAL_PASSES = 1_000_000
 # float on the target against the core's double over the 20 s runs: the measured largest
-# |u_float - u| / max |u| is 7.3e-7 (paper) and 6.9e-7 (3 inputs, 125 rules), docs/export.md.
+# |u_float - u| / max |u| is 7.3e-7 (paper), 6.9e-7 (3 inputs, 125 rules), 1.4e-6 (encoder, filtered
+# difference) and 3.1e-6 (encoder, high-gain observer), docs/export.md.
 FLOAT_RTOL = 1e-5
 FORBIDDEN = {"malloc", "calloc", "realloc", "free", "aligned_alloc", "posix_memalign", "alloca", "__builtin_alloca"}
 
@@ -76,11 +77,19 @@ def three_input_exp(modification=None, tnorm="product"):
     return adaptfuzz.Experiment.from_dict(cfg, source="order3-125")
 
 
+def encoder_exp(estimator=None):
+    """The paper experiment measured by a 4096-count encoder alone (paper-encoder): e2 estimated in the controller
+    (its filtered difference, or the given estimator table)."""
+    exp = adaptfuzz.Experiment.load("paper-encoder")
+    return exp if estimator is None else exp.with_overrides({"controller.estimator": estimator})
+
+
 @pytest.fixture(scope="module")
 def configs():
     """name -> (experiment, its 20 s of logged tracking errors, Ts)."""
     out = {}
-    for name, exp in (("paper", adaptfuzz.Experiment.load("paper")), ("order3-125", three_input_exp())):
+    for name, exp in (("paper", adaptfuzz.Experiment.load("paper")), ("order3-125", three_input_exp()),
+                      ("encoder", encoder_exp()), ("encoder-high-gain", encoder_exp({"type": "high-gain", "epsilon": 0.005}))):
         res = adaptfuzz.simulate(exp)
         assert res.ok
         out[name] = (exp, np.ascontiguousarray(res.e[:STEPS], dtype=float), float(exp.built.settings.ts))
@@ -358,7 +367,7 @@ def run_on_qemu(exp, errors, ts, d: Path, real):
 
 @needs_arm
 @pytest.mark.parametrize("real", ["double", "float"])
-@pytest.mark.parametrize("name", ["paper", "order3-125"])
+@pytest.mark.parametrize("name", ["paper", "order3-125", "encoder", "encoder-high-gain"])
 def test_cortex_m4f_sizes_and_stack(configs, tmp_path, name, real):
     exp, _, _ = configs[name]
     obj = arm_object(exp, tmp_path, real)
@@ -367,7 +376,11 @@ def test_cortex_m4f_sizes_and_stack(configs, tmp_path, name, real):
     with_c, without = image_size(tmp_path, True), image_size(tmp_path, False)
     flash = (with_c[0] + with_c[1]) - (without[0] + without[1])
     c = exp.built.controller.controller
-    state = int(c.fls.n_rules) * (8 if real == "double" else 4)
+    w = 8 if real == "double" else 4
+    state = int(c.fls.n_rules) * w
+    if c.estimator is not None:  # est_prev (n - 1), est_x (n) and the int est_started, padded to the real's alignment
+        n = int(c.fls.n_inputs)
+        state += (2 * n - 1) * w + max(4, w)
     ram = (with_c[1] + with_c[2]) - (without[1] + without[2])
     print(f"\nM4F {name} {real}: object text+data {obj['text'] + obj['data']} B, linked flash increment {flash} B "
           f"(with the soft-float and libm routines it pulls in), RAM data+bss {ram} B (the state: {state} B), "
@@ -378,7 +391,7 @@ def test_cortex_m4f_sizes_and_stack(configs, tmp_path, name, real):
 
 @needs_arm
 @pytest.mark.parametrize("real", ["double", "float"])
-@pytest.mark.parametrize("name", ["paper", "order3-125"])
+@pytest.mark.parametrize("name", ["paper", "order3-125", "encoder", "encoder-high-gain"])
 def test_cortex_m4f_under_qemu_matches_the_core(configs, tmp_path, name, real):
     exp, errors, ts = configs[name]
     u, per_step, ipt, fnv = run_on_qemu(exp, errors, ts, tmp_path, real)
