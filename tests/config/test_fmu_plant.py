@@ -282,15 +282,15 @@ def test_the_paper_run_through_the_co_simulation_fmu_is_the_native_run(paper, fm
 
 def test_the_co_simulation_fmu_holds_the_disturbance_over_the_period(paper, fmus):
     """With the paper's disturbance the FMU takes d(t_k) held over the period, where the native loop evaluates d at
-    its RK4 stages: the runs differ by the disturbance's sampling only (measured: largest |x_fmu - x_native|
-    3.2e-4 rad over 20 s, where the native run with 10 substeps differs from its own 1-substep run by 4.1e-4;
-    steady RMS |e1| 8.16328e-4 against 8.16331e-4)."""
+    its RK4 stages: the runs differ by the disturbance's sampling only (measured over these 5 s: largest
+    |x_fmu - x_native| 2.4e-5 rad; over 20 s 3.2e-4 rad, where the native run with 10 substeps differs from its own
+    1-substep run by 4.1e-4; steady RMS |e1| 8.16328e-4 against 8.16331e-4)."""
     short = paper.with_overrides(SHORT)
     native = adaptfuzz.simulate(short)
     run = adaptfuzz.simulate(with_fmu(short, fmus["both"], interface="co-simulation"))
     assert run.status == "ok"
     gap = np.max(np.abs(run.x - native.x))
-    assert 0 < gap < 1e-3, gap
+    assert 0 < gap < 1e-4, gap
     assert run.metrics["rms_e1_steady"] == pytest.approx(native.metrics["rms_e1_steady"], rel=1e-3)
 
 
