@@ -481,6 +481,10 @@ class AppView:
                                  height=25 * (len(METRIC_KEYS) + 3) + 4,
                                  index_position=None, sortable=False, reorderable=False, name="metrics",
                                  css_classes=css("metrics"))
+        # new data of the same length leave the table's row indices as they were, so BokehJS does not
+        # redraw its rows; its grid is told to, which costs far less than re-rendering the table
+        self.metrics_src.js_on_change("data", CustomJS(args={"table": self.metrics}, code=(
+            "const view = Bokeh.index.find_one(table); if (view != null) view.updateGrid();")))
         self.metrics_note = Div(text="<b>metrics</b> (steady: t ≥ steady_from; lower is better for each; baselines when chosen)",
                                 width=sum(c.width for c in cols),
                                 styles={"color": "#555", "font-size": "11px"})
@@ -695,10 +699,7 @@ class AppView:
                 data[n] = [tr.status] + [_fmt(tr.metrics.get(k)) for k in METRIC_KEYS] + [""]
             else:
                 data[n] = (["error"] if isinstance(tr, str) else [""]) + [""] * (len(METRIC_KEYS) + 1)
-        before = self.metrics_src.data
         set_data(self.metrics_src, data)
-        if self.metrics_src.data is not before:  # the table redraws on a change of its own (not of same-length data)
-            self.metrics.tags = [self.seq]
 
     def _draw_sets(self, run: Run) -> None:
         meta = run.result.meta
