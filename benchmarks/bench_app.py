@@ -135,12 +135,23 @@ def measure(experiment: str, changes: int) -> tuple[list[dict], int]:
                                    " && Bokeh.documents[0].get_model_by_name('run_info').data.seq[0] >= 1", timeout=120000)
             page.wait_for_timeout(1000)
             plots = page.evaluate(HOOK)
+            cdp = page.context.new_cdp_session(page)
+            cdp.send("Performance.enable")
+
+            def metrics():
+                return {m["name"]: m["value"] for m in cdp.send("Performance.getMetrics")["metrics"]}
+
             for k in range(changes + 1):  # the first change warms up and is left out
                 gamma = [800.0, 2500.0][k % 2] + k
                 received[0] = 0
+                before = metrics()
                 row = page.evaluate("(g) => window.af_change(g)", gamma)
                 page.wait_for_timeout(150)  # lets the frames' events reach this process
+                after = metrics()
                 row["bytes"] = received[0]
+                # the page's main thread: its tasks, and of them scripts, style recalculation, layout (ms)
+                for name in ("TaskDuration", "ScriptDuration", "RecalcStyleDuration", "LayoutDuration"):
+                    row[name] = (after[name] - before[name]) * 1e3
                 if k:
                     rows.append(row)
             browser.close()
@@ -156,7 +167,8 @@ def measure(experiment: str, changes: int) -> tuple[list[dict], int]:
 
 def summary(rows: list[dict]) -> dict:
     med = {k: statistics.median(r[k] for r in rows) for k in ("redrawn", "data", "server_ms", "build_ms", "core_ms",
-                                                                 "draw_ms", "bytes", "paints")}
+                                                                 "draw_ms", "bytes", "paints", "TaskDuration", "ScriptDuration",
+                                                                 "RecalcStyleDuration", "LayoutDuration")}
     med["min"] = min(r["redrawn"] for r in rows)
     med["max"] = max(r["redrawn"] for r in rows)
     return med
@@ -179,11 +191,13 @@ def main(argv=None) -> int:
     for r in rows:
         print(f"  redrawn {r['redrawn']:6.0f} ms   data {r['data']:6.0f} ms   server {r['server_ms']:5.0f} ms "
               f"(build {r['build_ms']:.0f}, core {r['core_ms']:.0f}, draw {r['draw_ms']:.0f})   "
-              f"{r['bytes'] / 1e3:6.1f} kB   {r['paints']} paints")
+              f"{r['bytes'] / 1e3:6.1f} kB   {r['paints']} paints   page tasks {r['TaskDuration']:4.0f} ms "
+              f"(script {r['ScriptDuration']:.0f}, style {r['RecalcStyleDuration']:.0f}, layout {r['LayoutDuration']:.0f})")
     line = (f"{args.experiment}: change of gamma -> redrawn plots: median {m['redrawn']:.0f} ms over {len(rows)} changes "
             f"(min {m['min']:.0f}, max {m['max']:.0f}); data in the page {m['data']:.0f} ms; server {m['server_ms']:.0f} ms "
             f"(build {m['build_ms']:.1f}, core {m['core_ms']:.1f}, draw {m['draw_ms']:.1f}); "
-            f"{m['bytes'] / 1e3:.1f} kB received; load average {before} before, {after} after")
+            f"{m['bytes'] / 1e3:.1f} kB received; page main thread {m['TaskDuration']:.0f} ms (script "
+            f"{m['ScriptDuration']:.0f}, style {m['RecalcStyleDuration']:.0f}, layout {m['LayoutDuration']:.0f}); load average {before} before, {after} after")
     print(line)
     if args.write:
         import bokeh
@@ -205,6 +219,7 @@ change to the end of the last plot's repaint with the new run ({plots} plots wat
 | server: request -> redraw sent | {m['server_ms']:.0f} ms | of which build {m['build_ms']:.1f}, core {m['core_ms']:.1f}, draw {m['draw_ms']:.1f} |
 | received by the browser per change | {m['bytes'] / 1e3:.1f} kB | websocket frames |
 | plots repainted per change | {m['paints']:.0f} |  |
+| the page's main thread busy per change | {m['TaskDuration']:.0f} ms | script {m['ScriptDuration']:.0f}, style {m['RecalcStyleDuration']:.0f}, layout {m['LayoutDuration']:.0f} (Chrome's Performance metrics) |
 
 Reproduce:
 

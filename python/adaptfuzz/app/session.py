@@ -27,9 +27,10 @@ from .controls import lookup, value_text
 __all__ = ["Edits", "Run", "run_experiment", "minmax_indices", "decimate", "experiment_toml", "trajectory_csv",
            "verdict", "BASELINES", "baseline_experiment"]
 
-#: Points drawn per trace (a plot is about 400 pixels wide): the first and last sample and, per
-#: bucket, its smallest and largest.
-DRAWN_POINTS = 1000
+#: Points drawn per trace: the first and last sample and, per bucket, its smallest and largest;
+#: two per pixel column of a plot 420 pixels wide, so the drawn line covers the pixels the whole
+#: series would.
+DRAWN_POINTS = 840
 
 #: Baseline controllers as ``adaptfuzz compare`` runs them (tuned on the paper's pendulum); a
 #: model-based baseline designs on the experiment's plant table.
@@ -347,19 +348,34 @@ class Traces:
     metrics: dict[str, float]
 
 
-def traces(result: Result) -> Traces:
+def traces(result: Result, points: int = DRAWN_POINTS) -> Traces:
+    """The decimated curves of a run by panel (see `decimate`), its status and metrics.
+
+    Parameters
+    ----------
+    result : Result
+        A run of an experiment (its ``experiment`` is set).
+    points : int, default DRAWN_POINTS
+        About how many points each curve keeps.
+
+    Returns
+    -------
+    Traces
+        The curves "x1" (the tracked state), "ref", "e1", "e1_steady" (over the steady window),
+        "u" and "V" (its values > 0; NaN elsewhere), as (t, y) pairs.
+    """
     b = result.experiment.built
     t = result.t
     tracked = b.plant.tracked[0]
     steady = t >= b.steady_from
     V = np.where(result.V > 0, result.V, np.nan)
     curves = {
-        "x1": decimate(t, result.x[:, tracked]),
-        "ref": decimate(t, result.x_ref[:, 0]),
-        "e1": decimate(t, result.e[:, 0]),
-        "e1_steady": decimate(t[steady], result.e[steady, 0]),
-        "u": decimate(t, result.u),
-        "V": decimate(t, V),
+        "x1": decimate(t, result.x[:, tracked], points),
+        "ref": decimate(t, result.x_ref[:, 0], points),
+        "e1": decimate(t, result.e[:, 0], points),
+        "e1_steady": decimate(t[steady], result.e[steady, 0], points),
+        "u": decimate(t, result.u, points),
+        "V": decimate(t, V, points),
     }
     return Traces(curves, result.status, dict(result.metrics))
 
@@ -395,7 +411,7 @@ class Run:
     edits: list[str]
 
 
-def run_experiment(edits: Edits, baselines: list[str]) -> Run:
+def run_experiment(edits: Edits, baselines: list[str], points: int = DRAWN_POINTS) -> Run:
     """Build and simulate the edited experiment and the chosen baselines.
 
     Parameters
@@ -405,6 +421,8 @@ def run_experiment(edits: Edits, baselines: list[str]) -> Run:
     baselines : list of str
         Keys of `BASELINES` to run on the same plant, signals and loop settings; a baseline that
         cannot be built for this experiment is reported by its message instead of a run.
+    points : int, default DRAWN_POINTS
+        About how many points each drawn curve keeps (see `decimate`).
 
     Returns
     -------
@@ -424,8 +442,8 @@ def run_experiment(edits: Edits, baselines: list[str]) -> Run:
     out: dict[str, Traces | str] = {}
     for name in baselines:
         try:
-            out[name] = traces(simulate(baseline_experiment(exp, name)))
+            out[name] = traces(simulate(baseline_experiment(exp, name)), points)
         except AdaptfuzzError as exc:
             out[name] = str(exc)
-    return Run(exp, result, traces(result), out, (t1 - t0) * 1e3, (t2 - t1) * 1e3, edits.lines())
+    return Run(exp, result, traces(result, points), out, (t1 - t0) * 1e3, (t2 - t1) * 1e3, edits.lines())
 

@@ -15,6 +15,7 @@ import traceback
 from functools import partial
 
 import numpy as np
+from bokeh.core.property.validation import validate
 from bokeh.layouts import column, row
 from bokeh.models import (BasicTicker, BoxAnnotation, Button, Checkbox, CheckboxGroup, ColorBar, ColumnDataSource,
                           CustomJS, CustomJSTickFormatter, DataTable, Div, FixedTicker, HoverTool, Label, LinearColorMapper,
@@ -32,6 +33,21 @@ PANELS = ("x1", "ref", "e1", "e1_steady", "u", "V")
 WIDTH, HEIGHT = 420, 250
 CURRENT, PREVIOUS = "#1f5fbf", "#9a9a9a"
 BASELINE_COLORS = dict(zip(BASELINES, [Category10_10[i] for i in (1, 2, 3, 4, 6)]))
+
+
+#: BokehJS (3.x) rewrites the style sheet that places each renderer of a plot on every paint, even
+#: with the same text, and each rewrite makes the browser recompute the page's styles when the
+#: next renderer reads one: a redraw of the plots then costs a style pass per renderer. This
+#: leaves a sheet alone when its text is the same (and does nothing on a BokehJS without it).
+_SAME_CSS_JS = """
+const dom = Bokeh.require("core/dom");
+const proto = dom && dom.InlineStyleSheet ? dom.InlineStyleSheet.prototype : null;
+if (proto != null && typeof proto._update === "function" && !proto._af_same_css) {
+    const update = proto._update;
+    proto._update = function (css) { if (this.el.textContent !== css) update.call(this, css); };
+    proto._af_same_css = true;
+}
+"""
 
 
 def _empty():
@@ -55,6 +71,19 @@ def set_data(src: ColumnDataSource, data: dict) -> None:
     if old.keys() == data.keys() and all(_same(old[k], data[k]) for k in data):
         return
     src.data = data
+
+
+def _round_range(lo: float, hi: float, decades: bool = False) -> tuple[float, float]:
+    """Bounds that hold [lo, hi] with a margin, on a multiple of a 1-2-2.5-5 step (of whole
+    numbers with ``decades``: the exponents of a log axis)."""
+    span = hi - lo if hi > lo else max(abs(lo) * 0.2, 1e-12)
+    lo, hi = lo - 0.04 * span, hi + 0.04 * span
+    if decades:
+        return float(math.floor(lo)), float(max(math.ceil(hi), math.floor(lo) + 1))
+    raw = (hi - lo) / 8
+    mag = 10.0 ** math.floor(math.log10(raw))
+    step = next(m * mag for m in (1, 2, 2.5, 5, 10) if m * mag >= raw * (1 - 1e-9))
+    return float(f"{math.floor(lo / step) * step:.12g}"), float(f"{math.ceil(hi / step) * step:.12g}")
 
 
 def _same(a, b) -> bool:
@@ -232,17 +261,23 @@ class ControlWidgets:
             The text to show in the field or menu (added to the menu's options when it is not
             one); the slider follows it, clamped to its range, and the template menu is reset.
         """
+        # each assignment, even of the value a property holds, costs a walk of Bokeh's machinery, and
+        # a page has dozens of controls: only what differs is assigned
         self._quiet = True
         try:
             if self.select is not None:
                 if text not in self.select.options:
                     self.select.options = [text] + [o for o in self.select.options if o != text]
-                self.select.value = text
+                if self.select.value != text:
+                    self.select.value = text
             else:
-                self.field.value = text
+                if self.field.value != text:
+                    self.field.value = text
                 if self.slider is not None:
-                    self.slider.value = self._slider_value(text, self.slider.start, self.slider.end)
-            if self.template is not None:
+                    v = self._slider_value(text, self.slider.start, self.slider.end)
+                    if self.slider.value != v:
+                        self.slider.value = v
+            if self.template is not None and self.template.value != "":
                 self.template.value = ""
         finally:
             self._quiet = False
@@ -255,8 +290,10 @@ class ControlWidgets:
         message : str or None
             The message (shown as plain text, in red); None or empty hides it.
         """
-        self.message.text = html.escape(message) if message else ""
-        self.message.visible = bool(message)
+        text = html.escape(message) if message else ""
+        if self.message.text != text or self.message.visible != bool(message):
+            self.message.text = text
+            self.message.visible = bool(message)
 
 
 class AppView:
@@ -294,6 +331,7 @@ class AppView:
         self.previous = None
         self.last_key = None
         self._free_quiet = False
+        self._sets_key = None
         plant = base.built.plant
         self.units = list(plant.state_units)
         self.input_unit = plant.input_unit
@@ -395,7 +433,10 @@ class AppView:
             cur = fig.line("t", "y", source=self.src[("current", panel)], color=CURRENT, line_width=1.6,
                            legend_label="this run")
             fig.y_range = Range1d(-1.0, 1.0)  # set from this run's data: cheaper to draw than an automatic range
-            fig.min_border_left = 72  # room for any tick label, so that new labels do not lay the page out
+            # tick labels along the axis: their extent across it is one line whatever they read, so a
+            # new y range does not change the axis' width (which would lay out the whole page again)
+            fig.yaxis.major_label_orientation = "vertical"
+            fig.min_border_left = 50
             self.autoscale[panel] = (fig, ["ref"] if panel == "x1" else [])
             fig.add_tools(HoverTool(renderers=[cur], tooltips=[("t", "@t{0.000} s"), ("value", "@y{0.0000e}")]))
             fig.legend.location = "top_right"
@@ -412,14 +453,17 @@ class AppView:
         self.theta_mapper = LinearColorMapper(palette=list(reversed(RdBu11)), low=-1, high=1)
         self.theta_src = ColumnDataSource({"img": [], "x": [], "y": [], "dw": [], "dh": []}, name="theta-grid")
         self.theta_labels = ColumnDataSource({"x": [], "y": [], "text": [], "color": []})
-        self.fig_theta = figure(width=WIDTH, height=HEIGHT + 40, title=f"Theta-hat over the rule grid [{self.input_unit}]", tools="save,reset",
+        self.fig_theta = figure(width=WIDTH, height=HEIGHT + 70, title=f"Theta-hat over the rule grid [{self.input_unit}]", tools="save,reset",
                                 x_axis_label="e1 set", y_axis_label="e2 set", toolbar_location=None)
         self.fig_theta.image(image="img", x="x", y="y", dw="dw", dh="dh", color_mapper=self.theta_mapper,
                              source=self.theta_src)
         self.fig_theta.text("x", "y", text="text", source=self.theta_labels, text_align="center", text_baseline="middle",
                             text_font_size="8pt", color="color")
-        self.fig_theta.add_layout(ColorBar(color_mapper=self.theta_mapper, width=8, ticker=BasicTicker(desired_num_ticks=5),
-                                           title=f"[{self.input_unit}]"), "right")
+        # below the grid, horizontal: new tick labels of a new run's scale keep the bar's height, so a
+        # redraw does not lay out the page again (as a vertical bar's changing width would)
+        self.fig_theta.add_layout(ColorBar(color_mapper=self.theta_mapper, height=8, orientation="horizontal",
+                                           ticker=BasicTicker(desired_num_ticks=7), padding=2,
+                                           title=f"Theta-hat [{self.input_unit}]", title_standoff=2), "below")
         self.fig_theta.grid.visible = False
         self.theta_label = label(x=-0.45, x_units="data", y_units="data", background_fill_alpha=0.0, text_font_style="bold")
         self.fig_theta.add_layout(self.theta_label)
@@ -499,6 +543,7 @@ class AppView:
                        self.system_row)
         self.header.tags = [self.run_info]  # in the document (a bare source as a root stalls the page's loading)
         self.doc.add_root(row(self.tabs, right))
+        self.doc.js_on_event("document_ready", CustomJS(code=_SAME_CSS_JS))
         self.doc.title = f"adaptfuzz app: {exp.name}"
 
     # ------------------------------------------------------------------ edits and runs
@@ -543,7 +588,7 @@ class AppView:
     @staticmethod
     def _job(snapshot: Edits, chosen):
         try:
-            return "ok", run_experiment(snapshot, chosen)
+            return "ok", run_experiment(snapshot, chosen, points=2 * WIDTH)
         except AdaptfuzzError as exc:
             return "error", exc
         except Exception as exc:  # the page must survive anything a value can provoke
@@ -560,17 +605,19 @@ class AppView:
         t0 = time.perf_counter()
         self.doc.hold("combine")  # one message to the browser for the whole redraw
         try:
-            if kind == "error":
-                self._show_error(value)
-            else:
-                self._draw(value, snapshot)
+            with validate(False):  # the values are made here, of the right types: Bokeh's checks cost more than the draw
+                if kind == "error":
+                    self._show_error(value)
+                else:
+                    self._draw(value, snapshot)
+            ok = kind == "ok"
+            now = time.perf_counter()
+            # last in the message: the browser applies it after the data of this run
+            self.run_info.data = {"seq": [seq], "build_ms": [value.build_ms if ok else 0.0],
+                                  "core_ms": [value.sim_ms if ok else 0.0], "server_ms": [(now - t_req) * 1e3],
+                                  "draw_ms": [(now - t0) * 1e3], "superseded": [self.superseded]}
         finally:
             self.doc.unhold()
-        draw_ms = (time.perf_counter() - t0) * 1e3
-        ok = kind == "ok"
-        self.run_info.data = {"seq": [seq], "build_ms": [value.build_ms if ok else 0.0], "core_ms": [value.sim_ms if ok else 0.0],
-                              "server_ms": [(time.perf_counter() - t_req) * 1e3], "draw_ms": [draw_ms],
-                              "superseded": [self.superseded]}  # last: the browser sees it after the data of this run
 
     def _show_error(self, exc) -> None:
         msg = str(exc) if isinstance(exc, AdaptfuzzError) else f"internal error: {type(exc).__name__}: {exc}"
@@ -651,7 +698,12 @@ class AppView:
         self._draw_time()
 
     def _autoscale(self, curves) -> None:
-        """Each plot's y range spans this run (and the reference), with a margin."""
+        """Each plot's y range holds this run (and the reference) on round bounds.
+
+        A range is kept while the run fits in it and spans at least a third of it, so that a small
+        change of a control redraws the curves on the same axes (the previous run is compared on
+        them, and the plot's axes need no new layout in the page).
+        """
         for panel, (fig, extra) in self.autoscale.items():
             ys = [curves[p][1] for p in [panel, *extra]]
             y = np.concatenate(ys) if ys else np.zeros(0)
@@ -662,13 +714,14 @@ class AppView:
             if y.size == 0:
                 continue
             lo, hi = float(y.min()), float(y.max())
-            pad = 0.08 * (hi - lo) if hi > lo else max(abs(lo) * 0.1, 1e-12 if not log else 0.5)
-            lo, hi = lo - pad, hi + pad
-            if log:
-                lo, hi = 10 ** lo, 10 ** hi
             r = fig.y_range
-            if (r.start, r.end) != (lo, hi):
-                r.start, r.end, r.reset_start, r.reset_end = lo, hi, lo, hi
+            now = (math.log10(r.start), math.log10(r.end)) if log and r.start > 0 and r.end > 0 else (r.start, r.end)
+            if now[0] <= lo and hi <= now[1] and (hi - lo) * 3 >= now[1] - now[0] and now[1] > now[0]:
+                continue
+            lo, hi = _round_range(lo, hi, decades=log)
+            if log:
+                lo, hi = 10.0 ** lo, 10.0 ** hi
+            r.start, r.end, r.reset_start, r.reset_end = lo, hi, lo, hi
 
     def _overlay_visibility(self) -> None:
         chosen = {self.baseline_box.labels[i] for i in self.baseline_box.active}
@@ -704,6 +757,15 @@ class AppView:
     def _draw_sets(self, run: Run) -> None:
         meta = run.result.meta
         fls, system = meta.get("fls"), meta.get("system")
+        # a grid partition is known by its repr (kind and breakpoints): sets that did not change are not
+        # computed and compared again (a fuzzy-system file's sets are, each run)
+        key = tuple(repr(p) for p in fls.partitions) if fls is not None else None
+        if key is None or key != self._sets_key:
+            self._sets_key = key
+            self._draw_membership(fls, system)
+        self._draw_theta_grid(run, fls, system)
+
+    def _draw_membership(self, fls, system) -> None:
         palette = Category10_10
         for f in self.fig_mf:
             f.visible = False
@@ -730,6 +792,8 @@ class AppView:
                 self.fig_mf[i].xaxis.axis_label = f"{_input_name(v.name, i)} [{unit}]"
                 self.fig_mf[i].title.text = f"sets of {v.name} ({system.name})"
                 self.fig_mf[i].visible = True
+
+    def _draw_theta_grid(self, run: Run, fls, system) -> None:
         grid = fls is not None and fls.n_inputs == 2
         self.fig_theta.visible = grid
         self.fig_theta_bars.visible = not grid and run.result.theta.shape[1] > 0
