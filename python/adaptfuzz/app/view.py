@@ -50,6 +50,30 @@ if (proto != null && typeof proto._update === "function" && !proto._af_same_css)
 """
 
 
+#: A y tick label of at most 8 characters, padded to 8: plain numbers for ticks of magnitude
+#: 0.01 .. 9999, else a mantissa and a power of ten shared by the axis (``-1.5e-3``).
+_TICK_JS = """
+const m = Math.max(...ticks.map(Math.abs));
+const step = ticks.length > 1 ? Math.abs(ticks[1] - ticks[0]) : (m || 1);
+const p = m > 0 ? Math.floor(Math.log10(m)) : 0;
+let text;
+if (tick == 0) {
+    text = "0";
+} else if (p >= -2 && p <= 3) {
+    text = tick.toFixed(Math.min(6, Math.max(0, -Math.floor(Math.log10(step) + 1e-9))));
+} else {
+    const s = Math.pow(10, p);
+    text = (tick / s).toFixed(Math.min(3, Math.max(0, -Math.floor(Math.log10(step / s) + 1e-9)))) + "e" + p;
+}
+return text.padStart(8);
+"""
+#: A log axis' tick label, ``1e-4``, padded to 6 characters.
+_LOG_TICK_JS = """
+const p = Math.log10(tick);
+return (Math.abs(p - Math.round(p)) < 1e-6 ? "1e" + Math.round(p) : tick.toExponential(0).replace("+", "")).padStart(6);
+"""
+
+
 def _empty():
     return {"t": np.zeros(0), "y": np.zeros(0)}
 
@@ -433,10 +457,12 @@ class AppView:
             cur = fig.line("t", "y", source=self.src[("current", panel)], color=CURRENT, line_width=1.6,
                            legend_label="this run")
             fig.y_range = Range1d(-1.0, 1.0)  # set from this run's data: cheaper to draw than an automatic range
-            # tick labels along the axis: their extent across it is one line whatever they read, so a
-            # new y range does not change the axis' width (which would lay out the whole page again)
-            fig.yaxis.major_label_orientation = "vertical"
-            fig.min_border_left = 50
+            # tick labels of a fixed number of characters in a monospace font: a new y range keeps the
+            # axis' width, which would otherwise lay out the whole page again
+            fig.yaxis.formatter = CustomJSTickFormatter(code=_LOG_TICK_JS if panel == "V" else _TICK_JS)
+            fig.yaxis.major_label_text_font = "monospace"
+            fig.yaxis.major_label_text_font_size = "8pt"
+            fig.min_border_left = 60
             self.autoscale[panel] = (fig, ["ref"] if panel == "x1" else [])
             fig.add_tools(HoverTool(renderers=[cur], tooltips=[("t", "@t{0.000} s"), ("value", "@y{0.0000e}")]))
             fig.legend.location = "top_right"
