@@ -20,7 +20,7 @@ from .view import AppView
 __all__ = ["serve", "make_server"]
 
 
-class DownloadHandler(RequestHandler):
+class _DownloadHandler(RequestHandler):
     """GET /download/experiment.toml?token=T (or trajectory.csv): the plotted run of tab T."""
 
     def initialize(self, views: dict):
@@ -77,7 +77,7 @@ def make_server(experiment: Experiment, port: int, executor: ThreadPoolExecutor)
     origins = [f"127.0.0.1:{port}", f"localhost:{port}"]
     try:
         return Server({"/": app}, address="127.0.0.1", port=port, allow_websocket_origin=origins,
-                      extra_patterns=[(r"/download/(experiment\.toml|trajectory\.csv)", DownloadHandler, {"views": views})])
+                      extra_patterns=[(r"/download/(experiment\.toml|trajectory\.csv)", _DownloadHandler, {"views": views})])
     except OSError as exc:
         if exc.errno == errno.EADDRINUSE:
             raise ConfigError("--port", f"127.0.0.1:{port} is in use; choose another port with --port N") from None

@@ -19,13 +19,12 @@ import numpy as np
 
 from ..config import Experiment
 from ..errors import AdaptfuzzError
-from ..metrics import KEYS as METRIC_KEYS
 from ..simulation import Result, simulate
 from ..studies.compare import MODEL_BASED, PRESETS
 from .controls import lookup, value_text
 
-__all__ = ["Edits", "Run", "run_experiment", "minmax_indices", "decimate", "experiment_toml", "trajectory_csv",
-           "verdict", "BASELINES", "baseline_experiment"]
+__all__ = ["Edits", "Run", "Traces", "run_experiment", "traces", "minmax_indices", "decimate", "experiment_toml",
+           "trajectory_csv", "verdict", "BASELINES", "DRAWN_POINTS", "baseline_experiment"]
 
 #: Points drawn per trace: the first and last sample and, per bucket, its smallest and largest;
 #: two per pixel column of a plot 420 pixels wide, so the drawn line covers the pixels the whole
@@ -341,7 +340,17 @@ def trajectory_csv(result: Result) -> str:
 
 @dataclass
 class Traces:
-    """The decimated curves of one run, by panel."""
+    """The decimated curves of one run, by panel, with its status and metrics (see `traces`).
+
+    Parameters
+    ----------
+    curves : dict of str to (numpy.ndarray, numpy.ndarray)
+        Panel name to the kept times (s) and values.
+    status : str
+        The run's status ("ok", or why it stopped).
+    metrics : dict of str to float
+        The run's metrics, as `adaptfuzz.Result.metrics`.
+    """
 
     curves: dict[str, tuple[np.ndarray, np.ndarray]]
     status: str

@@ -26,7 +26,10 @@ from bokeh.plotting import figure
 
 from ..errors import AdaptfuzzError, ConfigError
 from .controls import Control, controls_for, lookup, value_text
-from .session import BASELINES, METRIC_KEYS, Edits, Run, experiment_toml, run_experiment, trajectory_csv, verdict
+from ..metrics import KEYS as METRIC_KEYS
+from .session import BASELINES, Edits, Run, experiment_toml, run_experiment, trajectory_csv, verdict
+
+__all__ = ["AppView"]
 
 SET_LABELS_5 = ("NL", "NS", "Z", "PS", "PL")
 PANELS = ("x1", "ref", "e1", "e1_steady", "u", "V")
@@ -78,7 +81,7 @@ def _empty():
     return {"t": np.zeros(0), "y": np.zeros(0)}
 
 
-def set_data(src: ColumnDataSource, data: dict) -> None:
+def _set_data(src: ColumnDataSource, data: dict) -> None:
     """Replace a source's data unless it holds the same already.
 
     Every assignment of ``data`` is sent to the browser and redrawn there, so an unchanged curve
@@ -123,7 +126,7 @@ def _input_name(name: str, i: int) -> str:
     return name if name == f"e{i + 1}" else f"{name} = e{i + 1}"
 
 
-def label(**kw) -> Label:
+def _label(**kw) -> Label:
     """A text in a plot's lower-left corner, on a translucent white box.
 
     Changing its text repaints the plot only (a title's change would lay the page out again).
@@ -145,7 +148,7 @@ def label(**kw) -> Label:
     return Label(**opts)
 
 
-def css(name: str) -> list[str]:
+def _css(name: str) -> list[str]:
     """The CSS classes a widget carries in the page, for tests and styling.
 
     Parameters
@@ -161,8 +164,8 @@ def css(name: str) -> list[str]:
 
     Examples
     --------
-    >>> from adaptfuzz.app.view import css
-    >>> css("controller.design.poles")
+    >>> from adaptfuzz.app.view import _css
+    >>> _css("controller.design.poles")
     ['af-controller-design-poles']
     """
     return ["af-" + "".join(c if c.isalnum() else "-" for c in name)]
@@ -176,7 +179,7 @@ def _fmt(v) -> str:
     return f"{v:.4g}"
 
 
-class ControlWidgets:
+class _ControlWidgets:
     """The widgets of one control: a title, a slider and/or a field, and its message.
 
     A "choice" is a menu; any other kind a field, with a slider beside it when the control has
@@ -200,7 +203,7 @@ class ControlWidgets:
                          + f" <span style='color:#777'>{html.escape(ctl.key)}"
                          + (f", {ctl.low:g} .. {ctl.high:g}" + (" log" if ctl.log else "") if ctl.low is not None else "")
                          + "</span>", width=360, margin=(6, 5, 0, 5))
-        self.message = Div(text="", visible=False, width=360, name=f"message:{ctl.key}", css_classes=css("message-" + ctl.key),
+        self.message = Div(text="", visible=False, width=360, name=f"message:{ctl.key}", css_classes=_css("message-" + ctl.key),
                            styles={"color": "#b00020", "font-size": "12px"}, margin=(0, 5, 2, 5))
         self.slider = None
         self.select = None
@@ -215,14 +218,14 @@ class ControlWidgets:
                 opts.insert(0, text)
             if not text:
                 opts.insert(0, "")
-            self.select = Select(value=text, options=opts, width=240, name=ctl.key, css_classes=css(ctl.key))
+            self.select = Select(value=text, options=opts, width=240, name=ctl.key, css_classes=_css(ctl.key))
             self.select.on_change("value", lambda a, o, n: self._changed(n))
             widgets.append(self.select)
         else:
             wide = ctl.kind in ("list", "table")
             self.field = TextInput(value=text, width=360 if wide else 120, name=ctl.key,
                                    placeholder=ctl.extra.get("placeholder", "default") if not text else "",
-                                   css_classes=css(ctl.key))
+                                   css_classes=_css(ctl.key))
             self.field.on_change("value", lambda a, o, n: self._changed(n))
             if ctl.low is not None and ctl.high is not None and ctl.kind in ("number", "integer"):
                 lo, hi = (math.log10(ctl.low), math.log10(ctl.high)) if ctl.log else (ctl.low, ctl.high)
@@ -382,10 +385,10 @@ class AppView:
                           styles={"color": "#b00020", "font-size": "13px"})
 
         # controls, by group
-        self.controls: dict[str, ControlWidgets] = {}
+        self.controls: dict[str, _ControlWidgets] = {}
         groups: dict[str, list] = {}
         for ctl in controls_for(exp.config, self.units, self.input_unit):
-            w = ControlWidgets(ctl, value_text(lookup(exp.config, ctl.key)), self._on_text)
+            w = _ControlWidgets(ctl, value_text(lookup(exp.config, ctl.key)), self._on_text)
             self.controls[ctl.key] = w
             groups.setdefault(ctl.group, []).append(w.layout)
         self.free = TextAreaInput(value="", rows=6, width=360, name="free",
@@ -402,12 +405,12 @@ class AppView:
         self.show_prev = Checkbox(label="overlay the previous run (grey)", active=True, name="show_previous")
         self.pin_prev = Checkbox(label="keep it (pin as reference)", active=False, name="pin_previous")
         self.baseline_box = CheckboxGroup(labels=list(BASELINES), active=[], inline=True, name="baselines",
-                                          css_classes=css("baselines"))
+                                          css_classes=_css("baselines"))
         self.show_prev.on_change("active", lambda a, o, n: self._overlay_visibility())
         self.baseline_box.on_change("active", lambda a, o, n: self.request())
         self.dl_toml = Button(label="⤓ settings (.toml)", width=160, name="download_toml", button_type="primary",
-                              css_classes=css("download-toml"))
-        self.dl_csv = Button(label="⤓ trajectory (.csv)", width=160, name="download_csv", css_classes=css("download-csv"))
+                              css_classes=_css("download-toml"))
+        self.dl_csv = Button(label="⤓ trajectory (.csv)", width=160, name="download_csv", css_classes=_css("download-csv"))
         js = ("const a = document.createElement('a'); a.href = 'download/' + file + '?token=' + token; "
               "a.download = ''; document.body.appendChild(a); a.click(); a.remove();")
         self.dl_toml.js_on_click(CustomJS(args={"token": self.token, "file": "experiment.toml"}, code=js))
@@ -435,7 +438,7 @@ class AppView:
         self.fig_e.add_layout(self.steady_box)
         self.fig_e.add_layout(Label(x=exp.built.steady_from, y=4, y_units="screen", text=" steady window", text_font_size="8pt",
                                     text_color="green"))
-        self.steady_label = label()
+        self.steady_label = _label()
         self.fig_es.add_layout(self.steady_label)
         self.time_span = Span(location=float(exp.built.settings.t_end), dimension="height", line_color="#d62728", line_dash="dotted", line_width=1)
         self.overlays = []
@@ -491,7 +494,7 @@ class AppView:
                                            ticker=BasicTicker(desired_num_ticks=7), padding=2,
                                            title=f"Theta-hat [{self.input_unit}]", title_standoff=2), "below")
         self.fig_theta.grid.visible = False
-        self.theta_label = label(x=-0.45, x_units="data", y_units="data", background_fill_alpha=0.0, text_font_style="bold")
+        self.theta_label = _label(x=-0.45, x_units="data", y_units="data", background_fill_alpha=0.0, text_font_style="bold")
         self.fig_theta.add_layout(self.theta_label)
         self.theta_xticks, self.theta_yticks = FixedTicker(ticks=[]), FixedTicker(ticks=[])
         self.fig_theta.xaxis.ticker = self.theta_xticks
@@ -499,7 +502,7 @@ class AppView:
         self.theta_bars = ColumnDataSource({"rule": [], "theta": []}, name="theta-bars")
         self.fig_theta_bars = figure(width=WIDTH, height=HEIGHT + 40, title="Theta-hat per rule", tools="save,reset",
                                      x_axis_label="rule", y_axis_label=f"Theta-hat [{self.input_unit}]", visible=False)
-        self.theta_bars_label = label()
+        self.theta_bars_label = _label()
         self.fig_theta_bars.add_layout(self.theta_bars_label)
         self.fig_theta_bars.vbar(x="rule", top="theta", width=0.8, source=self.theta_bars, color=CURRENT)
         self.time = Slider(start=0.0, end=float(exp.built.settings.t_end), value=float(exp.built.settings.t_end), step=0.01,
@@ -530,7 +533,7 @@ class AppView:
         self.fig_surface.image(image="img", x="x", y="y", dw="dw", dh="dh", color_mapper=self.surface_mapper,
                                source=self.surface_src)
         self.surface_dot = ColumnDataSource({"x": [], "y": []})
-        self.surface_label = label()
+        self.surface_label = _label()
         self.fig_surface.add_layout(self.surface_label)
         self.fig_surface.scatter("x", "y", source=self.surface_dot, size=9, color="red", line_color="white")
         self.fig_surface.add_layout(ColorBar(color_mapper=self.surface_mapper, width=8, title=f"[{self.input_unit}]"), "right")
@@ -550,7 +553,7 @@ class AppView:
         self.metrics = DataTable(source=self.metrics_src, columns=cols, width=sum(c.width for c in cols) + 4,
                                  height=25 * (len(METRIC_KEYS) + 3) + 4,
                                  index_position=None, sortable=False, reorderable=False, name="metrics",
-                                 css_classes=css("metrics"))
+                                 css_classes=_css("metrics"))
         # new data of the same length leave the table's row indices as they were, so BokehJS does not
         # redraw its rows; its grid is told to, which costs far less than re-rendering the table
         self.metrics_src.js_on_change("data", CustomJS(args={"table": self.metrics}, code=(
@@ -683,15 +686,15 @@ class AppView:
         cur = run.traces.curves
         for p in PANELS:
             t, y = cur[p]
-            set_data(self.src[("current", p)], {"t": t, "y": y})
+            _set_data(self.src[("current", p)], {"t": t, "y": y})
         for p in PANELS:
-            set_data(self.src[("previous", p)], {"t": self.previous.curves[p][0], "y": self.previous.curves[p][1]}
+            _set_data(self.src[("previous", p)], {"t": self.previous.curves[p][0], "y": self.previous.curves[p][1]}
                      if self.previous is not None else _empty())
         notes = []
         for name in BASELINES:
             tr = run.baselines.get(name)
             for p in PANELS:
-                set_data(self.src[(name, p)], {"t": tr.curves[p][0], "y": tr.curves[p][1]} if hasattr(tr, "curves") else _empty())
+                _set_data(self.src[(name, p)], {"t": tr.curves[p][0], "y": tr.curves[p][1]} if hasattr(tr, "curves") else _empty())
             if isinstance(tr, str):
                 notes.append(f"{name}: {html.escape(tr)}")
             elif tr is not None and tr.status != "ok":
@@ -778,7 +781,7 @@ class AppView:
                 data[n] = [tr.status] + [_fmt(tr.metrics.get(k)) for k in METRIC_KEYS] + [""]
             else:
                 data[n] = (["error"] if isinstance(tr, str) else [""]) + [""] * (len(METRIC_KEYS) + 1)
-        set_data(self.metrics_src, data)
+        _set_data(self.metrics_src, data)
 
     def _draw_sets(self, run: Run) -> None:
         meta = run.result.meta
@@ -801,7 +804,7 @@ class AppView:
                 pad = 0.25 * (bp[-1] - bp[0])
                 x = np.linspace(bp[0] - pad, bp[-1] + pad, 401)
                 labels = SET_LABELS_5 if len(p) == 5 else [f"A{j + 1}" for j in range(len(p))]
-                set_data(self.mf_src[i], {"xs": [x] * len(p), "ys": [np.asarray(p.membership(j, x)) for j in range(len(p))],
+                _set_data(self.mf_src[i], {"xs": [x] * len(p), "ys": [np.asarray(p.membership(j, x)) for j in range(len(p))],
                                           "label": list(labels), "color": [palette[j % 10] for j in range(len(p))]})
                 unit = self.units[i] if i < len(self.units) else ""
                 self.fig_mf[i].xaxis.axis_label = f"e{i + 1} [{unit}]"
@@ -812,7 +815,7 @@ class AppView:
                 lo, hi = v.range
                 x = np.linspace(lo, hi, 401)
                 terms = list(v.terms)
-                set_data(self.mf_src[i], {"xs": [x] * len(terms), "ys": [np.asarray(system.membership(v.name, t, x)) for t in terms],
+                _set_data(self.mf_src[i], {"xs": [x] * len(terms), "ys": [np.asarray(system.membership(v.name, t, x)) for t in terms],
                                           "label": terms, "color": [palette[j % 10] for j in range(len(terms))]})
                 unit = self.units[i] if i < len(self.units) else ""
                 self.fig_mf[i].xaxis.axis_label = f"{_input_name(v.name, i)} [{unit}]"
