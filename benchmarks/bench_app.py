@@ -21,6 +21,7 @@ the browser received over the websocket. Medians are printed with the machine's 
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import platform
 import socket
@@ -67,14 +68,16 @@ HOOK = """() => {
     window.af_change = async (gamma) => {
         const n = info.data.seq[0];
         let t_data = null;
+        let epoch_data = null;
         const got = new Promise(resolve => {
-            const on_data = () => { if (t_data === null) t_data = performance.now(); };
+            const on_data = () => { if (t_data === null) { t_data = performance.now(); epoch_data = Date.now(); } };
             e1.properties.data.change.connect(on_data);
             const on_info = () => { if (info.data.seq[0] > n) { resolve(); } };
             info.properties.data.change.connect(on_info);
         });
         window.af_paints = 0;
         const t0 = performance.now();
+        const epoch0 = Date.now();
         doc.get_model_by_name("controller.gamma").value = String(gamma);
         await got;
         const t_info = performance.now();
@@ -82,7 +85,9 @@ HOOK = """() => {
         const painted = window.af_paint > t0 ? window.af_paint : t_info;
         return {data: (t_data ?? t_info) - t0, info: t_info - t0, redrawn: Math.max(painted, t_info) - t0,
                 paints: window.af_paints, seq: info.data.seq[0], server_ms: info.data.server_ms[0],
-                build_ms: info.data.build_ms[0], core_ms: info.data.core_ms[0], draw_ms: info.data.draw_ms[0]};
+                build_ms: info.data.build_ms[0], core_ms: info.data.core_ms[0], draw_ms: info.data.draw_ms[0],
+                to_server: "requested" in info.data ? info.data.requested[0] - epoch0 : null,
+                to_page: "sent" in info.data ? (epoch_data ?? Date.now()) - info.data.sent[0] : null};
     };
     return views.length;
 }"""
@@ -166,8 +171,8 @@ def measure(experiment: str, changes: int) -> tuple[list[dict], int]:
 
 
 def summary(rows: list[dict]) -> dict:
-    med = {k: statistics.median(r[k] for r in rows) for k in ("redrawn", "data", "server_ms", "build_ms", "core_ms",
-                                                                 "draw_ms", "bytes", "paints", "TaskDuration", "ScriptDuration",
+    med = {k: statistics.median(r[k] if r[k] is not None else math.nan for r in rows) for k in ("redrawn", "data", "server_ms", "build_ms", "core_ms",
+                                                                 "draw_ms", "to_server", "to_page", "bytes", "paints", "TaskDuration", "ScriptDuration",
                                                                  "RecalcStyleDuration", "LayoutDuration")}
     med["min"] = min(r["redrawn"] for r in rows)
     med["max"] = max(r["redrawn"] for r in rows)
@@ -189,13 +194,15 @@ def main(argv=None) -> int:
     after = load()
     m = summary(rows)
     for r in rows:
-        print(f"  redrawn {r['redrawn']:6.0f} ms   data {r['data']:6.0f} ms   server {r['server_ms']:5.0f} ms "
+        print(f"  redrawn {r['redrawn']:6.0f} ms   data {r['data']:6.0f} ms   page->server {r['to_server']:4.0f} ms   "
+              f"server {r['server_ms']:5.0f} ms   server->page {r['to_page']:4.0f} ms "
               f"(build {r['build_ms']:.0f}, core {r['core_ms']:.0f}, draw {r['draw_ms']:.0f})   "
               f"{r['bytes'] / 1e3:6.1f} kB   {r['paints']} paints   page tasks {r['TaskDuration']:4.0f} ms "
               f"(script {r['ScriptDuration']:.0f}, style {r['RecalcStyleDuration']:.0f}, layout {r['LayoutDuration']:.0f})")
     line = (f"{args.experiment}: change of gamma -> redrawn plots: median {m['redrawn']:.0f} ms over {len(rows)} changes "
             f"(min {m['min']:.0f}, max {m['max']:.0f}); data in the page {m['data']:.0f} ms; server {m['server_ms']:.0f} ms "
-            f"(build {m['build_ms']:.1f}, core {m['core_ms']:.1f}, draw {m['draw_ms']:.1f}); "
+            f"(build {m['build_ms']:.1f}, core {m['core_ms']:.1f}, draw {m['draw_ms']:.1f}); page -> server {m['to_server']:.0f} ms, "
+            f"server -> page {m['to_page']:.0f} ms; "
             f"{m['bytes'] / 1e3:.1f} kB received; page main thread {m['TaskDuration']:.0f} ms (script "
             f"{m['ScriptDuration']:.0f}, style {m['RecalcStyleDuration']:.0f}, layout {m['LayoutDuration']:.0f}); load average {before} before, {after} after")
     print(line)
@@ -216,7 +223,9 @@ change to the end of the last plot's repaint with the new run ({plots} plots wat
 |---|---|---|
 | change -> plots redrawn | {m['redrawn']:.0f} ms | min {m['min']:.0f}, max {m['max']:.0f} |
 | change -> new curves in the page | {m['data']:.0f} ms |  |
-| server: request -> redraw sent | {m['server_ms']:.0f} ms | of which build {m['build_ms']:.1f}, core {m['core_ms']:.1f}, draw {m['draw_ms']:.1f} |
+| page -> server: the change arrives | {m['to_server']:.0f} ms | clock times, ms resolution |
+| server: request -> redraw ready to send | {m['server_ms']:.0f} ms | of which build {m['build_ms']:.1f}, core {m['core_ms']:.1f}, draw {m['draw_ms']:.1f} |
+| server -> page: the redraw sent, received and applied | {m['to_page']:.0f} ms | up to the new curves' change event |
 | received by the browser per change | {m['bytes'] / 1e3:.1f} kB | websocket frames |
 | plots repainted per change | {m['paints']:.0f} |  |
 | the page's main thread busy per change | {m['TaskDuration']:.0f} ms | script {m['ScriptDuration']:.0f}, style {m['RecalcStyleDuration']:.0f}, layout {m['LayoutDuration']:.0f} (Chrome's Performance metrics) |

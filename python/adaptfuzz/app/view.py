@@ -379,8 +379,11 @@ class AppView:
         # a Div is laid out again on any change, so the verdict changes only with the verdict; the
         # run counter and timings live in a source that nothing draws (the browser test reads it)
         self.verdict = Div(text="running…", name="verdict", width=1200, height=28)
+        # requested and sent: the clock times (ms since the epoch) of the request and of the redraw
+        # ready to send, for timing the path from the page to the server and back
         self.run_info = ColumnDataSource({"seq": [0], "build_ms": [0.0], "core_ms": [0.0], "server_ms": [0.0],
-                                          "draw_ms": [0.0], "superseded": [0]}, name="run_info")
+                                          "draw_ms": [0.0], "superseded": [0], "requested": [0.0], "sent": [0.0]},
+                                         name="run_info")
         self.status = Div(text="", name="status", width=1200, visible=False,
                           styles={"color": "#b00020", "font-size": "13px"})
 
@@ -603,7 +606,7 @@ class AppView:
         chosen = [self.baseline_box.labels[i] for i in self.baseline_box.active]
         if self.pending is not None:
             self.superseded += 1
-        self.pending = (self.seq, snapshot, chosen, time.perf_counter())
+        self.pending = (self.seq, snapshot, chosen, (time.perf_counter(), time.time()))
         if not self.busy:
             self._launch()
 
@@ -643,7 +646,8 @@ class AppView:
             now = time.perf_counter()
             # last in the message: the browser applies it after the data of this run
             self.run_info.data = {"seq": [seq], "build_ms": [value.build_ms if ok else 0.0],
-                                  "core_ms": [value.sim_ms if ok else 0.0], "server_ms": [(now - t_req) * 1e3],
+                                  "core_ms": [value.sim_ms if ok else 0.0], "server_ms": [(now - t_req[0]) * 1e3],
+                                  "requested": [t_req[1] * 1e3], "sent": [(t_req[1] + now - t_req[0]) * 1e3],
                                   "draw_ms": [(now - t0) * 1e3], "superseded": [self.superseded]}
         finally:
             self.doc.unhold()
