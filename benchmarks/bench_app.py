@@ -194,6 +194,7 @@ def main(argv=None) -> int:
     after = load()
     m = summary(rows)
     for r in rows:
+        r.update({k: math.nan for k in ("to_server", "to_page") if r[k] is None})
         print(f"  redrawn {r['redrawn']:6.0f} ms   data {r['data']:6.0f} ms   page->server {r['to_server']:4.0f} ms   "
               f"server {r['server_ms']:5.0f} ms   server->page {r['to_page']:4.0f} ms "
               f"(build {r['build_ms']:.0f}, core {r['core_ms']:.0f}, draw {r['draw_ms']:.0f})   "
