@@ -8,7 +8,7 @@ It starts ``adaptfuzz app paper --no-browser`` on a free port, opens the page in
 the field does, N times, alternating between two values. For each change it records in the page,
 with ``performance.now()``:
 
-- data: when the new run's curves arrived (the change event of the drawn e1 source), and
+- data: when the new run's curves arrived (the change event of the source of this run's curves), and
 - redrawn: when the last plot that repainted after them finished its paint (every plot view's
   ``repaint`` is wrapped to note the time; two animation frames after the run's arrival, no
   paint is pending),
@@ -64,7 +64,7 @@ HOOK = """() => {
         v.repaint = () => { repaint(); window.af_paint = performance.now(); window.af_paints += 1; };
     }
     const info = doc.get_model_by_name("run_info");
-    const e1 = doc.get_model_by_name("current-e1");
+    const e1 = doc.get_model_by_name("runs");
     window.af_change = async (gamma) => {
         const n = info.data.seq[0];
         let t_data = null;

@@ -81,7 +81,11 @@ def type_into(pg, css_class: str, text: str) -> None:
 
 
 def drawn(pg, name: str) -> np.ndarray:
-    return np.asarray(pg.evaluate(f"Array.from({model(name)}.data.y)"), dtype=float)
+    """The drawn values of a curve, "RUN-PANEL" (its source's column RUN_PANEL_y, without the NaN padding)."""
+    run, panel = name.split("-", 1)
+    src = "runs" if run in ("current", "previous") else run
+    y = np.asarray(pg.evaluate(f"Array.from({model(src)}.data[{f'{run}_{panel}_y'!r}])"), dtype=float)
+    return y[np.isfinite(y)]
 
 
 def table(pg) -> dict:

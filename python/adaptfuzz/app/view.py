@@ -77,8 +77,24 @@ return (Math.abs(p - Math.round(p)) < 1e-6 ? "1e" + Math.round(p) : tick.toExpon
 """
 
 
-def _empty():
-    return {"t": np.zeros(0), "y": np.zeros(0)}
+def _columns(runs: dict) -> dict:
+    """Runs' curves as the columns of one source, ``{run}_{panel}_t`` and ``{run}_{panel}_y``,
+    padded with NaN (which draws nothing) to the longest; a run given as None gets NaN columns.
+
+    One assignment of a source is one message to the page: this run and the previous one share
+    a source, so that the page receives and paints their curves at once (with a message per
+    curve, it paints between them, and again).
+    """
+    n = max([len(t) for curves in runs.values() if curves is not None for t, _ in curves.values()], default=0)
+    out = {}
+    for run, curves in runs.items():
+        for p in PANELS:
+            t, y = curves[p] if curves is not None else ((), ())
+            for c, v in (("t", t), ("y", y)):
+                col = np.full(n, np.nan)
+                col[:len(v)] = v
+                out[f"{run}_{p}_{c}"] = col
+    return out
 
 
 def _set_data(src: ColumnDataSource, data: dict) -> None:
@@ -420,8 +436,11 @@ class AppView:
         self.dl_csv.js_on_click(CustomJS(args={"token": self.token, "file": "trajectory.csv"}, code=js))
 
         # time plots
-        self.src = {(run, p): ColumnDataSource(_empty(), name=f"{run}-{p}") for run in ["current", "previous", *BASELINES]
-                    for p in PANELS}
+        # this run and the previous one in one source, each baseline in its own: a pair of columns
+        # per run and panel
+        runs = ColumnDataSource(_columns({"current": None, "previous": None}), name="runs")
+        self.src = {"current": runs, "previous": runs} | {name: ColumnDataSource(_columns({name: None}), name=name)
+                                                          for name in BASELINES}
         tools = "xpan,xwheel_zoom,box_zoom,reset,save"
         t_end = float(exp.built.settings.t_end)
         self.fig_x = figure(width=WIDTH, height=HEIGHT, title=f"{self.x1_name} and reference", tools=tools,
@@ -451,16 +470,19 @@ class AppView:
             if panel != "e1_steady":
                 fig.add_layout(self.time_span)
             for name in BASELINES:
-                r = fig.line("t", "y", source=self.src[(name, panel)], color=BASELINE_COLORS[name], line_width=1.2,
+                r = fig.line(f"{name}_{panel}_t", f"{name}_{panel}_y", source=self.src[name], color=BASELINE_COLORS[name],
+                             line_width=1.2,
                              alpha=0.8, legend_label=name)
                 self.overlays.append((name, r))
-            r = fig.line("t", "y", source=self.src[("previous", panel)], color=PREVIOUS, line_width=1.3,
+            r = fig.line(f"previous_{panel}_t", f"previous_{panel}_y", source=self.src["previous"], color=PREVIOUS,
+                         line_width=1.3,
                          legend_label="previous run")
             self.overlays.append(("previous", r))
             if panel == "x1":
-                fig.line("t", "y", source=self.src[("current", "ref")], color="black", line_dash="dashed", line_width=1.2,
+                fig.line("current_ref_t", "current_ref_y", source=self.src["current"], color="black", line_dash="dashed", line_width=1.2,
                          legend_label="reference x1*")
-            cur = fig.line("t", "y", source=self.src[("current", panel)], color=CURRENT, line_width=1.6,
+            cur = fig.line(f"current_{panel}_t", f"current_{panel}_y", source=self.src["current"], color=CURRENT,
+                           line_width=1.6,
                            legend_label="this run")
             fig.y_range = Range1d(-1.0, 1.0)  # set from this run's data: cheaper to draw than an automatic range
             # tick labels of a fixed number of characters in a monospace font: a new y range keeps the
@@ -470,7 +492,8 @@ class AppView:
             fig.yaxis.major_label_text_font_size = "8pt"
             fig.min_border_left = 60
             self.autoscale[panel] = (fig, ["ref"] if panel == "x1" else [])
-            fig.add_tools(HoverTool(renderers=[cur], tooltips=[("t", "@t{0.000} s"), ("value", "@y{0.0000e}")]))
+            fig.add_tools(HoverTool(renderers=[cur], tooltips=[("t", f"@current_{panel}_t{{0.000}} s"),
+                                                               ("value", f"@current_{panel}_y{{0.0000e}}")]))
             fig.legend.location = "top_right"
             fig.legend.click_policy = "hide"
             fig.legend.label_text_font_size = "8pt"
@@ -688,17 +711,12 @@ class AppView:
         self.status.visible = False
 
         cur = run.traces.curves
-        for p in PANELS:
-            t, y = cur[p]
-            _set_data(self.src[("current", p)], {"t": t, "y": y})
-        for p in PANELS:
-            _set_data(self.src[("previous", p)], {"t": self.previous.curves[p][0], "y": self.previous.curves[p][1]}
-                     if self.previous is not None else _empty())
+        _set_data(self.src["current"], _columns({"current": cur,
+                                                 "previous": self.previous.curves if self.previous is not None else None}))
         notes = []
         for name in BASELINES:
             tr = run.baselines.get(name)
-            for p in PANELS:
-                _set_data(self.src[(name, p)], {"t": tr.curves[p][0], "y": tr.curves[p][1]} if hasattr(tr, "curves") else _empty())
+            _set_data(self.src[name], _columns({name: tr.curves if hasattr(tr, "curves") else None}))
             if isinstance(tr, str):
                 notes.append(f"{name}: {html.escape(tr)}")
             elif tr is not None and tr.status != "ok":
