@@ -64,7 +64,7 @@ HOOK = """() => {
         v.repaint = () => { repaint(); window.af_paint = performance.now(); window.af_paints += 1; };
     }
     const info = doc.get_model_by_name("run_info");
-    const e1 = doc.get_model_by_name("runs");
+    const e1 = doc.get_model_by_name("runs") ?? doc.get_model_by_name("current-e1");  // (one source per curve before)
     window.af_change = async (gamma) => {
         const n = info.data.seq[0];
         let t_data = null;
@@ -97,6 +97,16 @@ def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
+
+
+def cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
 
 
 def load() -> str:
@@ -212,7 +222,7 @@ def main(argv=None) -> int:
 
         text = f"""## The app: from a change of a control to the redrawn plots
 
-Machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()},
+Machine: {cpu_name()}, {os.cpu_count()} cores, Python {platform.python_version()},
 Bokeh {bokeh.__version__}, headless Chromium (software rendering). Date: {date.today()}. Load average (1, 5, 15 min)
 {before} before and {after} after the run.
 
