@@ -15,6 +15,7 @@ import traceback
 from functools import partial
 
 import numpy as np
+from bokeh.core.property.validation import validate
 from bokeh.layouts import column, row
 from bokeh.models import (BasicTicker, BoxAnnotation, Button, Checkbox, CheckboxGroup, ColorBar, ColumnDataSource,
                           CustomJS, CustomJSTickFormatter, DataTable, Div, FixedTicker, HoverTool, Label, LinearColorMapper,
@@ -25,7 +26,10 @@ from bokeh.plotting import figure
 
 from ..errors import AdaptfuzzError, ConfigError
 from .controls import Control, controls_for, lookup, value_text
-from .session import BASELINES, METRIC_KEYS, Edits, Run, experiment_toml, run_experiment, trajectory_csv, verdict
+from ..metrics import KEYS as METRIC_KEYS
+from .session import BASELINES, Edits, Run, experiment_toml, run_experiment, trajectory_csv, verdict
+
+__all__ = ["AppView"]
 
 SET_LABELS_5 = ("NL", "NS", "Z", "PS", "PL")
 PANELS = ("x1", "ref", "e1", "e1_steady", "u", "V")
@@ -34,11 +38,66 @@ CURRENT, PREVIOUS = "#1f5fbf", "#9a9a9a"
 BASELINE_COLORS = dict(zip(BASELINES, [Category10_10[i] for i in (1, 2, 3, 4, 6)]))
 
 
-def _empty():
-    return {"t": np.zeros(0), "y": np.zeros(0)}
+#: BokehJS (3.x) rewrites the style sheet that places each renderer of a plot on every paint, even
+#: with the same text, and each rewrite makes the browser recompute the page's styles when the
+#: next renderer reads one: a redraw of the plots then costs a style pass per renderer. This
+#: leaves a sheet alone when its text is the same (and does nothing on a BokehJS without it).
+_SAME_CSS_JS = """
+const dom = Bokeh.require("core/dom");
+const proto = dom && dom.InlineStyleSheet ? dom.InlineStyleSheet.prototype : null;
+if (proto != null && typeof proto._update === "function" && !proto._af_same_css) {
+    const update = proto._update;
+    proto._update = function (css) { if (this.el.textContent !== css) update.call(this, css); };
+    proto._af_same_css = true;
+}
+"""
 
 
-def set_data(src: ColumnDataSource, data: dict) -> None:
+#: A y tick label of at most 8 characters, padded to 8: plain numbers for ticks of magnitude
+#: 0.01 .. 9999, else a mantissa and a power of ten shared by the axis (``-1.5e-3``).
+_TICK_JS = """
+const m = Math.max(...ticks.map(Math.abs));
+const step = ticks.length > 1 ? Math.abs(ticks[1] - ticks[0]) : (m || 1);
+const p = m > 0 ? Math.floor(Math.log10(m)) : 0;
+let text;
+if (tick == 0) {
+    text = "0";
+} else if (p >= -2 && p <= 3) {
+    text = tick.toFixed(Math.min(6, Math.max(0, -Math.floor(Math.log10(step) + 1e-9))));
+} else {
+    const s = Math.pow(10, p);
+    text = (tick / s).toFixed(Math.min(3, Math.max(0, -Math.floor(Math.log10(step / s) + 1e-9)))) + "e" + p;
+}
+return text.padStart(8);
+"""
+#: A log axis' tick label, ``1e-4``, padded to 6 characters.
+_LOG_TICK_JS = """
+const p = Math.log10(tick);
+return (Math.abs(p - Math.round(p)) < 1e-6 ? "1e" + Math.round(p) : tick.toExponential(0).replace("+", "")).padStart(6);
+"""
+
+
+def _columns(runs: dict) -> dict:
+    """Runs' curves as the columns of one source, ``{run}_{panel}_t`` and ``{run}_{panel}_y``,
+    padded with NaN (which draws nothing) to the longest; a run given as None gets NaN columns.
+
+    One assignment of a source is one message to the page: this run and the previous one share
+    a source, so that the page receives and paints their curves at once (with a message per
+    curve, it paints between them, and again).
+    """
+    n = max([len(t) for curves in runs.values() if curves is not None for t, _ in curves.values()], default=0)
+    out = {}
+    for run, curves in runs.items():
+        for p in PANELS:
+            t, y = curves[p] if curves is not None else ((), ())
+            for c, v in (("t", t), ("y", y)):
+                col = np.full(n, np.nan)
+                col[:len(v)] = v
+                out[f"{run}_{p}_{c}"] = col
+    return out
+
+
+def _set_data(src: ColumnDataSource, data: dict) -> None:
     """Replace a source's data unless it holds the same already.
 
     Every assignment of ``data`` is sent to the browser and redrawn there, so an unchanged curve
@@ -57,6 +116,19 @@ def set_data(src: ColumnDataSource, data: dict) -> None:
     src.data = data
 
 
+def _round_range(lo: float, hi: float, decades: bool = False) -> tuple[float, float]:
+    """Bounds that hold [lo, hi] with a margin, on a multiple of a 1-2-2.5-5 step (of whole
+    numbers with ``decades``: the exponents of a log axis)."""
+    span = hi - lo if hi > lo else max(abs(lo) * 0.2, 1e-12)
+    lo, hi = lo - 0.04 * span, hi + 0.04 * span
+    if decades:
+        return float(math.floor(lo)), float(max(math.ceil(hi), math.floor(lo) + 1))
+    raw = (hi - lo) / 8
+    mag = 10.0 ** math.floor(math.log10(raw))
+    step = next(m * mag for m in (1, 2, 2.5, 5, 10) if m * mag >= raw * (1 - 1e-9))
+    return float(f"{math.floor(lo / step) * step:.12g}"), float(f"{math.ceil(hi / step) * step:.12g}")
+
+
 def _same(a, b) -> bool:
     try:
         a, b = np.asarray(a), np.asarray(b)
@@ -70,7 +142,7 @@ def _input_name(name: str, i: int) -> str:
     return name if name == f"e{i + 1}" else f"{name} = e{i + 1}"
 
 
-def label(**kw) -> Label:
+def _label(**kw) -> Label:
     """A text in a plot's lower-left corner, on a translucent white box.
 
     Changing its text repaints the plot only (a title's change would lay the page out again).
@@ -92,7 +164,7 @@ def label(**kw) -> Label:
     return Label(**opts)
 
 
-def css(name: str) -> list[str]:
+def _css(name: str) -> list[str]:
     """The CSS classes a widget carries in the page, for tests and styling.
 
     Parameters
@@ -108,8 +180,8 @@ def css(name: str) -> list[str]:
 
     Examples
     --------
-    >>> from adaptfuzz.app.view import css
-    >>> css("controller.design.poles")
+    >>> from adaptfuzz.app.view import _css
+    >>> _css("controller.design.poles")
     ['af-controller-design-poles']
     """
     return ["af-" + "".join(c if c.isalnum() else "-" for c in name)]
@@ -123,7 +195,7 @@ def _fmt(v) -> str:
     return f"{v:.4g}"
 
 
-class ControlWidgets:
+class _ControlWidgets:
     """The widgets of one control: a title, a slider and/or a field, and its message.
 
     A "choice" is a menu; any other kind a field, with a slider beside it when the control has
@@ -147,7 +219,7 @@ class ControlWidgets:
                          + f" <span style='color:#777'>{html.escape(ctl.key)}"
                          + (f", {ctl.low:g} .. {ctl.high:g}" + (" log" if ctl.log else "") if ctl.low is not None else "")
                          + "</span>", width=360, margin=(6, 5, 0, 5))
-        self.message = Div(text="", visible=False, width=360, name=f"message:{ctl.key}", css_classes=css("message-" + ctl.key),
+        self.message = Div(text="", visible=False, width=360, name=f"message:{ctl.key}", css_classes=_css("message-" + ctl.key),
                            styles={"color": "#b00020", "font-size": "12px"}, margin=(0, 5, 2, 5))
         self.slider = None
         self.select = None
@@ -162,14 +234,14 @@ class ControlWidgets:
                 opts.insert(0, text)
             if not text:
                 opts.insert(0, "")
-            self.select = Select(value=text, options=opts, width=240, name=ctl.key, css_classes=css(ctl.key))
+            self.select = Select(value=text, options=opts, width=240, name=ctl.key, css_classes=_css(ctl.key))
             self.select.on_change("value", lambda a, o, n: self._changed(n))
             widgets.append(self.select)
         else:
             wide = ctl.kind in ("list", "table")
             self.field = TextInput(value=text, width=360 if wide else 120, name=ctl.key,
                                    placeholder=ctl.extra.get("placeholder", "default") if not text else "",
-                                   css_classes=css(ctl.key))
+                                   css_classes=_css(ctl.key))
             self.field.on_change("value", lambda a, o, n: self._changed(n))
             if ctl.low is not None and ctl.high is not None and ctl.kind in ("number", "integer"):
                 lo, hi = (math.log10(ctl.low), math.log10(ctl.high)) if ctl.log else (ctl.low, ctl.high)
@@ -232,17 +304,23 @@ class ControlWidgets:
             The text to show in the field or menu (added to the menu's options when it is not
             one); the slider follows it, clamped to its range, and the template menu is reset.
         """
+        # each assignment, even of the value a property holds, costs a walk of Bokeh's machinery, and
+        # a page has dozens of controls: only what differs is assigned
         self._quiet = True
         try:
             if self.select is not None:
                 if text not in self.select.options:
                     self.select.options = [text] + [o for o in self.select.options if o != text]
-                self.select.value = text
+                if self.select.value != text:
+                    self.select.value = text
             else:
-                self.field.value = text
+                if self.field.value != text:
+                    self.field.value = text
                 if self.slider is not None:
-                    self.slider.value = self._slider_value(text, self.slider.start, self.slider.end)
-            if self.template is not None:
+                    v = self._slider_value(text, self.slider.start, self.slider.end)
+                    if self.slider.value != v:
+                        self.slider.value = v
+            if self.template is not None and self.template.value != "":
                 self.template.value = ""
         finally:
             self._quiet = False
@@ -255,8 +333,10 @@ class ControlWidgets:
         message : str or None
             The message (shown as plain text, in red); None or empty hides it.
         """
-        self.message.text = html.escape(message) if message else ""
-        self.message.visible = bool(message)
+        text = html.escape(message) if message else ""
+        if self.message.text != text or self.message.visible != bool(message):
+            self.message.text = text
+            self.message.visible = bool(message)
 
 
 class AppView:
@@ -294,6 +374,7 @@ class AppView:
         self.previous = None
         self.last_key = None
         self._free_quiet = False
+        self._sets_key = None
         plant = base.built.plant
         self.units = list(plant.state_units)
         self.input_unit = plant.input_unit
@@ -314,16 +395,19 @@ class AppView:
         # a Div is laid out again on any change, so the verdict changes only with the verdict; the
         # run counter and timings live in a source that nothing draws (the browser test reads it)
         self.verdict = Div(text="running…", name="verdict", width=1200, height=28)
+        # requested and sent: the clock times (ms since the epoch) of the request and of the redraw
+        # ready to send, for timing the path from the page to the server and back
         self.run_info = ColumnDataSource({"seq": [0], "build_ms": [0.0], "core_ms": [0.0], "server_ms": [0.0],
-                                          "draw_ms": [0.0], "superseded": [0]}, name="run_info")
+                                          "draw_ms": [0.0], "superseded": [0], "requested": [0.0], "sent": [0.0]},
+                                         name="run_info")
         self.status = Div(text="", name="status", width=1200, visible=False,
                           styles={"color": "#b00020", "font-size": "13px"})
 
         # controls, by group
-        self.controls: dict[str, ControlWidgets] = {}
+        self.controls: dict[str, _ControlWidgets] = {}
         groups: dict[str, list] = {}
         for ctl in controls_for(exp.config, self.units, self.input_unit):
-            w = ControlWidgets(ctl, value_text(lookup(exp.config, ctl.key)), self._on_text)
+            w = _ControlWidgets(ctl, value_text(lookup(exp.config, ctl.key)), self._on_text)
             self.controls[ctl.key] = w
             groups.setdefault(ctl.group, []).append(w.layout)
         self.free = TextAreaInput(value="", rows=6, width=360, name="free",
@@ -340,20 +424,23 @@ class AppView:
         self.show_prev = Checkbox(label="overlay the previous run (grey)", active=True, name="show_previous")
         self.pin_prev = Checkbox(label="keep it (pin as reference)", active=False, name="pin_previous")
         self.baseline_box = CheckboxGroup(labels=list(BASELINES), active=[], inline=True, name="baselines",
-                                          css_classes=css("baselines"))
+                                          css_classes=_css("baselines"))
         self.show_prev.on_change("active", lambda a, o, n: self._overlay_visibility())
         self.baseline_box.on_change("active", lambda a, o, n: self.request())
         self.dl_toml = Button(label="⤓ settings (.toml)", width=160, name="download_toml", button_type="primary",
-                              css_classes=css("download-toml"))
-        self.dl_csv = Button(label="⤓ trajectory (.csv)", width=160, name="download_csv", css_classes=css("download-csv"))
+                              css_classes=_css("download-toml"))
+        self.dl_csv = Button(label="⤓ trajectory (.csv)", width=160, name="download_csv", css_classes=_css("download-csv"))
         js = ("const a = document.createElement('a'); a.href = 'download/' + file + '?token=' + token; "
               "a.download = ''; document.body.appendChild(a); a.click(); a.remove();")
         self.dl_toml.js_on_click(CustomJS(args={"token": self.token, "file": "experiment.toml"}, code=js))
         self.dl_csv.js_on_click(CustomJS(args={"token": self.token, "file": "trajectory.csv"}, code=js))
 
         # time plots
-        self.src = {(run, p): ColumnDataSource(_empty(), name=f"{run}-{p}") for run in ["current", "previous", *BASELINES]
-                    for p in PANELS}
+        # this run and the previous one in one source, each baseline in its own: a pair of columns
+        # per run and panel
+        runs = ColumnDataSource(_columns({"current": None, "previous": None}), name="runs")
+        self.src = {"current": runs, "previous": runs} | {name: ColumnDataSource(_columns({name: None}), name=name)
+                                                          for name in BASELINES}
         tools = "xpan,xwheel_zoom,box_zoom,reset,save"
         t_end = float(exp.built.settings.t_end)
         self.fig_x = figure(width=WIDTH, height=HEIGHT, title=f"{self.x1_name} and reference", tools=tools,
@@ -373,7 +460,7 @@ class AppView:
         self.fig_e.add_layout(self.steady_box)
         self.fig_e.add_layout(Label(x=exp.built.steady_from, y=4, y_units="screen", text=" steady window", text_font_size="8pt",
                                     text_color="green"))
-        self.steady_label = label()
+        self.steady_label = _label()
         self.fig_es.add_layout(self.steady_label)
         self.time_span = Span(location=float(exp.built.settings.t_end), dimension="height", line_color="#d62728", line_dash="dotted", line_width=1)
         self.overlays = []
@@ -383,21 +470,30 @@ class AppView:
             if panel != "e1_steady":
                 fig.add_layout(self.time_span)
             for name in BASELINES:
-                r = fig.line("t", "y", source=self.src[(name, panel)], color=BASELINE_COLORS[name], line_width=1.2,
+                r = fig.line(f"{name}_{panel}_t", f"{name}_{panel}_y", source=self.src[name], color=BASELINE_COLORS[name],
+                             line_width=1.2,
                              alpha=0.8, legend_label=name)
                 self.overlays.append((name, r))
-            r = fig.line("t", "y", source=self.src[("previous", panel)], color=PREVIOUS, line_width=1.3,
+            r = fig.line(f"previous_{panel}_t", f"previous_{panel}_y", source=self.src["previous"], color=PREVIOUS,
+                         line_width=1.3,
                          legend_label="previous run")
             self.overlays.append(("previous", r))
             if panel == "x1":
-                fig.line("t", "y", source=self.src[("current", "ref")], color="black", line_dash="dashed", line_width=1.2,
+                fig.line("current_ref_t", "current_ref_y", source=self.src["current"], color="black", line_dash="dashed", line_width=1.2,
                          legend_label="reference x1*")
-            cur = fig.line("t", "y", source=self.src[("current", panel)], color=CURRENT, line_width=1.6,
+            cur = fig.line(f"current_{panel}_t", f"current_{panel}_y", source=self.src["current"], color=CURRENT,
+                           line_width=1.6,
                            legend_label="this run")
             fig.y_range = Range1d(-1.0, 1.0)  # set from this run's data: cheaper to draw than an automatic range
-            fig.min_border_left = 72  # room for any tick label, so that new labels do not lay the page out
+            # tick labels of a fixed number of characters in a monospace font: a new y range keeps the
+            # axis' width, which would otherwise lay out the whole page again
+            fig.yaxis.formatter = CustomJSTickFormatter(code=_LOG_TICK_JS if panel == "V" else _TICK_JS)
+            fig.yaxis.major_label_text_font = "monospace"
+            fig.yaxis.major_label_text_font_size = "8pt"
+            fig.min_border_left = 60
             self.autoscale[panel] = (fig, ["ref"] if panel == "x1" else [])
-            fig.add_tools(HoverTool(renderers=[cur], tooltips=[("t", "@t{0.000} s"), ("value", "@y{0.0000e}")]))
+            fig.add_tools(HoverTool(renderers=[cur], tooltips=[("t", f"@current_{panel}_t{{0.000}} s"),
+                                                               ("value", f"@current_{panel}_y{{0.0000e}}")]))
             fig.legend.location = "top_right"
             fig.legend.click_policy = "hide"
             fig.legend.label_text_font_size = "8pt"
@@ -412,16 +508,19 @@ class AppView:
         self.theta_mapper = LinearColorMapper(palette=list(reversed(RdBu11)), low=-1, high=1)
         self.theta_src = ColumnDataSource({"img": [], "x": [], "y": [], "dw": [], "dh": []}, name="theta-grid")
         self.theta_labels = ColumnDataSource({"x": [], "y": [], "text": [], "color": []})
-        self.fig_theta = figure(width=WIDTH, height=HEIGHT + 40, title=f"Theta-hat over the rule grid [{self.input_unit}]", tools="save,reset",
+        self.fig_theta = figure(width=WIDTH, height=HEIGHT + 70, title=f"Theta-hat over the rule grid [{self.input_unit}]", tools="save,reset",
                                 x_axis_label="e1 set", y_axis_label="e2 set", toolbar_location=None)
         self.fig_theta.image(image="img", x="x", y="y", dw="dw", dh="dh", color_mapper=self.theta_mapper,
                              source=self.theta_src)
         self.fig_theta.text("x", "y", text="text", source=self.theta_labels, text_align="center", text_baseline="middle",
                             text_font_size="8pt", color="color")
-        self.fig_theta.add_layout(ColorBar(color_mapper=self.theta_mapper, width=8, ticker=BasicTicker(desired_num_ticks=5),
-                                           title=f"[{self.input_unit}]"), "right")
+        # below the grid, horizontal: new tick labels of a new run's scale keep the bar's height, so a
+        # redraw does not lay out the page again (as a vertical bar's changing width would)
+        self.fig_theta.add_layout(ColorBar(color_mapper=self.theta_mapper, height=8, orientation="horizontal",
+                                           ticker=BasicTicker(desired_num_ticks=7), padding=2,
+                                           title=f"Theta-hat [{self.input_unit}]", title_standoff=2), "below")
         self.fig_theta.grid.visible = False
-        self.theta_label = label(x=-0.45, x_units="data", y_units="data", background_fill_alpha=0.0, text_font_style="bold")
+        self.theta_label = _label(x=-0.45, x_units="data", y_units="data", background_fill_alpha=0.0, text_font_style="bold")
         self.fig_theta.add_layout(self.theta_label)
         self.theta_xticks, self.theta_yticks = FixedTicker(ticks=[]), FixedTicker(ticks=[])
         self.fig_theta.xaxis.ticker = self.theta_xticks
@@ -429,7 +528,7 @@ class AppView:
         self.theta_bars = ColumnDataSource({"rule": [], "theta": []}, name="theta-bars")
         self.fig_theta_bars = figure(width=WIDTH, height=HEIGHT + 40, title="Theta-hat per rule", tools="save,reset",
                                      x_axis_label="rule", y_axis_label=f"Theta-hat [{self.input_unit}]", visible=False)
-        self.theta_bars_label = label()
+        self.theta_bars_label = _label()
         self.fig_theta_bars.add_layout(self.theta_bars_label)
         self.fig_theta_bars.vbar(x="rule", top="theta", width=0.8, source=self.theta_bars, color=CURRENT)
         self.time = Slider(start=0.0, end=float(exp.built.settings.t_end), value=float(exp.built.settings.t_end), step=0.01,
@@ -460,7 +559,7 @@ class AppView:
         self.fig_surface.image(image="img", x="x", y="y", dw="dw", dh="dh", color_mapper=self.surface_mapper,
                                source=self.surface_src)
         self.surface_dot = ColumnDataSource({"x": [], "y": []})
-        self.surface_label = label()
+        self.surface_label = _label()
         self.fig_surface.add_layout(self.surface_label)
         self.fig_surface.scatter("x", "y", source=self.surface_dot, size=9, color="red", line_color="white")
         self.fig_surface.add_layout(ColorBar(color_mapper=self.surface_mapper, width=8, title=f"[{self.input_unit}]"), "right")
@@ -480,7 +579,11 @@ class AppView:
         self.metrics = DataTable(source=self.metrics_src, columns=cols, width=sum(c.width for c in cols) + 4,
                                  height=25 * (len(METRIC_KEYS) + 3) + 4,
                                  index_position=None, sortable=False, reorderable=False, name="metrics",
-                                 css_classes=css("metrics"))
+                                 css_classes=_css("metrics"))
+        # new data of the same length leave the table's row indices as they were, so BokehJS does not
+        # redraw its rows; its grid is told to, which costs far less than re-rendering the table
+        self.metrics_src.js_on_change("data", CustomJS(args={"table": self.metrics}, code=(
+            "const view = Bokeh.index.find_one(table); if (view != null) view.updateGrid();")))
         self.metrics_note = Div(text="<b>metrics</b> (steady: t ≥ steady_from; lower is better for each; baselines when chosen)",
                                 width=sum(c.width for c in cols),
                                 styles={"color": "#555", "font-size": "11px"})
@@ -495,6 +598,7 @@ class AppView:
                        self.system_row)
         self.header.tags = [self.run_info]  # in the document (a bare source as a root stalls the page's loading)
         self.doc.add_root(row(self.tabs, right))
+        self.doc.js_on_event("document_ready", CustomJS(code=_SAME_CSS_JS))
         self.doc.title = f"adaptfuzz app: {exp.name}"
 
     # ------------------------------------------------------------------ edits and runs
@@ -525,7 +629,7 @@ class AppView:
         chosen = [self.baseline_box.labels[i] for i in self.baseline_box.active]
         if self.pending is not None:
             self.superseded += 1
-        self.pending = (self.seq, snapshot, chosen, time.perf_counter())
+        self.pending = (self.seq, snapshot, chosen, (time.perf_counter(), time.time()))
         if not self.busy:
             self._launch()
 
@@ -539,7 +643,7 @@ class AppView:
     @staticmethod
     def _job(snapshot: Edits, chosen):
         try:
-            return "ok", run_experiment(snapshot, chosen)
+            return "ok", run_experiment(snapshot, chosen, points=2 * WIDTH)
         except AdaptfuzzError as exc:
             return "error", exc
         except Exception as exc:  # the page must survive anything a value can provoke
@@ -556,17 +660,20 @@ class AppView:
         t0 = time.perf_counter()
         self.doc.hold("combine")  # one message to the browser for the whole redraw
         try:
-            if kind == "error":
-                self._show_error(value)
-            else:
-                self._draw(value, snapshot)
+            with validate(False):  # the values are made here, of the right types: Bokeh's checks cost more than the draw
+                if kind == "error":
+                    self._show_error(value)
+                else:
+                    self._draw(value, snapshot)
+            ok = kind == "ok"
+            now = time.perf_counter()
+            # last in the message: the browser applies it after the data of this run
+            self.run_info.data = {"seq": [seq], "build_ms": [value.build_ms if ok else 0.0],
+                                  "core_ms": [value.sim_ms if ok else 0.0], "server_ms": [(now - t_req[0]) * 1e3],
+                                  "requested": [t_req[1] * 1e3], "sent": [(t_req[1] + now - t_req[0]) * 1e3],
+                                  "draw_ms": [(now - t0) * 1e3], "superseded": [self.superseded]}
         finally:
             self.doc.unhold()
-        draw_ms = (time.perf_counter() - t0) * 1e3
-        ok = kind == "ok"
-        self.run_info.data = {"seq": [seq], "build_ms": [value.build_ms if ok else 0.0], "core_ms": [value.sim_ms if ok else 0.0],
-                              "server_ms": [(time.perf_counter() - t_req) * 1e3], "draw_ms": [draw_ms],
-                              "superseded": [self.superseded]}  # last: the browser sees it after the data of this run
 
     def _show_error(self, exc) -> None:
         msg = str(exc) if isinstance(exc, AdaptfuzzError) else f"internal error: {type(exc).__name__}: {exc}"
@@ -604,17 +711,12 @@ class AppView:
         self.status.visible = False
 
         cur = run.traces.curves
-        for p in PANELS:
-            t, y = cur[p]
-            set_data(self.src[("current", p)], {"t": t, "y": y})
-        for p in PANELS:
-            set_data(self.src[("previous", p)], {"t": self.previous.curves[p][0], "y": self.previous.curves[p][1]}
-                     if self.previous is not None else _empty())
+        _set_data(self.src["current"], _columns({"current": cur,
+                                                 "previous": self.previous.curves if self.previous is not None else None}))
         notes = []
         for name in BASELINES:
             tr = run.baselines.get(name)
-            for p in PANELS:
-                set_data(self.src[(name, p)], {"t": tr.curves[p][0], "y": tr.curves[p][1]} if hasattr(tr, "curves") else _empty())
+            _set_data(self.src[name], _columns({name: tr.curves if hasattr(tr, "curves") else None}))
             if isinstance(tr, str):
                 notes.append(f"{name}: {html.escape(tr)}")
             elif tr is not None and tr.status != "ok":
@@ -647,7 +749,12 @@ class AppView:
         self._draw_time()
 
     def _autoscale(self, curves) -> None:
-        """Each plot's y range spans this run (and the reference), with a margin."""
+        """Each plot's y range holds this run (and the reference) on round bounds.
+
+        A range is kept while the run fits in it and spans at least a third of it, so that a small
+        change of a control redraws the curves on the same axes (the previous run is compared on
+        them, and the plot's axes need no new layout in the page).
+        """
         for panel, (fig, extra) in self.autoscale.items():
             ys = [curves[p][1] for p in [panel, *extra]]
             y = np.concatenate(ys) if ys else np.zeros(0)
@@ -658,13 +765,14 @@ class AppView:
             if y.size == 0:
                 continue
             lo, hi = float(y.min()), float(y.max())
-            pad = 0.08 * (hi - lo) if hi > lo else max(abs(lo) * 0.1, 1e-12 if not log else 0.5)
-            lo, hi = lo - pad, hi + pad
-            if log:
-                lo, hi = 10 ** lo, 10 ** hi
             r = fig.y_range
-            if (r.start, r.end) != (lo, hi):
-                r.start, r.end, r.reset_start, r.reset_end = lo, hi, lo, hi
+            now = (math.log10(r.start), math.log10(r.end)) if log and r.start > 0 and r.end > 0 else (r.start, r.end)
+            if now[0] <= lo and hi <= now[1] and (hi - lo) * 3 >= now[1] - now[0] and now[1] > now[0]:
+                continue
+            lo, hi = _round_range(lo, hi, decades=log)
+            if log:
+                lo, hi = 10.0 ** lo, 10.0 ** hi
+            r.start, r.end, r.reset_start, r.reset_end = lo, hi, lo, hi
 
     def _overlay_visibility(self) -> None:
         chosen = {self.baseline_box.labels[i] for i in self.baseline_box.active}
@@ -695,14 +803,20 @@ class AppView:
                 data[n] = [tr.status] + [_fmt(tr.metrics.get(k)) for k in METRIC_KEYS] + [""]
             else:
                 data[n] = (["error"] if isinstance(tr, str) else [""]) + [""] * (len(METRIC_KEYS) + 1)
-        before = self.metrics_src.data
-        set_data(self.metrics_src, data)
-        if self.metrics_src.data is not before:  # the table redraws on a change of its own (not of same-length data)
-            self.metrics.tags = [self.seq]
+        _set_data(self.metrics_src, data)
 
     def _draw_sets(self, run: Run) -> None:
         meta = run.result.meta
         fls, system = meta.get("fls"), meta.get("system")
+        # a grid partition is known by its repr (kind and breakpoints): sets that did not change are not
+        # computed and compared again (a fuzzy-system file's sets are, each run)
+        key = tuple(repr(p) for p in fls.partitions) if fls is not None else None
+        if key is None or key != self._sets_key:
+            self._sets_key = key
+            self._draw_membership(fls, system)
+        self._draw_theta_grid(run, fls, system)
+
+    def _draw_membership(self, fls, system) -> None:
         palette = Category10_10
         for f in self.fig_mf:
             f.visible = False
@@ -712,7 +826,7 @@ class AppView:
                 pad = 0.25 * (bp[-1] - bp[0])
                 x = np.linspace(bp[0] - pad, bp[-1] + pad, 401)
                 labels = SET_LABELS_5 if len(p) == 5 else [f"A{j + 1}" for j in range(len(p))]
-                set_data(self.mf_src[i], {"xs": [x] * len(p), "ys": [np.asarray(p.membership(j, x)) for j in range(len(p))],
+                _set_data(self.mf_src[i], {"xs": [x] * len(p), "ys": [np.asarray(p.membership(j, x)) for j in range(len(p))],
                                           "label": list(labels), "color": [palette[j % 10] for j in range(len(p))]})
                 unit = self.units[i] if i < len(self.units) else ""
                 self.fig_mf[i].xaxis.axis_label = f"e{i + 1} [{unit}]"
@@ -723,12 +837,14 @@ class AppView:
                 lo, hi = v.range
                 x = np.linspace(lo, hi, 401)
                 terms = list(v.terms)
-                set_data(self.mf_src[i], {"xs": [x] * len(terms), "ys": [np.asarray(system.membership(v.name, t, x)) for t in terms],
+                _set_data(self.mf_src[i], {"xs": [x] * len(terms), "ys": [np.asarray(system.membership(v.name, t, x)) for t in terms],
                                           "label": terms, "color": [palette[j % 10] for j in range(len(terms))]})
                 unit = self.units[i] if i < len(self.units) else ""
                 self.fig_mf[i].xaxis.axis_label = f"{_input_name(v.name, i)} [{unit}]"
                 self.fig_mf[i].title.text = f"sets of {v.name} ({system.name})"
                 self.fig_mf[i].visible = True
+
+    def _draw_theta_grid(self, run: Run, fls, system) -> None:
         grid = fls is not None and fls.n_inputs == 2
         self.fig_theta.visible = grid
         self.fig_theta_bars.visible = not grid and run.result.theta.shape[1] > 0
