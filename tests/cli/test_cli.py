@@ -78,3 +78,22 @@ def test_unreadable_inputs_and_outputs_are_clean_errors(tmp_path, capsys):
     assert main(["run", "paper", "--out", str(blocker / "sub"), "--no-figures"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("adaptfuzz: error: ") and "Traceback" not in err
+
+
+def test_compare_by_default_runs_the_scenarios_that_apply_and_names_those_it_skips(tmp_path, capsys):
+    """The companion plant of theorem1 has no pole mass and no friction table: the default skips
+    those two scenarios and says why; naming one of them is an error naming the plant."""
+    out = tmp_path / "cmp"
+    assert main(["compare", "theorem1", "--controllers", "pid", "--out", str(out), "--no-figures",
+                 "--scenarios", "nominal,noise"]) == 0
+    capsys.readouterr()
+    from adaptfuzz.studies.compare import SCENARIOS, compare, inapplicable
+    from adaptfuzz.config import Experiment
+
+    exp = Experiment.load("theorem1").with_overrides({"simulation.t_end": 2.0, "metrics.steady_from": 1.0})
+    assert [sc for sc in SCENARIOS if inapplicable(exp, sc)] == ["mass+50%", "friction-x3"]
+    rows, _ = compare(exp, ["pid"])
+    assert [r["scenario"] for r in rows] == ["nominal", "noise", "saturation"]
+    assert main(["compare", "theorem1", "--controllers", "pid", "--out", str(out), "--no-figures",
+                 "--scenarios", "mass+50%"]) == 2
+    assert "scenario 'mass+50%' scales the pole mass mp" in capsys.readouterr().err

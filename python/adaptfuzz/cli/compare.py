@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ..config import ConfigError, Experiment
 from ..config.paths import folder
-from ..studies.compare import SCENARIOS, compare, write_figures, write_table
+from ..studies.compare import SCENARIOS, compare, inapplicable, write_figures, write_table
 
 __all__ = ["add_parser"]
 
@@ -15,8 +15,17 @@ def cmd_compare(args) -> int:
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
     if not controllers:
         raise ConfigError("--controllers", "needs at least one controller name")
-    scenarios = [s.strip() for s in args.scenarios.split(",")] if args.scenarios else list(SCENARIOS)
     exp = Experiment.load(args.experiment)
+    if args.scenarios:
+        scenarios = [s.strip() for s in args.scenarios.split(",")]
+    else:
+        scenarios = []
+        for sc in SCENARIOS:
+            missing = inapplicable(exp, sc)
+            if missing:
+                print(f"skipping scenario {sc!r}: it {missing}, which the plant of {exp.name!r} does not have")
+            else:
+                scenarios.append(sc)
     out = folder(Path(args.out) if args.out else Path("runs") / f"compare-{exp.name}", "--out")
     rows, results = compare(exp, controllers, scenarios)
     files = write_table(rows, out)
@@ -35,7 +44,7 @@ def add_parser(sub) -> None:
     c.add_argument("experiment", help="packaged name (e.g. paper, wang) or TOML path")
     c.add_argument("--controllers", required=True,
                    help="comma-separated: adaptive-fuzzy, hybrid, pid, lqr, sliding-mode, feedback-linearization, wang")
-    c.add_argument("--scenarios", help="comma-separated subset of " + ",".join(SCENARIOS).replace("%", "%%") + " (default: all)")
+    c.add_argument("--scenarios", help="comma-separated subset of " + ",".join(SCENARIOS).replace("%", "%%") + " (default: every one that applies to the plant)")
     c.add_argument("--out", help="output folder (default: runs/compare-NAME)")
     c.add_argument("--no-figures", action="store_true")
     c.set_defaults(func=cmd_compare)

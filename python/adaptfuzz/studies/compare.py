@@ -107,6 +107,32 @@ def _inapplicable(exp: Experiment, scenario: str, what: str) -> ConfigError:
                                       f"leave the scenario out{hint}", exp.source)
 
 
+def _friction_levels(plant: dict) -> list[tuple[str, str]]:
+    return [(k, lvl) for k in FRICTION_KEYS if isinstance(plant.get(k), dict) for lvl in ("fc", "fv", "fs") if lvl in plant[k]]
+
+
+def inapplicable(exp: Experiment, scenario: str) -> str | None:
+    """What a scenario perturbs that the experiment's plant does not have, if anything.
+
+    Parameters
+    ----------
+    exp : Experiment
+        The experiment compared.
+    scenario : str
+        One of `SCENARIOS`.
+
+    Returns
+    -------
+    str or None
+        None when the scenario applies; else what it scales ("scales the pole mass mp", ...).
+    """
+    if scenario == "mass+50%" and "mp" not in exp.built.plant.plant.arguments:
+        return "scales the pole mass mp"
+    if scenario == "friction-x3" and not _friction_levels(exp.config.get("plant", {})):
+        return f"scales the friction levels fc, fv, fs of a friction table ({', '.join(FRICTION_KEYS)})"
+    return None
+
+
 def scenario_config(exp: Experiment, scenario: str, controller: dict) -> dict:
     """The experiment's configuration for one scenario and controller table.
 
@@ -140,17 +166,15 @@ def scenario_config(exp: Experiment, scenario: str, controller: dict) -> dict:
         ctl["model"] = nominal_plant
     cfg["controller"] = ctl
     plant = cfg["plant"]
+    missing = inapplicable(exp, scenario)
+    if missing:
+        raise _inapplicable(exp, scenario, missing)
     if scenario == "nominal":
         pass
     elif scenario == "mass+50%":
-        if "mp" not in exp.built.plant.plant.arguments:
-            raise _inapplicable(exp, scenario, "scales the pole mass mp")
         plant["mp"] = 1.5 * _level(plant.get("mp", 0.1), "plant.mp", exp)
     elif scenario == "friction-x3":
-        scaled = [(k, lvl) for k in FRICTION_KEYS if isinstance(plant.get(k), dict) for lvl in ("fc", "fv", "fs") if lvl in plant[k]]
-        if not scaled:
-            raise _inapplicable(exp, scenario, f"scales the friction levels fc, fv, fs of a friction table ({', '.join(FRICTION_KEYS)})")
-        for k, lvl in scaled:
+        for k, lvl in _friction_levels(plant):
             plant[k][lvl] = 3.0 * _level(plant[k][lvl], f"plant.{k}.{lvl}", exp)
     elif scenario == "noise":
         std = [NOISE_STD.get(role, 0.0) for role in exp.built.plant.roles]
@@ -164,7 +188,7 @@ def scenario_config(exp: Experiment, scenario: str, controller: dict) -> dict:
     return cfg
 
 
-def compare(experiment: Experiment | str, controllers, scenarios=SCENARIOS):
+def compare(experiment: Experiment | str, controllers, scenarios=None):
     """Run every (scenario, controller) pair.
 
     Parameters
@@ -173,8 +197,9 @@ def compare(experiment: Experiment | str, controllers, scenarios=SCENARIOS):
         The experiment, or a packaged name or TOML path.
     controllers : iterable of str
         Controller types (`controller_table`).
-    scenarios : iterable of str, default SCENARIOS
-        The scenarios to run.
+    scenarios : iterable of str, optional
+        The scenarios to run; a named scenario that cannot perturb the plant is an error. Default:
+        every scenario of `SCENARIOS` that applies to the plant (`inapplicable`).
 
     Returns
     -------
@@ -198,6 +223,8 @@ def compare(experiment: Experiment | str, controllers, scenarios=SCENARIOS):
     from ..simulation import simulate
 
     exp = experiment if isinstance(experiment, Experiment) else Experiment.load(experiment)
+    if scenarios is None:
+        scenarios = [sc for sc in SCENARIOS if inapplicable(exp, sc) is None]
     rows, results = [], {}
     for sc in scenarios:
         for name in controllers:
