@@ -7,7 +7,9 @@
 
 use super::engine::{Engine, OutputSpec, Workspace};
 use crate::Error;
-use alloc::{format, string::String, vec, vec::Vec};
+use alloc::{format, string::String, vec::Vec};
+#[cfg(any(feature = "std", test))]
+use alloc::vec;
 
 /// The value of an output that no rule activated.
 #[derive(Clone, Copy, Debug, PartialEq)]
