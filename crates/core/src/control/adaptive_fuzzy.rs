@@ -104,6 +104,12 @@ impl AdaptiveFuzzyController {
     /// Steps 3-6 of Algorithm 1 on the error `e` the controller uses.
     #[inline]
     fn step_on(&mut self, e: &[f64], ts: f64) -> crate::Result<f64> {
+        if self.fls.is_bilinear() {
+            // the paper's case: the four firing rules in fixed-size arrays, no scratch
+            let (idx, w) = self.fls.bilinear(e)?;
+            let e1 = self.law.observe_with_error_energy(e);
+            return Ok(self.law.output_and_step_fixed(&idx, &w, e1, ts));
+        }
         let e1 = self.fire(e)?;
         Ok(self.law.output_and_step(&self.idx, &self.w, e1, ts))
     }

@@ -41,6 +41,22 @@ impl FilteredError {
         quad_form(&self.p, e)
     }
 
+    /// E1 = B^T P E and E^T P E together, unrolled for two errors (the second-order plants):
+    /// the same products and sums, in the same order, as [`e1`](Self::e1) and
+    /// [`energy`](Self::energy).
+    #[inline(always)]
+    pub fn e1_and_energy(&self, e: &[f64]) -> (f64, f64) {
+        if let ([w0, w1], [p00, p01, p10, p11], [x0, x1, ..]) = (self.weights.as_slice(), self.p.as_slice(), e) {
+            // a float sum starts from -0.0, which adds nothing to the first term
+            let e1 = w0 * x0 + w1 * x1;
+            let r0 = 0.0 + p00 * x0 + p01 * x1;
+            let r1 = 0.0 + p10 * x0 + p11 * x1;
+            let v = 0.0 + x0 * r0 + x1 * r1;
+            return (e1, v);
+        }
+        (self.e1(e), self.energy(e))
+    }
+
     pub fn p(&self) -> &[f64] {
         &self.p
     }
@@ -66,6 +82,10 @@ mod tests {
         let f = FilteredError::new(vec![22.6, 2.0, 2.0, 0.25], 2, 1.5).unwrap();
         assert!((f.e1(&[0.1, -0.3]) - 1.5 * (2.0 * 0.1 - 0.25 * 0.3)).abs() < 1e-15);
         assert!((f.energy(&[1.0, 0.0]) - 22.6).abs() < 1e-15);
+        for e in [[0.1, -0.3], [-0.0, 0.0], [0.0, -0.0], [1e-300, -7.5]] {
+            let (e1, v) = f.e1_and_energy(&e);
+            assert_eq!((e1.to_bits(), v.to_bits()), (f.e1(&e).to_bits(), f.energy(&e).to_bits()), "{e:?}");
+        }
         assert_eq!(FilteredError::new(vec![1.0, 0.0, 0.0, 1.0], 2, 0.0).unwrap_err().to_string(), "b_hat: must be nonzero");
         assert_eq!(FilteredError::new(vec![1.0, 2.0, 2.0, 1.0], 2, 1.0).unwrap_err().to_string(), "p: must be positive definite");
     }

@@ -123,8 +123,9 @@ impl AdaptiveLaw {
     /// both recorded.
     #[inline]
     pub fn observe_with_error_energy(&mut self, e: &[f64]) -> f64 {
-        let e1 = self.observe(e);
-        self.last_v = 0.5 * self.filter.energy(e);
+        let (e1, energy) = self.filter.e1_and_energy(e);
+        self.last_e1 = e1;
+        self.last_v = 0.5 * energy;
         e1
     }
 
@@ -247,6 +248,24 @@ impl AdaptiveLaw {
                 u += w * self.theta[l];
             }
             self.step(Regressor::Sparse { index, weight }, e1, ts);
+        }
+        u
+    }
+
+    /// [`output_and_step`](Self::output_and_step) for a fixed number of firing rules (the four
+    /// of a two-input grid): the same operations, unrolled.
+    #[inline(always)]
+    pub fn output_and_step_fixed<const N: usize>(&mut self, index: &[usize; N], weight: &[f64; N], e1: f64, ts: f64) -> f64 {
+        if !self.adaptation.is_pure() {
+            return self.output_and_step(index, weight, e1, ts);
+        }
+        let s = -e1 * ts;
+        let mut u = 0.0;
+        for c in 0..N {
+            let (l, w) = (index[c], weight[c]);
+            let th = self.theta[l];
+            u += w * th;
+            self.theta[l] = th + self.gamma[l] * w * s;
         }
         u
     }

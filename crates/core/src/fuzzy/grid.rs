@@ -78,6 +78,40 @@ impl GridFls {
         Ok(cell)
     }
 
+    /// The cells of a two-input system (the paper's case), without the general array.
+    #[inline(always)]
+    fn cells2(&self, x: &[f64]) -> crate::Result<[(usize, f64); 2]> {
+        let (p0, p1) = (&self.partitions[0], &self.partitions[1]);
+        if x[0].is_nan() {
+            return Err(Error::new("input", "input 0 is NaN"));
+        }
+        let c0 = p0.locate(x[0]);
+        if x[1].is_nan() {
+            return Err(Error::new("input", "input 1 is NaN"));
+        }
+        Ok([c0, p1.locate(x[1])])
+    }
+
+    /// Whether the system is the bilinear one (two inputs, algebraic product) that
+    /// [`bilinear`](Self::bilinear) evaluates.
+    #[inline]
+    pub fn is_bilinear(&self) -> bool {
+        self.partitions.len() == 2 && self.tnorm == TNorm::AlgebraicProduct
+    }
+
+    /// The four firing rules at `x` of a bilinear system ([`is_bilinear`](Self::is_bilinear)):
+    /// their indices and weights, as [`active`](Self::active) gives them (the same corners in
+    /// the same order, the same products), in fixed-size arrays.
+    #[inline(always)]
+    pub fn bilinear(&self, x: &[f64]) -> crate::Result<([usize; 4], [f64; 4])> {
+        debug_assert!(self.is_bilinear());
+        let [(i0, w0), (i1, w1)] = self.cells2(x)?;
+        let s0 = self.strides[0];
+        let base = i0 * s0 + i1;
+        let (a0, a1, b0, b1) = (1.0 - w0, w0, 1.0 - w1, w1);
+        Ok(([base, base + s0, base + 1, base + s0 + 1], [a0 * b0, a1 * b0, a0 * b1, a1 * b1]))
+    }
+
     /// The firing rules at `x`: writes 2^p rule indices and their normalised weights
     /// (Psi-hat entries, eq. 13) into `idx` and `w` (each at least [`n_active`](Self::n_active)
     /// long). Entries may repeat an index with weight 0 on a shoulder; all other regressor
@@ -86,9 +120,14 @@ impl GridFls {
     pub fn active(&self, x: &[f64], idx: &mut [usize], w: &mut [f64]) -> crate::Result<()> {
         let p = self.partitions.len();
         debug_assert!(x.len() >= p);
-        let cell = self.cells(x)?;
-        let corners = 1usize << p;
+        if self.is_bilinear() {
+            let (i, m) = self.bilinear(x)?;
+            idx[..4].copy_from_slice(&i);
+            w[..4].copy_from_slice(&m);
+            return Ok(());
+        }
         if p == 2 {
+            let cell = self.cells2(x)?;
             let ((i0, w0), (i1, w1)) = (cell[0], cell[1]);
             let s0 = self.strides[0];
             let base = i0 * s0 + i1;
@@ -98,19 +137,15 @@ impl GridFls {
             idx[3] = base + s0 + 1;
             let (a0, a1, b0, b1) = (1.0 - w0, w0, 1.0 - w1, w1);
             let m = [(a0, b0), (a1, b0), (a0, b1), (a1, b1)];
-            if self.tnorm == TNorm::AlgebraicProduct {
-                for c in 0..4 {
-                    w[c] = m[c].0 * m[c].1;
-                }
-                return Ok(());
-            }
             let mut total = 0.0;
             for c in 0..4 {
                 w[c] = self.tnorm.apply(m[c].0, m[c].1);
                 total += w[c];
             }
-            return self.normalise(&cell[..p], total, idx, w);
+            return self.normalise(&cell, total, idx, w);
         }
+        let cell = self.cells(x)?;
+        let corners = 1usize << p;
         if p == 3 && self.tnorm == TNorm::AlgebraicProduct {
             // 3 inputs (3rd-order plants, 125 rules with 5 sets): trilinear weights, unrolled in
             // the corner order of the general loop (bit k of the corner selects input k's upper set).
@@ -203,9 +238,9 @@ impl GridFls {
     /// Output Psi-hat^T Theta-hat (eq. 12) for consequents `theta` (length n_rules).
     #[inline]
     pub fn output(&self, x: &[f64], theta: &[f64]) -> crate::Result<f64> {
-        if self.partitions.len() == 2 && self.tnorm == TNorm::AlgebraicProduct {
+        if self.is_bilinear() {
             // the paper's case without scratch buffers: bilinear interpolation on the cell
-            let cell = self.cells(x)?;
+            let cell = self.cells2(x)?;
             let ((i0, w0), (i1, w1)) = (cell[0], cell[1]);
             let s0 = self.strides[0];
             let l = i0 * s0 + i1;
@@ -279,6 +314,19 @@ mod tests {
     }
     use alloc::vec;
     use proptest::prelude::*;
+
+    #[test]
+    fn bilinear_fast_path_matches_the_general_corner_loop() {
+        let g = paper();
+        for x in [[0.13, -0.7], [-0.6, 2.5], [0.0, 0.0], [0.49, -1.99], [0.5, 2.0], [-0.25, 1.0]] {
+            let (idx, w) = g.bilinear(&x).unwrap();
+            let (mut gi, mut gw) = ([0usize; 4], [0.0; 4]);
+            g.product_fallback(&g.cells(&x).unwrap()[..2], &mut gi, &mut gw).unwrap();
+            assert_eq!(idx, gi, "{x:?}");
+            assert_eq!(w.map(f64::to_bits), gw.map(f64::to_bits), "{x:?}");
+        }
+        assert_eq!(g.bilinear(&[f64::NAN, f64::NAN]).unwrap_err().to_string(), "input: input 0 is NaN");
+    }
 
     fn paper() -> GridFls {
         GridFls::new(
