@@ -102,7 +102,7 @@ impl AdaptiveFuzzyController {
     }
 
     /// Steps 3-6 of Algorithm 1 on the error `e` the controller uses.
-    #[inline]
+    #[inline(always)]
     fn step_on(&mut self, e: &[f64], ts: f64) -> crate::Result<f64> {
         if self.fls.is_bilinear() {
             // the paper's case: the four firing rules in fixed-size arrays, no scratch
@@ -132,6 +132,9 @@ impl Controller for AdaptiveFuzzyController {
     /// Algorithm 1, steps 3-6: u at the current Theta-hat (eq. 14), then the law's update.
     #[inline]
     fn step(&mut self, input: &StepInput<'_>, ts: f64) -> crate::Result<f64> {
+        if self.estimator.is_none() {
+            return self.step_on(input.e, ts);
+        }
         step_with_estimate(self, |c| &mut c.estimator, input.e, ts, Self::step_on)
     }
 

@@ -69,7 +69,7 @@ impl TriangularPartition {
     /// The cell of `x`: index `i` in 0..N-1 and the membership `w` of set `i + 1`; set `i` has
     /// membership `1 - w` and every other set 0. Inputs beyond the ends saturate on the
     /// shoulders (+inf gives the last set, -inf the first). `x` must not be NaN.
-    #[inline]
+    #[inline(always)]
     pub fn locate(&self, x: f64) -> (usize, f64) {
         let b = &self.breakpoints;
         let n = b.len();
