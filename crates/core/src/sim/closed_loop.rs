@@ -391,7 +391,8 @@ pub fn simulate(
     // periods until the next logged row, and logged rows until the next Theta-hat row (counters
     // rather than a remainder per period)
     let (mut to_log, mut to_theta) = (0usize, 0usize);
-    // (time, value) of the disturbance at the last RK4 stage (see `Period::run`)
+    // (time, value) of the disturbance at the last RK4 stage, reused when the next stage falls on
+    // the same instant to the bit (t_k + Ts and (k + 1) Ts often do): a signal is a function of t
     let mut d_end = (f64::NAN, 0.0);
 
     for k in 0..=n_steps {
@@ -448,9 +449,9 @@ pub fn simulate(
 
         // integrate over [t_k, t_k+1)
         let mut failed: Option<String> = None;
-        if continuous {
-            for s in 0..settings.substeps {
-                let t0 = t + s as f64 * h;
+        for s in 0..settings.substeps {
+            let t0 = t + s as f64 * h;
+            if continuous {
                 let res = (|| -> crate::Result<()> {
                     if s > 0 {
                         stage(&mut obs, t0, &z, &mut k1, controller, plant, disturbance, actuator.saturation)?;
@@ -467,17 +468,23 @@ pub fn simulate(
                     failed = Some(format!("controller: {err}"));
                     break;
                 }
-                rk4_update(&mut z, h, [&k1, &k2, &k3, &k4]);
-                controller.constrain(&mut z[nx..]);
+            } else {
+                let d0 = if t0.to_bits() == d_end.0.to_bits() { d_end.1 } else { disturbance.value(t0) };
+                plant.derivative(t0, &z, u, d0, &mut k1);
+                axpy(&mut zs, &z, 0.5 * h, &k1);
+                let dm = disturbance.value(t0 + 0.5 * h);
+                plant.derivative(t0 + 0.5 * h, &zs, u, dm, &mut k2);
+                axpy(&mut zs, &z, 0.5 * h, &k2);
+                plant.derivative(t0 + 0.5 * h, &zs, u, dm, &mut k3);
+                axpy(&mut zs, &z, h, &k3);
+                d_end = (t0 + h, disturbance.value(t0 + h));
+                plant.derivative(t0 + h, &zs, u, d_end.1, &mut k4);
             }
-        } else {
-            // u held over the period; the small states in fixed-size arrays
-            let period = Period { plant, disturbance, t, h, substeps: settings.substeps, u };
-            match nz {
-                2 => period.fixed::<2>(&mut z, &mut d_end),
-                3 => period.fixed::<3>(&mut z, &mut d_end),
-                4 => period.fixed::<4>(&mut z, &mut d_end),
-                _ => period.run(&mut z, [&mut k1, &mut k2, &mut k3, &mut k4, &mut zs], &mut d_end),
+            for (i, zi) in z.iter_mut().enumerate() {
+                *zi += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+            }
+            if continuous {
+                controller.constrain(&mut z[nx..]);
             }
         }
         if continuous && failed.is_none() {
@@ -577,58 +584,6 @@ fn measure(sensor: &Sensor, has_quant: bool, v: f64, i: usize) -> f64 {
         }
     }
     v
-}
-
-/// One sampled-data control period: `substeps` RK4 steps of h with the input u held.
-struct Period<'a> {
-    plant: &'a dyn Plant,
-    disturbance: &'a Signal,
-    t: f64,
-    h: f64,
-    substeps: usize,
-    u: f64,
-}
-
-impl Period<'_> {
-    /// The period on a state of `N` values, in arrays whose length the compiler knows.
-    #[inline(always)]
-    fn fixed<const N: usize>(&self, z: &mut [f64], d_end: &mut (f64, f64)) {
-        let mut zf = [0.0; N];
-        zf.copy_from_slice(z);
-        let [mut k1, mut k2, mut k3, mut k4, mut zs] = [[0.0; N]; 5];
-        self.run(&mut zf, [&mut k1, &mut k2, &mut k3, &mut k4, &mut zs], d_end);
-        z.copy_from_slice(&zf);
-    }
-
-    /// The period on `z` with the scratch k1 .. k4 and the stage state. `d_end` holds (time,
-    /// value) of the disturbance at the last RK4 stage, reused when the next stage falls on the
-    /// same instant to the bit (t_k + Ts and (k + 1) Ts often do): a signal is a function of t.
-    #[inline(always)]
-    fn run(&self, z: &mut [f64], [k1, k2, k3, k4, zs]: [&mut [f64]; 5], d_end: &mut (f64, f64)) {
-        let (plant, disturbance, h, u) = (self.plant, self.disturbance, self.h, self.u);
-        for s in 0..self.substeps {
-            let t0 = self.t + s as f64 * h;
-            let d0 = if t0.to_bits() == d_end.0.to_bits() { d_end.1 } else { disturbance.value(t0) };
-            plant.derivative(t0, z, u, d0, k1);
-            axpy(zs, z, 0.5 * h, k1);
-            let dm = disturbance.value(t0 + 0.5 * h);
-            plant.derivative(t0 + 0.5 * h, zs, u, dm, k2);
-            axpy(zs, z, 0.5 * h, k2);
-            plant.derivative(t0 + 0.5 * h, zs, u, dm, k3);
-            axpy(zs, z, h, k3);
-            *d_end = (t0 + h, disturbance.value(t0 + h));
-            plant.derivative(t0 + h, zs, u, d_end.1, k4);
-            rk4_update(z, h, [k1, k2, k3, k4]);
-        }
-    }
-}
-
-/// z += h / 6 (k1 + 2 (k2 + k3) + k4), the RK4 step from its four slopes.
-#[inline(always)]
-fn rk4_update(z: &mut [f64], h: f64, [k1, k2, k3, k4]: [&[f64]; 4]) {
-    for (i, zi) in z.iter_mut().enumerate() {
-        *zi += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-    }
 }
 
 #[inline(always)]
