@@ -16,9 +16,10 @@ from adaptfuzz.plotting import _figure
 def figures(monkeypatch):
     """The figures drawn, kept open instead of saved."""
     kept = []
-    monkeypatch.setattr(_figure, "save", lambda fig, path, dpi=110: kept.append(fig) or path)
+    # the modules first: one imported while _figure.save is replaced would keep the replacement
     for mod in ("experiment", "compare", "stability"):
         monkeypatch.setattr(f"adaptfuzz.plotting.{mod}.save", lambda fig, path, dpi=110: kept.append(fig) or path)
+    monkeypatch.setattr(_figure, "save", lambda fig, path, dpi=110: kept.append(fig) or path)
     return kept
 
 
@@ -33,7 +34,7 @@ def test_swing_up_fig6_labels_the_pole_and_wraps_its_angle(figures, tmp_path):
     assert "wrapped" in ax[0].lines[0].get_label()
     assert max(abs(v) for v in angle[-100:] if not math.isnan(v)) < 0.01   # upright on its reference 0, not near 2 pi
     assert [a.get_yscale() for a in ax[2:4]] == ["log", "log"]
-    assert [a.get_ylabel() for a in ax[2:4]] == ["$|e_1|$ [rad]", "$|e_2|$ [rad/s]"]
+    assert [a.get_ylabel() for a in ax[2:4]] == ["|e₁| [rad]", "|e₂| [rad/s]"]
     assert ax[4].get_ylabel() == "u [N]"
 
 
@@ -43,7 +44,7 @@ def test_overlays_show_the_saturation_and_units(figures, tmp_path):
     _, results = compare("paper", ["adaptive-fuzzy", "pid"], ["saturation"])
     write_figures(results, tmp_path)
     ax = figures[0].axes
-    assert ax[0].get_ylabel() == "tracking error $e_1$ [rad]" and ax[1].get_ylabel() == "applied input $u$ [N]"
+    assert ax[0].get_ylabel() == "tracking error e₁ [rad]" and ax[1].get_ylabel() == "applied input u [N]"
     texts = [t.get_text() for t in ax[1].texts]
     assert "actuator saturation ±10 N" in texts
     assert any("clipped at the limit" in t.get_text() for t in ax[1].get_legend().get_texts())
@@ -54,7 +55,7 @@ def test_theta_norm_panel_is_labelled(figures, tmp_path):
     from adaptfuzz.plotting.stability import lyapunov
 
     lyapunov(simulate("paper"), tmp_path / "l.png")
-    assert figures[0].axes[1].get_ylabel() == "||Θ̂|| [N]"
+    assert figures[0].axes[1].get_ylabel() == "||θ\u0302|| [N]"
 
 
 def test_a_log_axis_within_a_decade_is_labelled_along_its_length():
@@ -68,3 +69,32 @@ def test_a_log_axis_within_a_decade_is_labelled_along_its_length():
     labels = [t.get_text() for t in ax.get_yticklabels() if t.get_text()]
     inside = [v for v in ax.yaxis.get_majorticklocs() if 9.2e-4 <= v <= 1.6e-3]
     assert len(inside) >= 3 and max(inside) > 1.3e-3 and len(labels) >= 3
+
+
+@pytest.mark.parametrize("lo, hi, at_least", [(1e-8, 1.0, 4), (2e-3, 6e-3, 2), (9.2e-4, 1.6e-3, 2)])
+def test_a_log_axis_is_labelled_in_plain_text_without_minor_ticks(lo, hi, at_least):
+    fig, ax = _figure.subplots()
+    _figure.log_axis(ax)
+    ax.plot([0, 1], [lo, hi])
+    fig.canvas.draw()
+    inside = [v for v in ax.yaxis.get_majorticklocs() if lo <= v <= hi]
+    labels = [t.get_text() for t in ax.get_yticklabels() if lo <= t.get_position()[1] <= hi]
+    assert len(inside) >= at_least and all(labels) and not any("$" in t for t in labels)
+    assert len(ax.yaxis.get_minorticklocs()) == 0
+
+
+def test_log_tick_labels_read_as_powers_of_ten():
+    assert [_figure._power(v) for v in (1e-3, 1.0, 10.0, 2e-3, 5e4, 0.0)] == ["10⁻³", "10⁰", "10¹", "2×10⁻³", "5×10⁴", ""]
+    assert _figure.sub(12) == "₁₂" and _figure.sup(-4) == "⁻⁴"
+
+
+def test_a_runs_figures_need_no_mathtext(monkeypatch, tmp_path):
+    import matplotlib.mathtext
+    from adaptfuzz.plotting.experiment import write_run
+
+    def refuse(self, s, *args, **kwargs):
+        raise AssertionError(f"mathtext parsed {s!r}")
+
+    monkeypatch.setattr(matplotlib.mathtext.MathTextParser, "parse", refuse)
+    names = sorted(p.name for p in write_run(simulate("paper"), tmp_path))
+    assert names == ["fig6.png", "friction.png", "lyapunov.png", "membership.png", "theta.png"]

@@ -1,5 +1,7 @@
 """Figures on matplotlib's Agg canvas (files, no display, no pyplot and no global backend switch),
-the one way they are saved, and long lines thinned to what the saved pixels can show."""
+the one way they are saved, long lines thinned to what the saved pixels can show, and labels in
+plain Unicode text (subscripts, superscripts, a hat) with log axes labelled the same way, so that
+no figure needs mathtext's parser."""
 
 from __future__ import annotations
 
@@ -8,8 +10,16 @@ from pathlib import Path
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullLocator
 
-__all__ = ["DPI", "figure", "subplots", "save", "thin", "plot"]
+__all__ = ["DPI", "figure", "subplots", "save", "thin", "plot", "sub", "sup", "HAT", "log_axis"]
+
+_SUB = str.maketrans("0123456789+-=()", "₀₁₂₃₄₅₆₇₈₉₊₋₌₍₎")
+_SUP = str.maketrans("0123456789+-=()", "⁰¹²³⁴⁵⁶⁷⁸⁹⁺⁻⁼⁽⁾")
+
+#: The combining circumflex: ``"θ" + HAT`` reads as theta-hat (drawn over lower-case letters;
+#: over a capital it collides with the letter).
+HAT = "\u0302"
 
 #: Resolution of the saved figures (dots per inch). Figures are created at it, so that the layout
 #: is measured with the text sizes the file is drawn with (and matplotlib's text caches serve both).
@@ -177,3 +187,53 @@ def plot(ax, x, y, *fmt, **kwargs) -> list:
         keep = thin(x, columns[:, j], buckets)
         lines += ax.plot(x[keep], columns[keep, j], *fmt, **kwargs)
     return lines
+
+
+def sub(text) -> str:
+    """``text`` (digits and + - = ( )) as Unicode subscripts: ``"e" + sub(1)`` is "e₁"."""
+    return str(text).translate(_SUB)
+
+
+def sup(text) -> str:
+    """``text`` (digits and + - = ( )) as Unicode superscripts: ``"10" + sup(-3)`` is "10⁻³"."""
+    return str(text).translate(_SUP)
+
+
+def _power(v: float, pos=None) -> str:
+    """A log axis's tick label: 10ⁿ at a power of ten, m×10ⁿ between."""
+    if not np.isfinite(v) or v <= 0:
+        return ""
+    e = int(np.floor(np.log10(v) + 1e-9))
+    m = v / 10.0 ** e
+    return "10" + sup(e) if abs(m - 1.0) < 1e-6 else f"{m:.2g}×10" + sup(e)
+
+
+class _Decades(LogLocator):
+    """Ticks at powers of ten, as matplotlib's; when fewer than two of them are in view, at 1, 2
+    and 5 times them, and when still fewer, evenly spaced (a narrow range keeps labelled ticks)."""
+
+    def tick_values(self, vmin, vmax):
+        lo, hi = sorted((vmin, vmax))
+        for ticks in (super().tick_values(vmin, vmax), LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)).tick_values(vmin, vmax)):
+            if np.count_nonzero((ticks >= lo * (1 - 1e-9)) & (ticks <= hi * (1 + 1e-9))) >= 2:
+                return ticks
+        return MaxNLocator(5).tick_values(lo, hi)
+
+
+def log_axis(ax, axis: str = "y") -> None:
+    """Put one axis of ``ax`` on a log scale with labelled ticks at powers of ten (10⁻³, plain
+    text) and no minor ticks: on the many decades these figures span, the unlabelled minor ticks
+    and their grid lines crowd the axis and cost most of its drawing time.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes.
+    axis : {"x", "y"}, default "y"
+        Which axis.
+    """
+    (ax.set_xscale if axis == "x" else ax.set_yscale)("log")
+    a = ax.xaxis if axis == "x" else ax.yaxis
+    a.set_major_locator(_Decades(base=10.0))
+    a.set_major_formatter(FuncFormatter(_power))
+    a.set_minor_locator(NullLocator())

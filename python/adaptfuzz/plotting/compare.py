@@ -56,8 +56,8 @@ def overlay(runs: dict, path, title: str = ""):
     if cut:
         ax[1].text(0.99, 0.03, f"axis cut at the 0.5/99.5 % quantiles; peaks in max_abs_u of metrics.md",
                    transform=ax[1].transAxes, fontsize=7, ha="right", va="bottom", color="0.3")
-    ax[0].set_ylabel(f"tracking error $e_1$ [{e_unit}]")
-    ax[1].set_ylabel(f"applied input $u$ [{u_unit}]")
+    ax[0].set_ylabel(f"tracking error e₁ [{e_unit}]")
+    ax[1].set_ylabel(f"applied input u [{u_unit}]")
     ax[1].set_xlabel("time [s]")
     for a in ax:
         a.grid(alpha=0.3)

@@ -8,7 +8,7 @@ from typing import Callable
 
 import numpy as np
 
-from ._figure import figure, plot, save, subplots
+from ._figure import HAT, figure, log_axis, plot, save, sub, subplots
 
 SET_LABELS_5 = ("NL", "NS", "Z", "PS", "PL")
 
@@ -52,8 +52,8 @@ def fig6(result, path):
             y = y.copy()
             y[1:][np.abs(np.diff(y)) > np.pi] = np.nan
         note = " (wrapped to the reference ± π)" if j in wrap else ""
-        plot(a, t, y, label=f"{names[j]} $x_{j + 1}${note}", lw=1.4)
-        plot(a, t, result.x_ref[:, j], "--", label=f"reference $x_{j + 1}^*$", lw=1.2)
+        plot(a, t, y, label=f"{names[j]} x{sub(j + 1)}{note}", lw=1.4)
+        plot(a, t, result.x_ref[:, j], "--", label=f"reference x{sub(j + 1)}*", lw=1.2)
         a.set_ylabel(f"{names[j]} [{units[j]}]")
         a.set_title(f"({'ab'[j]}) {names[j]}")
         a.legend(loc="upper right", fontsize=8)
@@ -67,14 +67,14 @@ def fig6(result, path):
             continue
         ae = np.abs(result.e[:, j])
         pos = ae > 0
-        a.set_yscale("log")
+        log_axis(a)
         plot(a, t[pos], ae[pos], lw=1.0, color=f"C{j}")
-        a.set_ylabel(f"$|e_{j + 1}|$ [{units[j]}]")
+        a.set_ylabel(f"|e{sub(j + 1)}| [{units[j]}]")
         if steady is not None and len(t) and steady < t[-1]:
             a.axvspan(steady, t[-1], color="0.9", zorder=0, label="steady window" if j == 0 else None)
         if j == 0 and "max_abs_e1_steady" in bounds:
             a.axhline(bounds["max_abs_e1_steady"], color="C3", lw=0.9, ls=":", label="bound max_abs_e1_steady")
-        a.grid(alpha=0.3, which="both")
+        a.grid(alpha=0.3)
         if j == 0:
             a.set_title("(c) tracking errors (log scale)")
             a.tick_params(labelbottom=False)
@@ -83,7 +83,7 @@ def fig6(result, path):
     ax_e[-1].set_xlabel("time [s]")
     plot(ax_u, t, result.u, lw=1.0, color="C3")
     unit = b.input_unit if b else ""
-    ax_u.set_title("(d) control input $u$")
+    ax_u.set_title("(d) control input u")
     ax_u.set_ylabel(f"u [{unit}]")
     ax_u.set_xlabel("time [s]")
     ax_u.grid(alpha=0.3)
@@ -194,8 +194,8 @@ def theta(result, path):
     fig, ax = subplots(1, 2, figsize=(12, 4), gridspec_kw={"width_ratios": [2, 1]})
     plot(ax[0], result.theta_t, th, lw=0.8)
     ax[0].set_xlabel("time [s]")
-    ax[0].set_ylabel(r"$\hat\theta_l$ [N]")
-    ax[0].set_title(rf"consequents $\hat\Theta$ ({th.shape[1]} rules)")
+    ax[0].set_ylabel(f"θ{HAT}ₗ [N]")
+    ax[0].set_title(f"consequents θ{HAT}ₗ ({th.shape[1]} rules)")
     ax[0].grid(alpha=0.3)
     fls = result.meta.get("fls")
     if fls is not None and fls.n_inputs == 2:
@@ -209,12 +209,12 @@ def theta(result, path):
             ax[1].set_xticks(range(5), SET_LABELS_5)
         if n2 == 5:
             ax[1].set_yticks(range(5), SET_LABELS_5)
-        ax[1].set_title(r"final $\hat\theta$ per rule [N]")
+        ax[1].set_title(f"final θ{HAT} per rule [N]")
         fig.colorbar(im, ax=ax[1])
     else:
         ax[1].plot(result.theta_final, "o")
         ax[1].set_xlabel("rule")
-        ax[1].set_title(r"final $\hat\theta$")
+        ax[1].set_title(f"final θ{HAT}")
     fig.tight_layout()
     return save(fig, path)
 

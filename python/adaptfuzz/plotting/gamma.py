@@ -37,9 +37,9 @@ def gamma_sweep(study: dict, path) -> Path:
         ax.plot(g[~ok], np.full((~ok).sum(), ymax * 2), "x", color="C3", label="falls (diverged)")
     if study["gamma_min"] is not None:
         ax.axvline(study["gamma_min"], color="k", ls="--", lw=0.8, label=f"smallest gamma that holds: {study['gamma_min']:.3g}")
-    ax.set_xlabel(r"adaptation gain $\gamma$ ($\Gamma = \gamma I$)")
-    ax.set_ylabel(r"steady RMS $|e_1|$, $t \geq 5$ s [rad]")
-    ax.set_title(f"{study['experiment']}: steady error against gamma, " + r"$\hat\Theta(0)$ = " + study["theta0"])
+    ax.set_xlabel("adaptation gain γ (Γ = γI)")
+    ax.set_ylabel("steady RMS |e₁|, t ≥ 5 s [rad]")
+    ax.set_title(f"{study['experiment']}: steady error against gamma, " + "θ\u0302(0) = " + study["theta0"])
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     fig.tight_layout()

@@ -57,7 +57,7 @@ def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carl
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     ok = [r for r in rows if r["status"] == "ok"]
-    labels = {"rms_e1_steady": r"steady RMS $|e_1|$ [rad]", "max_abs_u": r"max $|u|$ [N]"}
+    labels = {"rms_e1_steady": "steady RMS |e₁| [rad]", "max_abs_u": "max |u| [N]"}
     fig, axes = subplots(2, 2, figsize=(9, 6))
     for j, k in enumerate(("rms_e1_steady", "max_abs_u")):
         v = np.sort(np.array([r[k] for r in ok], dtype=float))

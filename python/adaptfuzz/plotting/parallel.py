@@ -1,7 +1,7 @@
 """A run's figures drawn side by side, by processes started before the run exists.
 
 A command that will draw a run's figures creates `FigureProcesses` first. It forks one process
-that imports matplotlib and the figure modules and builds mathtext's parser while the command
+that imports matplotlib and the figure modules and loads the fonts while the command
 loads its experiment and simulates (the command itself never imports matplotlib). The command then
 `~FigureProcesses.submit` s the run (pickled through a pipe, in a thread, so that it writes its
 other files meanwhile); the process forks helpers, which share what it imported and the run, and
@@ -189,14 +189,15 @@ def _end(conn, process) -> None:
 
 def _prepare() -> None:
     """What every drawing needs first, done once before the helpers are forked: matplotlib and
-    the figure modules imported, mathtext's parser built and the fonts loaded."""
+    the figure modules imported and the fonts loaded (the figures' labels are plain text: no
+    mathtext parser is built)."""
     from . import experiment, stability, swingup  # noqa: F401  (imported for the helpers)
-    from ._figure import subplots
+    from ._figure import HAT, log_axis, subplots
 
     fig, ax = subplots(figsize=(2.0, 2.0))
-    ax.set_yscale("log")
-    ax.plot([0.0, 1.0], [1e-3, 1.0], label="$x_1$")
-    ax.set_title(r"$|e_1|$")
+    log_axis(ax)
+    ax.plot([0.0, 1.0], [1e-3, 1.0], label="x₁")
+    ax.set_title(f"|e₁| θ{HAT}")
     ax.legend()
     fig.canvas.draw()
 

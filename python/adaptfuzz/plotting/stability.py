@@ -10,7 +10,7 @@ from typing import Callable
 import numpy as np
 
 from ..analysis import excitation, theta_norm
-from ._figure import plot, save, subplots
+from ._figure import HAT, log_axis, plot, save, subplots
 
 
 def lyapunov(result, path):
@@ -31,7 +31,7 @@ def lyapunov(result, path):
     fig, ax = subplots(1, 2, figsize=(11, 3.8))
     v = np.asarray(result.V)
     pos = v > 0
-    ax[0].set_yscale("log")
+    log_axis(ax[0])
     plot(ax[0], result.t[pos], v[pos], lw=1.2)
     rise = float(np.max(np.diff(v))) if v.size > 1 else 0.0
     full = result.theta_true is not None
@@ -39,14 +39,14 @@ def lyapunov(result, path):
     ax[0].set_title(f"V(t): {label}\nlargest rise between samples {rise:.2e} ({rise / v[0]:.1e} of V(0))" if v.size and v[0] > 0 else "V(t)", fontsize=9)
     ax[0].set_xlabel("time [s]")
     ax[0].set_ylabel("V")
-    ax[0].grid(alpha=0.3, which="both")
+    ax[0].grid(alpha=0.3)
     plot(ax[1], result.theta_t, theta_norm(result.theta), lw=1.2, color="C2")
     # grid consequents are forces (the input's unit); the Theorem 1 estimates have mixed units
     fuzzy = result.meta.get("fls") is not None and result.experiment is not None
-    ax[1].set_title(f"norm of the {'consequents' if fuzzy else 'parameter estimates'} ||Θ̂||(t)")
+    ax[1].set_title(f"norm of the {'consequents' if fuzzy else 'parameter estimates'} ||θ{HAT}||(t)")
     ax[1].set_xlabel("time [s]")
     unit = result.experiment.built.plant.input_unit if fuzzy else ""
-    ax[1].set_ylabel(f"||Θ̂|| [{unit}]" if unit else "||Θ̂||")
+    ax[1].set_ylabel(f"||θ{HAT}|| [{unit}]" if unit else f"||θ{HAT}||")
     ax[1].grid(alpha=0.3)
     fig.tight_layout()
     return save(fig, path)
@@ -108,12 +108,13 @@ def pe(result, path, window: float | None = None):
     every = max(1, t.size // 400)
     t0, lo, hi = excitation(t, result.regressor, window, every=every)
     fig, ax = subplots(figsize=(8, 4))
-    ax.semilogy(t0, np.maximum(lo, 1e-300), label="α0 = λ_min", lw=1.2)
-    ax.semilogy(t0, hi, label="α1 = λ_max", lw=1.2)
+    log_axis(ax)
+    ax.plot(t0, np.maximum(lo, 1e-300), label="α₀ = λ_min", lw=1.2)
+    ax.plot(t0, hi, label="α₁ = λ_max", lw=1.2)
     ax.set_title(f"persistent excitation (Remark 1): eigenvalues of ∫ Ψ Ψ^T dt over windows of {window:g} s", fontsize=9)
     ax.set_xlabel("window start t0 [s]")
     ax.legend(fontsize=8)
-    ax.grid(alpha=0.3, which="both")
+    ax.grid(alpha=0.3)
     fig.tight_layout()
     return save(fig, path)
 
@@ -137,19 +138,19 @@ def theta_norms(runs, path, radius: float | None = None):
     """
     fig, ax = subplots(1, 2, figsize=(13, 4.6), gridspec_kw={"width_ratios": [1.6, 1]})
     labels, values, colors = [], [], []
+    log_axis(ax[0])
     for i, (label, r) in enumerate(runs):
         n = theta_norm(r.theta)
         status = "" if r.ok else f" (lost at {r.diverged_at:.0f} s)"
-        ax[0].set_yscale("log")
         (line,) = plot(ax[0], r.theta_t, np.maximum(n, 1e-12), lw=1.1, label=label + status)
         rms = r.metrics.get("rms_e1_steady", np.nan)
         labels.append(label + ("" if r.ok else " (lost)"))
         values.append(rms if r.ok and np.isfinite(rms) else np.nan)
         colors.append(line.get_color())
     ax[0].set_xlabel("time [s]")
-    ax[0].set_ylabel("||Θ̂||")
-    ax[0].set_title("||Θ̂|| under measurement noise")
-    ax[0].grid(alpha=0.3, which="both")
+    ax[0].set_ylabel(f"||θ{HAT}||")
+    ax[0].set_title(f"||θ{HAT}|| under measurement noise")
+    ax[0].grid(alpha=0.3)
     ax[0].legend(fontsize=7, loc="upper left")
     y = np.arange(len(labels))
     ax[1].barh(y, np.nan_to_num(values, nan=0.0), color=colors)
