@@ -98,3 +98,17 @@ def test_a_runs_figures_need_no_mathtext(monkeypatch, tmp_path):
     monkeypatch.setattr(matplotlib.mathtext.MathTextParser, "parse", refuse)
     names = sorted(p.name for p in write_run(simulate("paper"), tmp_path))
     assert names == ["fig6.png", "friction.png", "lyapunov.png", "membership.png", "theta.png"]
+
+
+@pytest.mark.parametrize("name", ["paper", "swingup"])
+def test_membership_with_fixed_margins_keeps_every_label_inside(figures, tmp_path, name):
+    from adaptfuzz.plotting.experiment import membership
+
+    r = simulate(name)
+    membership(r.meta["fls"], tmp_path / "m.png", units=r.experiment.built.plant.state_units)
+    fig = figures[0]
+    box = fig.get_tightbbox(fig.canvas.get_renderer())
+    w, h = fig.get_size_inches()
+    assert box.x0 >= 0 and box.y0 >= 0 and box.x1 <= w and box.y1 <= h
+    left, right = (a.get_window_extent() for a in fig.axes)
+    assert right.x0 - left.x1 > 40   # the second axis's labels fit between the two (pixels)

@@ -12,7 +12,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullLocator
 
-__all__ = ["DPI", "figure", "subplots", "save", "thin", "plot", "sub", "sup", "HAT", "log_axis"]
+__all__ = ["DPI", "figure", "subplots", "save", "thin", "plot", "sub", "sup", "HAT", "log_axis", "margins"]
 
 _SUB = str.maketrans("0123456789+-=()", "₀₁₂₃₄₅₆₇₈₉₊₋₌₍₎")
 _SUP = str.maketrans("0123456789+-=()", "⁰¹²³⁴⁵⁶⁷⁸⁹⁺⁻⁼⁽⁾")
@@ -237,3 +237,25 @@ def log_axis(ax, axis: str = "y") -> None:
     a.set_major_locator(_Decades(base=10.0))
     a.set_major_formatter(FuncFormatter(_power))
     a.set_minor_locator(NullLocator())
+
+
+def margins(fig, left: float, right: float, bottom: float, top: float, wgap: float = 0.0, hgap: float = 0.0) -> None:
+    """Fixed margins around a figure's grid of axes and gaps between them, in inches: for a figure
+    whose labels do not depend on the data, the layout ``tight_layout`` would find, without
+    measuring every label again (a third of such a figure's drawing time).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (its axes on one grid).
+    left, right, bottom, top : float
+        Margins, inches.
+    wgap, hgap : float, default 0
+        Space between columns and between rows, inches.
+    """
+    w, h = fig.get_size_inches()
+    rows, cols = fig.axes[0].get_subplotspec().get_gridspec().get_geometry()
+    aw = (w - left - right - (cols - 1) * wgap) / cols
+    ah = (h - top - bottom - (rows - 1) * hgap) / rows
+    fig.subplots_adjust(left=left / w, right=1 - right / w, bottom=bottom / h, top=1 - top / h,
+                        wspace=wgap / aw, hspace=hgap / ah)

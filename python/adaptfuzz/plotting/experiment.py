@@ -8,7 +8,7 @@ from typing import Callable
 
 import numpy as np
 
-from ._figure import HAT, figure, log_axis, plot, save, sub, subplots
+from ._figure import HAT, figure, log_axis, margins, plot, save, sub, subplots
 
 SET_LABELS_5 = ("NL", "NS", "Z", "PS", "PL")
 
@@ -132,7 +132,8 @@ def membership(fls, path, names=("e1", "e2"), units=("rad", "rad/s")):
         ax[0, i].set_title(f"input sets of {name}")
         ax[0, i].legend(fontsize=8, ncol=len(p), loc="upper center")
         ax[0, i].grid(alpha=0.3)
-    fig.tight_layout()
+    # the y axis is membership (0 to 1) whatever the sets: the margins tight_layout finds, fixed
+    margins(fig, left=0.67, right=0.15, bottom=0.58, top=0.36, wgap=0.67)
     return save(fig, path)
 
 
