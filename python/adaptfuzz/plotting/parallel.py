@@ -10,7 +10,7 @@ costliest first, until none is left. `~FigureProcesses.wait` returns their files
 `adaptfuzz.plotting.experiment.write_run` writes them, or raises what a drawing raised.
 
 The files are those `write_run` writes, byte for byte. Without ``fork`` (only Linux forks here:
-macOS's system libraries are not safe to fork), with one usable core or one left idle by the
+macOS's system libraries are not safe to fork), with one usable core or none left idle by the
 machine's load (`default_processes`), or when the environment variable
 ``ADAPTFUZZ_FIGURE_PROCESSES`` is 1, the figures are drawn in the calling process.
 """
@@ -40,10 +40,13 @@ MAX_PROCESSES = 4
 
 
 def default_processes() -> int:
-    """The processes that draw a run's figures: ``ADAPTFUZZ_FIGURE_PROCESSES`` when set, else the
-    usable cores that the machine's load leaves idle (cores minus the 1-minute load average,
-    rounded), at most `MAX_PROCESSES`: on a machine whose other work holds all but one core, a
-    second process only competes with the first (measured: no faster, and more CPU time).
+    """The processes that draw a run's figures: ``ADAPTFUZZ_FIGURE_PROCESSES`` when set, else one
+    and one more for each core the machine's load leaves idle (cores minus the 1-minute load
+    average, a core counted from 0.7 of it idle), at most the usable cores and `MAX_PROCESSES`.
+    The process count follows the idle share rather than whole idle cores: with a core mostly
+    idle, a second process draws on it while the first draws beside the machine's other work; on
+    a machine whose other work holds every core it only competes with the first (measured: no
+    faster, and more CPU time).
 
     Returns
     -------
@@ -69,10 +72,10 @@ def default_processes() -> int:
     except AttributeError:   # not on Linux
         cores = os.cpu_count() or 1
     try:
-        idle = int(cores - os.getloadavg()[0] + 0.5)
+        idle = int(cores - os.getloadavg()[0] + 0.3)
     except (AttributeError, OSError):   # no load average here
         idle = cores
-    return max(1, min(cores, idle, MAX_PROCESSES))
+    return max(1, min(cores, 1 + max(idle, 0), MAX_PROCESSES))
 
 
 class FigureProcesses:
