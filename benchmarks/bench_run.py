@@ -1,10 +1,11 @@
 """Time `adaptfuzz run paper` end to end against an earlier revision, runs interleaved, and write
 benchmarks/RESULTS.md.
 
-    python3 benchmarks/bench_run.py --baseline d287c71 [--runs 7]
+    python3 benchmarks/bench_run.py --baseline d287c71 [--previous REV] [--runs 7]
 
 The baseline is the package of that revision (``git archive REV python``) with the extension built
-here copied in (the revision's Rust must be the one built). Each run is a new process:
+here copied in (the revision's Rust must be the one built); ``--previous`` adds a second earlier revision
+the same way (the one before the latest change). Each run is a new process:
 ``python -m adaptfuzz run paper`` with figures, without (``--no-figures``), and this revision with
 its figures drawn in two processes and in one (``ADAPTFUZZ_FIGURE_PROCESSES``; by default the
 idle cores decide). The variants take turns, so
@@ -75,18 +76,27 @@ def pixels(a: Path, b: Path) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", required=True, help="git revision to compare with (e.g. main)")
+    ap.add_argument("--previous", help="a second, later revision to compare with (e.g. the one before this change)")
     ap.add_argument("--runs", type=int, default=7, help="runs of each variant (default 7)")
     args = ap.parse_args()
     rev = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", args.baseline], check=True, capture_output=True,
                          text=True).stdout.strip()
     here = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], check=True, capture_output=True,
                           text=True).stdout.strip()
+    prev = None
+    if args.previous:
+        prev = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", args.previous], check=True,
+                              capture_output=True, text=True).stdout.strip()
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        old = baseline_tree(rev, tmp)
+        (tmp / "old").mkdir()
+        old = baseline_tree(rev, tmp / "old")
         new = ROOT / "python"
-        variants = {
-            f"{rev} (before)": (old, [], {}),
+        variants = {f"{rev} (before)": (old, [], {})}
+        if prev:
+            (tmp / "prev").mkdir()
+            variants[f"{prev} (previous)"] = (baseline_tree(prev, tmp / "prev"), [], {})
+        variants |= {
             "this revision": (new, [], {}),
             "this revision, figures in two processes": (new, [], {"ADAPTFUZZ_FIGURE_PROCESSES": "2"}),
             "this revision, figures in one process": (new, [], {"ADAPTFUZZ_FIGURE_PROCESSES": "1"}),
@@ -118,7 +128,7 @@ def main() -> None:
     text = f"""## `adaptfuzz run paper` end to end, figures included
 
 {platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, {date.today()};
-this revision {here} against {rev}. {args.runs} runs of each variant, taking turns, a new process each; load average
+this revision {here} against {rev}{f" and {prev}" if prev else ""}. {args.runs} runs of each variant, taking turns, a new process each; load average
 (1 min) over the runs {min(load):.1f} to {max(load):.1f} on {os.cpu_count()} cores.
 
 | variant | median wall | fastest | median CPU (all processes) | faster than before |
@@ -130,21 +140,23 @@ at the start of `run`, which draw the figures side by side while the command loa
 writes its files (`adaptfuzz.plotting.parallel`); figures are drawn on Agg canvases without pyplot,
 laid out at the resolution they are saved at, and lines longer than the figure is wide are thinned
 to the first, last, smallest and largest point of each half-pixel column; the trajectory CSV is
-formatted many rows at a time.
+formatted many rows at a time. Then: labels and log-axis ticks are plain Unicode text (x₁*, |e₁|, θ̂ₗ, 10⁻³),
+so that no mathtext parser is built or run (52 mathtext parse calls and the parser's build per process before, none now);
+log axes keep their labelled powers of ten and a major grid, without the unlabelled minor ticks and minor
+grid lines (258 tick objects for the five figures, 337 before); the membership figure, whose labels do not
+depend on the data, has fixed margins instead of tight_layout; a second drawing process starts from half
+a core left idle by the load (before: 1.5 cores), which, on 2 cores, is a load average up to 1.5 (before: 0.5).
 
 Where the time goes (CPU seconds, measured on this machine under load with `python -X importtime` and
-`cProfile`; `python -c "import time, adaptfuzz.cli; ..."` around each import): Python, numpy and `adaptfuzz.cli`
-0.26 s; `scipy.linalg` 0.18-0.30 s (the Lyapunov solve of the design; scipy's array-API layer touches every numpy
-submodule, numpy.f2py alone 0.09 s); matplotlib 0.44-0.56 s; the five figures 1.4-1.8 s drawn in one process
-(tight layout 40-45 %, drawing 35 %, PNG 8 %, building 12 %); simulation 0.01 s; the trajectory CSV 0.05 s (0.08 s
-with `np.savetxt`). The figures' time is matplotlib's ticks and text, not their points: 337 tick objects (the minor
-ticks and grid lines of three log axes), about 25 mathtext parses of 4-5 ms and a 150 ms grammar build per
-process; thinning and laying out at the saved resolution take 7-10 % off. Thinned lines alone (same layout)
-differ from the full lines in 1.6 % of pixels at most, by at most 58 of 255, mean 0.06
-(tests/plotting/test_thin.py checks the same on a dense random walk). Two processes draw side by side only when
-cores are idle: with one core held by other work they were no faster and used more CPU, so the default follows the
-load average. One second end to end is not reached: it would need the figures under about 0.5 s of CPU per
-core after 0.5 s of imports, which these five figures are not without a visible change.
+`cProfile`): Python, numpy and `adaptfuzz.cli` 0.26 s; `scipy.linalg` 0.18-0.30 s (the Lyapunov solve of the
+design); matplotlib 0.40-0.52 s in the drawing process; the five figures, warm, 1.0-1.1 s in one process
+(1.1-1.3 s before; fig6 0.40-0.46 s, the long pole of two processes), tight_layout still a third of it; the
+simulation 0.01 s; the trajectory CSV 0.05 s. Fixed margins for every figure would take another 0.5 s of CPU
+off, but their tick labels, and so the margins tight_layout finds, change with the experiment (left margin
+0.68-1.13 in over the packaged experiments), so only the membership figure has them. Two processes draw at
+the same time when part of a core is idle (their drawings overlap in time: at a load of 1.4-1.5, 1.8 s
+against 2.8 s in one process); with every core held by other work they are no faster and use more CPU. One second end to end needs a quiet machine: about 0.5 s until
+the run is handed to the drawing processes, and then the longer of the two shares of the figures.
 
 Files of the last runs, {rev} against this revision: metrics.json {"identical" if same["metrics.json"] else "DIFFERENT"},
 trajectory.csv {"identical" if same["trajectory.csv"] else "DIFFERENT"}; figures (the layout is measured at the saved
@@ -156,7 +168,7 @@ Reproduce:
 
 ```
 python3 -m pip install -e .
-python3 benchmarks/bench_run.py --baseline {rev} --runs {args.runs}
+python3 benchmarks/bench_run.py --baseline {rev}{f" --previous {prev}" if prev else ""} --runs {args.runs}
 ```"""
     write_section("bench_run", text)
     print(text)

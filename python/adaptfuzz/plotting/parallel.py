@@ -42,11 +42,12 @@ MAX_PROCESSES = 4
 def default_processes() -> int:
     """The processes that draw a run's figures: ``ADAPTFUZZ_FIGURE_PROCESSES`` when set, else one
     and one more for each core the machine's load leaves idle (cores minus the 1-minute load
-    average, a core counted from 0.7 of it idle), at most the usable cores and `MAX_PROCESSES`.
+    average, a core counted from half of it idle), at most the usable cores and `MAX_PROCESSES`.
     The process count follows the idle share rather than whole idle cores: with a core mostly
     idle, a second process draws on it while the first draws beside the machine's other work; on
     a machine whose other work holds every core it only competes with the first (measured: no
-    faster, and more CPU time).
+    faster, and more CPU time). Measured on 2 cores at a load average of 1.4-1.5: `adaptfuzz run
+    paper` 1.8 s with two processes, 2.8 s with one.
 
     Returns
     -------
@@ -72,7 +73,7 @@ def default_processes() -> int:
     except AttributeError:   # not on Linux
         cores = os.cpu_count() or 1
     try:
-        idle = int(cores - os.getloadavg()[0] + 0.3)
+        idle = int(cores - os.getloadavg()[0] + 0.5)
     except (AttributeError, OSError):   # no load average here
         idle = cores
     return max(1, min(cores, 1 + max(idle, 0), MAX_PROCESSES))
