@@ -1,7 +1,7 @@
 """A run's figures drawn side by side, by processes started before the run exists.
 
 A command that will draw a run's figures creates `FigureProcesses` first. It forks one process
-that imports matplotlib and the figure modules and builds mathtext's parser while the command
+that imports matplotlib and the figure modules and loads the fonts while the command
 loads its experiment and simulates (the command itself never imports matplotlib). The command then
 `~FigureProcesses.submit` s the run (pickled through a pipe, in a thread, so that it writes its
 other files meanwhile); the process forks helpers, which share what it imported and the run, and
@@ -10,7 +10,7 @@ costliest first, until none is left. `~FigureProcesses.wait` returns their files
 `adaptfuzz.plotting.experiment.write_run` writes them, or raises what a drawing raised.
 
 The files are those `write_run` writes, byte for byte. Without ``fork`` (only Linux forks here:
-macOS's system libraries are not safe to fork), with one usable core or one left idle by the
+macOS's system libraries are not safe to fork), with one usable core or none left idle by the
 machine's load (`default_processes`), or when the environment variable
 ``ADAPTFUZZ_FIGURE_PROCESSES`` is 1, the figures are drawn in the calling process.
 """
@@ -40,10 +40,14 @@ MAX_PROCESSES = 4
 
 
 def default_processes() -> int:
-    """The processes that draw a run's figures: ``ADAPTFUZZ_FIGURE_PROCESSES`` when set, else the
-    usable cores that the machine's load leaves idle (cores minus the 1-minute load average,
-    rounded), at most `MAX_PROCESSES`: on a machine whose other work holds all but one core, a
-    second process only competes with the first (measured: no faster, and more CPU time).
+    """The processes that draw a run's figures: ``ADAPTFUZZ_FIGURE_PROCESSES`` when set, else one
+    and one more for each core the machine's load leaves idle (cores minus the 1-minute load
+    average, a core counted from half of it idle), at most the usable cores and `MAX_PROCESSES`.
+    The process count follows the idle share rather than whole idle cores: with a core mostly
+    idle, a second process draws on it while the first draws beside the machine's other work; on
+    a machine whose other work holds every core it only competes with the first (measured: no
+    faster, and more CPU time). Measured on 2 cores at a load average of 1.4-1.5: `adaptfuzz run
+    paper` 1.8 s with two processes, 2.8 s with one.
 
     Returns
     -------
@@ -72,7 +76,7 @@ def default_processes() -> int:
         idle = int(cores - os.getloadavg()[0] + 0.5)
     except (AttributeError, OSError):   # no load average here
         idle = cores
-    return max(1, min(cores, idle, MAX_PROCESSES))
+    return max(1, min(cores, 1 + max(idle, 0), MAX_PROCESSES))
 
 
 class FigureProcesses:
@@ -189,14 +193,15 @@ def _end(conn, process) -> None:
 
 def _prepare() -> None:
     """What every drawing needs first, done once before the helpers are forked: matplotlib and
-    the figure modules imported, mathtext's parser built and the fonts loaded."""
+    the figure modules imported and the fonts loaded (the figures' labels are plain text: no
+    mathtext parser is built)."""
     from . import experiment, stability, swingup  # noqa: F401  (imported for the helpers)
-    from ._figure import subplots
+    from ._figure import HAT, log_axis, subplots
 
     fig, ax = subplots(figsize=(2.0, 2.0))
-    ax.set_yscale("log")
-    ax.plot([0.0, 1.0], [1e-3, 1.0], label="$x_1$")
-    ax.set_title(r"$|e_1|$")
+    log_axis(ax)
+    ax.plot([0.0, 1.0], [1e-3, 1.0], label="x₁")
+    ax.set_title(f"|e₁| θ{HAT}")
     ax.legend()
     fig.canvas.draw()
 
