@@ -142,6 +142,13 @@ def _run_args(experiment: Experiment) -> dict:
                 settings=b.settings, disturbance=b.disturbance, sensor=b.sensor, actuator=b.actuator)
 
 
+def _judge(out: dict, m: dict, criteria: dict) -> tuple[dict, str, list[str]]:
+    """A run's reported metrics (inf after a divergence), verdict and its reasons."""
+    m = metrics.of_status(out["status"], m)
+    verdict, reasons = metrics.verdict(out["status"], m, criteria, diverged_at=out["diverged_at"], reason=out["reason"])
+    return m, verdict, reasons
+
+
 def _result(out: dict, experiment: Experiment | None, *, steady_from: float = 5.0, settling_band: float = 0.01,
             meta: dict | None = None) -> Result:
     if experiment is not None:
@@ -149,9 +156,8 @@ def _result(out: dict, experiment: Experiment | None, *, steady_from: float = 5.
         steady_from, settling_band, meta = b.steady_from, b.settling_band, b.controller.meta
     criteria = experiment.built.criteria if experiment is not None else {}
     meta = dict(meta or {})
-    m = metrics.of_status(out["status"], metrics.compute(out["t"], out["e"], out["u"], steady_from=steady_from,
-                                                         settling_band=settling_band))
-    verdict, reasons = metrics.verdict(out["status"], m, criteria, diverged_at=out["diverged_at"], reason=out["reason"])
+    m, verdict, reasons = _judge(out, metrics.compute(out["t"], out["e"], out["u"], steady_from=steady_from,
+                                                      settling_band=settling_band), criteria)
     return Result(
         t=out["t"], x=out["x"], x_ref=out["x_ref"], e=out["e"], u=out["u"], u_cmd=out["u_cmd"], theta=out["theta"],
         theta_t=out["theta_t"], E1=out["E1"], V=out["V"], theta_final=out["theta_final"], status=out["status"],
@@ -351,8 +357,7 @@ def run_chunk(runs: list[dict], windows: list[tuple], full: bool = False) -> tup
     outs = _core.simulate_batch(runs, windows=[(w[0], w[1]) for w in windows])
     found = []
     for out, (_, _, criteria) in zip(outs, windows):
-        m = metrics.of_status(out["status"], dict(zip(metrics.KEYS, out["metrics"])))
-        verdict, _ = metrics.verdict(out["status"], m, criteria, diverged_at=out["diverged_at"], reason=out["reason"])
+        m, verdict, _ = _judge(out, dict(zip(metrics.KEYS, out["metrics"])), criteria)
         found.append({"status": out["status"], "diverged_at": out["diverged_at"], "reason": out["reason"], "metrics": m,
                       "verdict": verdict})
     return __version__, found

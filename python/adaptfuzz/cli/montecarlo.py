@@ -59,13 +59,10 @@ def cmd_montecarlo(args) -> int:
     tracker = montecarlo.Progress(bar=not args.quiet, name=mc.name)
     t0 = time.perf_counter()
     try:
-        if args.scheduler:
-            from ..studies.executors import dask_executor
+        from ..studies.executors import scheduler
 
-            with dask_executor(args.scheduler) as executor:
-                info = montecarlo.run(mc, db, progress=tracker, chunk=args.chunk, executor=executor)
-        else:
-            info = montecarlo.run(mc, db, progress=tracker, chunk=args.chunk)
+        with scheduler(args.scheduler) as executor:
+            info = montecarlo.run(mc, db, progress=tracker, chunk=args.chunk, executor=executor)
     except KeyboardInterrupt as exc:
         saved = getattr(exc, "saved", None)
         saved = montecarlo.saved_runs(db, mc.runs) if saved is None else saved

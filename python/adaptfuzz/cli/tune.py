@@ -3,7 +3,6 @@ tuned experiment, a summary, a before/after table and figures."""
 
 from __future__ import annotations
 
-import contextlib
 import math
 from pathlib import Path
 
@@ -33,12 +32,9 @@ def cmd_tune(args) -> int:
         best = f"{info['best']:.4g}" if math.isfinite(info["best"]) else "none feasible"
         bar.set_postfix_str(f"generation {info['generation']} (restart {info['restart']}), best {best}")
 
-    with contextlib.ExitStack() as stack:
-        executor = None
-        if args.scheduler:
-            from ..studies.executors import dask_executor
+    from ..studies.executors import scheduler
 
-            executor = stack.enter_context(dask_executor(args.scheduler))
+    with scheduler(args.scheduler) as executor:
         try:
             res = tune.run(tn, out / "tune.db", progress=progress if bar is not None else None, executor=executor)
         finally:

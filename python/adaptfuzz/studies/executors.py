@@ -14,7 +14,7 @@ from typing import Iterator
 from ..errors import ConfigError
 from ..version import __version__
 
-__all__ = ["dask_executor", "check_workers"]
+__all__ = ["dask_executor", "scheduler", "check_workers"]
 
 
 def check_workers(client, where: str = "--scheduler") -> int:
@@ -90,3 +90,29 @@ def dask_executor(address: str) -> Iterator:
         yield client.get_executor()
     finally:
         client.close()
+
+
+@contextlib.contextmanager
+def scheduler(address: str | None) -> Iterator:
+    """The executor of a command line's ``--scheduler``: a checked Dask executor, or None to run here.
+
+    Parameters
+    ----------
+    address : str or None
+        The scheduler's address, ``tcp://HOST:PORT``; None when the option was not given.
+
+    Yields
+    ------
+    concurrent.futures.Executor or None
+        `dask_executor` of ``address``, or None.
+
+    Raises
+    ------
+    ConfigError
+        As `dask_executor`.
+    """
+    if address is None:
+        yield None
+        return
+    with dask_executor(address) as executor:
+        yield executor
