@@ -441,7 +441,9 @@ def map_chunks(chunks, *, executor=None, full: bool = False, in_flight: int | No
             if not pending:
                 return
             done, _ = wait(list(pending), return_when=FIRST_COMPLETED)
-            for f in done:
+            # the finished ones in the order they were submitted (a set has none): a single worker's
+            # chunks, this process's own, are so handed back in order
+            for f in [f for f in pending if f in done]:
                 yield pending.pop(f), checked(*f.result())
     finally:
         for f in pending:
