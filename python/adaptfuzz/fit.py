@@ -21,6 +21,7 @@ import math
 import numpy as np
 
 from ._core import FuzzySystem
+from .errors import ParameterError
 
 __all__ = ["fcm", "grid_system", "cluster_system", "least_squares", "fit_memberships", "regressor", "rms",
            "TUNABLE_KINDS", "as_takagi_sugeno"]
@@ -34,9 +35,9 @@ def _data(X, y):
     X = X.reshape(len(X), -1)
     y = np.asarray(y, dtype=float).reshape(-1)
     if len(X) != len(y):
-        raise ValueError(f"X has {len(X)} rows, y has {len(y)} values")
+        raise ParameterError(f"X has {len(X)} rows, y has {len(y)} values")
     if len(y) == 0 or not (np.isfinite(X).all() and np.isfinite(y).all()):
-        raise ValueError("the data must be non-empty and finite")
+        raise ParameterError("the data must be non-empty and finite")
     return X, y
 
 
@@ -89,9 +90,9 @@ def fcm(data, clusters: int, *, m: float = 2.0, tol: float = 1e-9, max_iter: int
     """
     data = np.asarray(data, dtype=float)
     if not 2 <= clusters <= len(data):
-        raise ValueError(f"clusters: must lie in [2, {len(data)}] (the rows), got {clusters}")
+        raise ParameterError(f"clusters: must lie in [2, {len(data)}] (the rows), got {clusters}")
     if not m > 1:
-        raise ValueError(f"m: the fuzzifier must be > 1, got {m}")
+        raise ParameterError(f"m: the fuzzifier must be > 1, got {m}")
     u = np.random.default_rng(seed).random((clusters, len(data)))
     u /= u.sum(axis=0)
     for _ in range(max_iter):
@@ -157,9 +158,9 @@ def grid_system(X, y, *, sets: int | list[int] = 3, kind: str = "Gaussian", orde
     n = X.shape[1]
     sets = [sets] * n if isinstance(sets, int) else list(sets)
     if len(sets) != n or any(s < 2 for s in sets):
-        raise ValueError(f"sets: at least 2 per input, one number or {n} of them, got {sets}")
+        raise ParameterError(f"sets: at least 2 per input, one number or {n} of them, got {sets}")
     if kind not in ("Gaussian", "Triangle"):
-        raise ValueError(f"kind: Gaussian or Triangle, got {kind!r}")
+        raise ParameterError(f"kind: Gaussian or Triangle, got {kind!r}")
     names = list(names) if names is not None else [f"x{i + 1}" for i in range(n)]
     inputs = []
     for i in range(n):
@@ -248,7 +249,7 @@ def as_takagi_sugeno(system: FuzzySystem, order: int = 1) -> dict:
     """
     spec = copy.deepcopy(system.spec())
     if len(spec["outputs"]) != 1 or len(spec["rule_blocks"]) != 1:
-        raise ValueError(f"fitting needs one output and one rule block, the system has {len(spec['outputs'])} and {len(spec['rule_blocks'])}")
+        raise ParameterError(f"fitting needs one output and one rule block, the system has {len(spec['outputs'])} and {len(spec['rule_blocks'])}")
     out = spec["outputs"][0]
     n = len(spec["inputs"])
     size = n + 1 if order == 1 else 1
@@ -257,7 +258,7 @@ def as_takagi_sugeno(system: FuzzySystem, order: int = 1) -> dict:
     for l, r in enumerate(block["rules"]):
         head, sep, tail = r.partition(" then ")
         if not sep:
-            raise ValueError(f"rule {l + 1} has no consequent: {r!r}")
+            raise ParameterError(f"rule {l + 1} has no consequent: {r!r}")
         weight = tail[tail.index(" with "):] if " with " in tail else ""
         rules.append(f"{head} then {out['name']} is r{l}{weight}")
     block["rules"] = rules
@@ -330,7 +331,7 @@ def least_squares(system: FuzzySystem, X, y, *, order: int = 1, ridge: float = 0
         Exact when the structure is right (the data come from such a system).
     """
     if order not in (0, 1):
-        raise ValueError(f"order: 0 (constant) or 1 (linear) consequents, got {order!r}")
+        raise ParameterError(f"order: 0 (constant) or 1 (linear) consequents, got {order!r}")
     X, y = _data(X, y)
     spec = as_takagi_sugeno(system, order)
     theta, _ = _solve(FuzzySystem(spec), X, y, order, ridge)
@@ -448,7 +449,7 @@ def fit_memberships(system: FuzzySystem, X, y, *, order: int = 1, budget: int = 
     start = FuzzySystem(as_takagi_sugeno(system, order)) if system.kind != "TakagiSugeno" else system
     codec = _Codec(copy.deepcopy(start.spec()))
     if not codec.slots:
-        raise ValueError(f"no input term of a tunable kind ({', '.join(TUNABLE_KINDS)}) in the system")
+        raise ParameterError(f"no input term of a tunable kind ({', '.join(TUNABLE_KINDS)}) in the system")
 
     def cost(x):
         spec = codec.decode(x)

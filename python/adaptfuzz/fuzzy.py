@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._core import AdaptiveGeneralController, FuzzySystem, GridFls, TriangularPartition
+from .errors import ParameterError
 
 __all__ = ["GridFls", "TriangularPartition", "FuzzySystem", "AdaptiveGeneralController", "system_from_grid", "table_rules"]
 
@@ -42,16 +43,16 @@ def system_from_grid(fls, theta, names=None, output: str = "u", name: str = "gri
 
     Raises
     ------
-    ValueError
+    ParameterError
         When ``theta`` does not have one value per rule or ``names`` one per input.
     """
     parts = fls.partitions
     names = list(names) if names is not None else [f"e{i + 1}" for i in range(len(parts))]
     theta = np.asarray(theta, dtype=float)
     if theta.shape != (fls.n_rules,):
-        raise ValueError(f"theta: must have {fls.n_rules} elements (one per rule), got {theta.size}")
+        raise ParameterError(f"theta: must have {fls.n_rules} elements (one per rule), got {theta.size}")
     if len(names) != len(parts):
-        raise ValueError(f"names: must have {len(parts)} entries (one per input), got {len(names)}")
+        raise ParameterError(f"names: must have {len(parts)} entries (one per input), got {len(names)}")
     inputs = []
     for v, p in zip(names, parts):
         b = [float(x) for x in p.breakpoints]

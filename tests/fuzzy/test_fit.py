@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from adaptfuzz import FuzzySystem, fit, io
+from adaptfuzz.errors import ParameterError
 from adaptfuzz.cli import main
 
 
@@ -82,9 +83,9 @@ def test_fuzzy_c_means_finds_separated_clusters():
     found = v[np.argsort(v[:, 0] * 10 + v[:, 1])]
     np.testing.assert_allclose(found, centres[np.argsort(centres[:, 0] * 10 + centres[:, 1])], rtol=0, atol=0.05)
     assert (u.argmax(axis=0).reshape(3, 50) == u.argmax(axis=0).reshape(3, 50)[:, :1]).all()   # each blob one cluster
-    with pytest.raises(ValueError, match=r"clusters: must lie in \[2, 150\]"):
+    with pytest.raises(ParameterError, match=r"clusters: must lie in \[2, 150\]"):
         fit.fcm(data, 1)
-    with pytest.raises(ValueError, match=r"m: the fuzzifier must be > 1"):
+    with pytest.raises(ParameterError, match=r"m: the fuzzifier must be > 1"):
         fit.fcm(data, 2, m=1.0)
 
 
@@ -97,11 +98,11 @@ def test_initial_systems_from_data():
     assert g.n_rules == 12 and fit.rms(g, X, y) < 0.02 * span
     c = fit.cluster_system(X, y, clusters=6, seed=0)
     assert c.n_rules == 6 and fit.rms(c, X, y) < 0.06 * span
-    with pytest.raises(ValueError, match=r"order: 0 \(constant\) or 1 \(linear\)"):
+    with pytest.raises(ParameterError, match=r"order: 0 \(constant\) or 1 \(linear\)"):
         fit.least_squares(g, X, y, order=2)
-    with pytest.raises(ValueError, match=r"sets: at least 2 per input"):
+    with pytest.raises(ParameterError, match=r"sets: at least 2 per input"):
         fit.grid_system(X, y, sets=[3])
-    with pytest.raises(ValueError, match=r"X has 400 rows, y has 3 values"):
+    with pytest.raises(ParameterError, match=r"X has 400 rows, y has 3 values"):
         fit.grid_system(X, y[:3])
 
 

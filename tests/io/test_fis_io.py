@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from adaptfuzz import io
+from adaptfuzz.errors import ExportError, ParameterError
 from adaptfuzz.io import FormatError
 
 FIS = """\
@@ -159,8 +160,9 @@ RuleBlock: main
     assert back.spec() == s.spec() or str(back.spec()) == str(s.spec())
     s.reset(), back.reset()
     np.testing.assert_array_equal(back.evaluate(X), s.evaluate(X))
-    with pytest.raises(ValueError, match="no .fis form"):
+    with pytest.raises(ExportError, match="no .fis form") as e:
         io.dumps_fis(s)
+    assert e.value.key == "inputs" or e.value.key.startswith("rule")
 
 
 @pytest.mark.parametrize("fmt,text,line,reason", [
@@ -206,8 +208,13 @@ def test_binary_garbage_is_a_clean_error(tmp_path):
     path.write_bytes(b"\xff\xfe\x00junk")
     with pytest.raises(FormatError, match="not UTF-8"):
         io.read_fll(path)
-    with pytest.raises(ValueError, match="unknown fuzzy-system format"):
+    with pytest.raises(ParameterError, match=r"x\.txt: unknown fuzzy-system format '\.txt'") as e:
         io.read_system(tmp_path / "x.txt")
+    assert e.value.field == "path"
+    with pytest.raises(ParameterError, match="unknown fuzzy-system format '.json'"):
+        io.write_system(io.loads_fis(FIS), tmp_path / "x.json")
+    with pytest.raises(ParameterError, match="resolution: must be an integer >= 2, got 1"):
+        io.loads_fis(FIS, resolution=1)
 
 
 def test_fis_names_are_made_valid_as_fuzzylite_does():

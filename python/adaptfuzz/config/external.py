@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from .. import _core
-from ..errors import ConfigError
+from ..errors import ConfigError, ParameterError
 from .plants import PlantBuild
 from .registry import register
 from .tables import Context, call_core, check_keys
@@ -85,17 +85,17 @@ def control_callable(system, where: str = "system"):
 
     Raises
     ------
-    ValueError
+    ParameterError
         ``"<where>: ..."``: not a python-control system, not continuous time, or not one or two
         inputs (the callers turn it into a ConfigError naming the key).
     """
     dt = getattr(system, "dt", None)
     if not all(hasattr(system, a) for a in ("dynamics", "nstates", "ninputs")):
-        raise ValueError(f"{where}: must be a python-control NonlinearIOSystem or StateSpace, got {type(system).__name__}")
+        raise ParameterError(f"{where}: must be a python-control NonlinearIOSystem or StateSpace, got {type(system).__name__}")
     if dt not in (0, None):
-        raise ValueError(f"{where}: must be a continuous-time system (dt = 0), got dt = {dt}")
+        raise ParameterError(f"{where}: must be a continuous-time system (dt = 0), got dt = {dt}")
     if system.ninputs not in (1, 2):
-        raise ValueError(f"{where}: must have 1 input (u) or 2 (u, d), got {system.ninputs}")
+        raise ParameterError(f"{where}: must have 1 input (u) or 2 (u, d), got {system.ninputs}")
     two = system.ninputs == 2
     dyn = system.dynamics
 
@@ -187,7 +187,7 @@ class GymStepper:
 
     Raises
     ------
-    ValueError
+    ParameterError
         When ``state`` is neither ``"classic"`` nor ``"mujoco"``.
     ConfigError
         From a call, when the loop integrates a period other than the environment's step time
@@ -197,7 +197,7 @@ class GymStepper:
 
     def __init__(self, env, state: str = "classic", seed: int | None = 0, options: dict | None = None):
         if state not in ("classic", "mujoco"):
-            raise ValueError(f"state: must be 'classic' or 'mujoco', got {state!r}")
+            raise ParameterError(f"state: must be 'classic' or 'mujoco', got {state!r}")
         self.env, self.state, self.seed, self.options = env, state, seed, options
         self.dt = float(env.unwrapped.dt) if hasattr(env.unwrapped, "dt") else float(env.unwrapped.tau)
         space = env.action_space

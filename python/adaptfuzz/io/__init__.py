@@ -50,10 +50,9 @@ def read_system(path: str | Path, resolution: int | None = None, semantics: str 
 
     Raises
     ------
-    ValueError
-        When the suffix is none of .fis, .fll and .fcl.
     ParameterError
-        When ``semantics`` is invalid or "matlab" for a fuzzylite file.
+        When the suffix is none of .fis, .fll and .fcl, ``semantics`` is invalid or "matlab"
+        for a fuzzylite file.
     FormatError
         When the file is malformed.
     """
@@ -70,7 +69,12 @@ def read_system(path: str | Path, resolution: int | None = None, semantics: str 
         if suffix == ".fll":
             return with_no_rule_fired(read_fll(path), no_rule_fired)
         return read_fcl(path, resolution=resolution, no_rule_fired=no_rule_fired)
-    raise ValueError(f"{path}: unknown fuzzy-system format {suffix!r} (expected {_FORMATS})")
+    raise _unknown_format(path, suffix)
+
+
+def _unknown_format(path, suffix: str) -> ParameterError:
+    reason = f"unknown fuzzy-system format {suffix!r} (expected {_FORMATS})"
+    return ParameterError(f"{path}: {reason}", "path", reason)
 
 
 def write_system(system, path: str | Path) -> None:
@@ -90,8 +94,10 @@ def write_system(system, path: str | Path) -> None:
 
     Raises
     ------
-    ValueError
-        When the suffix is none of .fis, .fll and .fcl, or the system has no .fis form.
+    ParameterError
+        When the suffix is none of .fis, .fll and .fcl.
+    ExportError
+        When the system has no form in the format the suffix names.
     """
     suffix = Path(path).suffix.lower()
     if suffix == ".fis":
@@ -100,4 +106,4 @@ def write_system(system, path: str | Path) -> None:
         return write_fll(system, path)
     if suffix == ".fcl":
         return write_fcl(system, path)
-    raise ValueError(f"{path}: unknown fuzzy-system format {suffix!r} (expected {_FORMATS})")
+    raise _unknown_format(path, suffix)

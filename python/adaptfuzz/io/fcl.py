@@ -42,7 +42,7 @@ import math
 import re
 from pathlib import Path
 
-from ..errors import ParameterError
+from ..errors import ExportError, ParameterError
 from ._common import FUZZYLITE_THRESHOLD, FormatError, Lines, build_system, fmt_number, parse_number, read_text, with_no_rule_fired
 
 __all__ = ["read_fcl", "write_fcl", "loads_fcl", "dumps_fcl", "parse_fcl"]
@@ -468,6 +468,12 @@ def dumps_fcl(system) -> str:
     -------
     str
         The FCL text, numbers at full precision.
+
+    Raises
+    ------
+    ExportError
+        When an input or output has no FCL form (non-singleton fuzzification, a defuzzifier
+        FCL does not name), naming it.
     """
     spec = system if isinstance(system, dict) else system.spec()
     ind = "  "
@@ -489,7 +495,7 @@ def dumps_fcl(system) -> str:
 
     for v in spec["inputs"]:
         if v.get("fuzzifier", "singleton") != "singleton":
-            raise ValueError(f"input {v['name']!r}: non-singleton fuzzification has no FCL form")
+            raise ExportError(f"input {v['name']!r}", "non-singleton fuzzification has no FCL form")
         out.append(f"FUZZIFY {v['name']}")
         common(v)
         if v.get("lock_range"):
@@ -504,7 +510,7 @@ def dumps_fcl(system) -> str:
             discrete = name.startswith("Discrete")
             base = name[len("Discrete"):] if discrete else name
             if base not in _DEFUZZ_BACK:
-                raise ValueError(f"output {v['name']!r}: {name} has no FCL form")
+                raise ExportError(f"output {v['name']!r}", f"{name} has no FCL form")
             out.append(f"{ind}METHOD : {_DEFUZZ_BACK[base]};")
             if discrete:
                 out.append(f"{ind}SAMPLES := {d[1]};")
@@ -514,8 +520,8 @@ def dumps_fcl(system) -> str:
                 # COGS reads back as Automatic: the same when every term is of the named kind
                 crisp = [t["kind"] in ("Constant", "Linear", "Function") for t in v["terms"]]
                 if not all(crisp) if d[1] == "TakagiSugeno" else any(crisp):
-                    raise ValueError(f"output {v['name']!r}: {' '.join(d)} over these terms has no FCL form "
-                                     "(COGS infers Takagi-Sugeno or Tsukamoto per term)")
+                    raise ExportError(f"output {v['name']!r}", f"{' '.join(d)} over these terms has no FCL form "
+                                      "(COGS infers Takagi-Sugeno or Tsukamoto per term)")
         if v.get("aggregation"):
             out.append(f"{ind}ACCU : {_SNORM_BACK[v['aggregation']]};")
         nc = " | NC" if v.get("lock_previous") else ""

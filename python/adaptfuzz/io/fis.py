@@ -38,7 +38,7 @@ import math
 import re
 from pathlib import Path
 
-from ..errors import ParameterError
+from ..errors import ExportError, ParameterError
 from ._common import (FUZZYLITE_THRESHOLD, SEMANTICS, FormatError, Lines, build_system, fmt_number, parse_number, read_text,
                       with_no_rule_fired)
 
@@ -153,9 +153,8 @@ def parse_fis(text: str, path: str | Path = "<string>", resolution: int | None =
     FormatError
         When the text is malformed, naming the line.
     ParameterError
-        When ``semantics`` is neither "matlab" nor "fuzzylite".
-    ValueError
-        When ``resolution`` is not an integer >= 2.
+        When ``semantics`` is neither "matlab" nor "fuzzylite", or ``resolution`` is not an
+        integer >= 2.
     """
     if semantics not in SEMANTICS:
         raise ParameterError(f"semantics: must be 'matlab' or 'fuzzylite', got {semantics!r}", "semantics",
@@ -164,7 +163,8 @@ def parse_fis(text: str, path: str | Path = "<string>", resolution: int | None =
     if resolution is None:
         resolution = MATLAB_SAMPLE_POINTS if matlab else DEFAULT_RESOLUTION
     if isinstance(resolution, bool) or not isinstance(resolution, int) or resolution < 2:
-        raise ValueError(f"resolution: must be an integer >= 2, got {resolution!r}")
+        raise ParameterError(f"resolution: must be an integer >= 2, got {resolution!r}", "resolution",
+                             f"must be an integer >= 2, got {resolution!r}")
     lines = Lines(path)
     system: dict[str, tuple[str, int]] = {}
     inputs: list[dict] = []
@@ -472,7 +472,7 @@ def _mf_text(t: dict) -> str:
     if kind == "Function":
         return f"'{t['name']}':'function',[{t['text']}]"
     if kind not in _MF_BACK:
-        raise ValueError(f"term {t['name']!r}: {kind} has no .fis form")
+        raise ExportError(f"term {t['name']!r}", f"{kind} has no .fis form")
     p = list(t["params"])
     mf = _MF_BACK[kind]
     n = _COUNT.get(kind)
@@ -496,13 +496,13 @@ def _codes(text: str, spec: dict) -> tuple[list[float], list[float], float, int]
     body = text.split("#", 1)[0].strip()
     m = re.fullmatch(r"if (.*) then (.*?)(?: with (\S+))?", body)
     if not m:
-        raise ValueError(f"rule {text!r} has no .fis form")
+        raise ExportError(f"rule {text!r}", "has no .fis form")
     ante, cons, w = m.group(1), m.group(2), m.group(3)
     if "(" in ante or ")" in ante:
-        raise ValueError(f"rule {text!r}: parentheses have no .fis form")
+        raise ExportError(f"rule {text!r}", "parentheses have no .fis form")
     has_and, has_or = " and " in f" {ante} ", " or " in f" {ante} "
     if has_and and has_or:
-        raise ValueError(f"rule {text!r}: mixing 'and' and 'or' has no .fis form")
+        raise ExportError(f"rule {text!r}", "mixing 'and' and 'or' has no .fis form")
     conn = 2 if has_or else 1
     parts = re.split(r" (?:and|or) ", ante)
 
@@ -512,17 +512,17 @@ def _codes(text: str, spec: dict) -> tuple[list[float], list[float], float, int]
         for prop in props:
             pm = _PROP.fullmatch(prop.strip())
             if not pm or pm.group(1) not in names:
-                raise ValueError(f"rule {text!r}: proposition {prop!r} has no .fis form")
+                raise ExportError(f"rule {text!r}", f"proposition {prop!r} has no .fis form")
             i = names.index(pm.group(1))
             if codes[i] != 0.0:
-                raise ValueError(f"rule {text!r}: {pm.group(1)!r} appears twice, which has no .fis form")
+                raise ExportError(f"rule {text!r}", f"{pm.group(1)!r} appears twice, which has no .fis form")
             hedges = pm.group(2).split()
             neg = bool(hedges) and hedges[0] == "not"
             if neg:
                 hedges = hedges[1:]
             h = " ".join(hedges)
             if h and h not in _HEDGE_CODES:
-                raise ValueError(f"rule {text!r}: hedges {h!r} have no .fis form")
+                raise ExportError(f"rule {text!r}", f"hedges {h!r} have no .fis form")
             if h == "any":
                 code = _HEDGE_CODES["any"]
             else:
@@ -534,7 +534,7 @@ def _codes(text: str, spec: dict) -> tuple[list[float], list[float], float, int]
                 elif term in tnames:
                     index = tnames.index(term)
                 else:
-                    raise ValueError(f"rule {text!r}: {pm.group(1)!r} has no term {term!r}")
+                    raise ExportError(f"rule {text!r}", f"{pm.group(1)!r} has no term {term!r}")
                 code = index + 1 + _HEDGE_CODES.get(h, 0.0)
             codes[i] = -code if neg else code
         return codes
@@ -557,22 +557,22 @@ def dumps_fis(system) -> str:
 
     Raises
     ------
-    ValueError
+    ExportError
         When the system has no .fis form (several rule blocks with different operators,
-        parenthesised rules, outputs of both kinds).
+        parenthesised rules, outputs of both kinds), naming the part.
     """
     spec = system if isinstance(system, dict) else system.spec()
     blocks = spec.get("rule_blocks", [])
     ops = {(b.get("conjunction"), b.get("disjunction"), b.get("implication")) for b in blocks}
     if len(ops) > 1:
-        raise ValueError("rule blocks with different operators have no .fis form")
+        raise ExportError("rule blocks", "different operators have no .fis form")
     conj, disj, imp = ops.pop() if ops else (None, None, None)
     if any(b.get("activation", "General") != "General" for b in blocks):
-        raise ValueError("activation methods other than General have no .fis form")
+        raise ExportError("rule blocks", "activation methods other than General have no .fis form")
     defuzz = {(o.get("defuzzifier") or "").split()[0] if o.get("defuzzifier") else "" for o in spec["outputs"]}
     aggs = {o.get("aggregation") for o in spec["outputs"]}
     if len(defuzz) > 1 or len(aggs) > 1:
-        raise ValueError("outputs with different defuzzifiers or aggregations have no .fis form")
+        raise ExportError("outputs", "different defuzzifiers or aggregations have no .fis form")
     d = defuzz.pop() if defuzz else "Centroid"
     agg = aggs.pop() if aggs else None
     sugeno = d in ("WeightedAverage", "WeightedSum")
@@ -584,7 +584,7 @@ def dumps_fis(system) -> str:
         monotonic = any(t["kind"] not in crisp for o in spec["outputs"] for t in o["terms"])
         typ = "tsukamoto" if "Tsukamoto" in kinds or ("Automatic" in kinds and monotonic) else "sugeno"
     if any(v.get("fuzzifier", "singleton") != "singleton" for v in spec["inputs"]):
-        raise ValueError("non-singleton fuzzification has no .fis form")
+        raise ExportError("inputs", "non-singleton fuzzification has no .fis form")
     rules = [r for b in blocks for r in b["rules"]]
     out = ["[System]", f"Name='{spec.get('name', '')}'", f"Type='{typ}'",
            "Version=2.0", f"NumInputs={len(spec['inputs'])}", f"NumOutputs={len(spec['outputs'])}",
@@ -594,9 +594,9 @@ def dumps_fis(system) -> str:
     if spec.get("firing_threshold", FUZZYLITE_THRESHOLD) != FUZZYLITE_THRESHOLD:
         out.append(f"FiringThreshold={fmt_number(spec['firing_threshold'])}")
     if sugeno and (imp is not None or agg is not None):
-        raise ValueError("a weighted (Sugeno) system with an implication or aggregation has no .fis form")
+        raise ExportError("rule blocks", "a weighted (Sugeno) system with an implication or aggregation has no .fis form")
     if not sugeno and (imp is None or agg is None):
-        raise ValueError("a Mamdani system needs an implication and an aggregation in .fis")
+        raise ExportError("rule blocks", "a Mamdani system needs an implication and an aggregation in .fis")
 
     def var(v, kind, i):
         out.extend(["", f"[{kind}{i}]", f"Name='{v['name']}'",
@@ -628,7 +628,7 @@ def dumps_fis(system) -> str:
     if d not in ("WeightedAverage", "WeightedSum"):
         res = {o.get("defuzzifier", "").split()[1] for o in spec["outputs"] if len(o.get("defuzzifier", "").split()) > 1}
         if len(res) > 1:
-            raise ValueError("outputs with different resolutions have no .fis form")
+            raise ExportError("outputs", "different resolutions have no .fis form")
     return "\n".join(out) + "\n"
 
 
@@ -646,7 +646,7 @@ def write_fis(system, path: str | Path) -> None:
 
     Raises
     ------
-    ValueError
+    ExportError
         When the system has no .fis form (see `dumps_fis`).
     """
     Path(path).write_text(dumps_fis(system), encoding="utf-8")

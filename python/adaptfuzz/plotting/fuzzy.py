@@ -9,7 +9,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..config.budgets import check_grid
-from ..errors import ConfigError
+from ..errors import ConfigError, ParameterError
 
 __all__ = ["variable_sets", "surface", "rule_viewer", "coverage", "plot_system"]
 
@@ -18,7 +18,7 @@ def _variable(system, name):
     for v in list(system.inputs) + list(system.outputs):
         if v.name == name:
             return v
-    raise ValueError(f"variable: no variable {name!r}; the system has "
+    raise ParameterError(f"variable: no variable {name!r}; the system has "
                      f"{', '.join(v.name for v in list(system.inputs) + list(system.outputs))}")
 
 
@@ -46,13 +46,13 @@ def variable_sets(system, name: str, path: str | Path | None = None, points: int
 
     Raises
     ------
-    ValueError
+    ParameterError
         When the system has no variable ``name``.
     """
     v = _variable(system, name)
     lo, hi = v.range
     if not (np.isfinite(lo) and np.isfinite(hi)) or lo >= hi:
-        raise ValueError(f"variable {name!r}: range [{lo}, {hi}] cannot be plotted")
+        raise ParameterError(f"variable {name!r}: range [{lo}, {hi}] cannot be plotted")
     x = np.linspace(lo, hi, points)
     spec = system.spec()
     terms = {t["name"]: t for var in spec["inputs"] + spec["outputs"] if var["name"] == name for t in var["terms"]}
@@ -112,17 +112,17 @@ def surface(system, path: str | Path | None = None, inputs=(0, 1), output: int =
 
     Raises
     ------
-    ValueError
+    ParameterError
         When the system has fewer than two inputs or an index is out of range.
     """
     ins = list(system.inputs)
     if len(ins) < 2:
-        raise ValueError("surface: needs a system with at least 2 inputs")
+        raise ParameterError("surface: needs a system with at least 2 inputs")
     i, j = inputs
     if not (0 <= i < len(ins) and 0 <= j < len(ins)) or i == j:
-        raise ValueError(f"inputs: two different input indices below {len(ins)}, got {inputs}")
+        raise ParameterError(f"inputs: two different input indices below {len(ins)}, got {inputs}")
     if not 0 <= output < len(system.outputs):
-        raise ValueError(f"output: index below {len(system.outputs)}, got {output}")
+        raise ParameterError(f"output: index below {len(system.outputs)}, got {output}")
     _check_points(points)
     base = np.array([0.5 * (v.range[0] + v.range[1]) for v in ins] if fixed is None else fixed, dtype=float)
     a = np.linspace(*ins[i].range, points)
@@ -181,13 +181,13 @@ def rule_viewer(system, x, path: str | Path | None = None, points: int = 201, ma
 
     Raises
     ------
-    ValueError
+    ParameterError
         When x does not have one value per input.
     """
     x = np.asarray(x, dtype=float).ravel()
     ins, outs = list(system.inputs), list(system.outputs)
     if len(x) != len(ins):
-        raise ValueError(f"x: {len(x)} values, the system has {len(ins)} inputs")
+        raise ParameterError(f"x: {len(x)} values, the system has {len(ins)} inputs")
     d = system.evaluate(x, detail=True)
     terms = system.rule_terms()
     shown = min(len(terms), max_rules)
@@ -298,12 +298,12 @@ def coverage(system, path: str | Path | None = None, inputs=(0, 1), output: int 
 
     Raises
     ------
-    ValueError
+    ParameterError
         When an index is out of range.
     """
     ins = list(system.inputs)
     if not 0 <= output < len(system.outputs):
-        raise ValueError(f"output: index below {len(system.outputs)}, got {output}")
+        raise ParameterError(f"output: index below {len(system.outputs)}, got {output}")
     name = system.outputs[output].name
     base = np.array([0.5 * (v.range[0] + v.range[1]) for v in ins] if fixed is None else fixed, dtype=float)
     fig = Figure(figsize=(6.4, 4.6) if len(ins) >= 2 else (6.4, 3.4), constrained_layout=True)
@@ -327,7 +327,7 @@ def coverage(system, path: str | Path | None = None, inputs=(0, 1), output: int 
     else:
         i, j = inputs
         if not (0 <= i < len(ins) and 0 <= j < len(ins)) or i == j:
-            raise ValueError(f"inputs: two different input indices below {len(ins)}, got {inputs}")
+            raise ParameterError(f"inputs: two different input indices below {len(ins)}, got {inputs}")
         a, b = np.linspace(*ins[i].range, points), np.linspace(*ins[j].range, points)
         A, B = np.meshgrid(a, b)
         X = np.tile(base, (A.size, 1))

@@ -45,6 +45,7 @@ from ..config.experiment import CRITERIA, check_name
 from ..config.overrides import MISSING, get, parse_key
 from ..config.paths import folder
 from ..config.values import as_number
+from ..errors import ParameterError
 from ..metrics import KEYS
 
 __all__ = ["DISTRIBUTIONS", "MonteCarlo", "Distribution", "Progress", "load", "packaged_studies", "read_document", "connect", "run",
@@ -350,11 +351,11 @@ class MonteCarlo:
 
         Raises
         ------
-        ValueError
+        ParameterError
             When ``index`` is not a non-negative integer.
         """
         if not isinstance(index, int) or index < 0:
-            raise ValueError(f"run index: must be a non-negative integer, got {index!r}")
+            raise ParameterError(f"run index: must be a non-negative integer, got {index!r}")
         return {d.key: d.draw(self.generator(index, d.key)) for d in self.vary}
 
     def experiment(self, index: int | dict) -> Experiment:
