@@ -12,7 +12,7 @@ import numpy as np
 
 from .. import io
 from ..config.paths import folder
-from ..errors import AdaptfuzzError, ConfigError
+from ..errors import AdaptfuzzError, ConfigError, ParameterError
 
 __all__ = ["add_parser", "explain"]
 
@@ -22,15 +22,16 @@ def _load(args):
 
 
 def _guard(func):
+    """The command, with the plain ValueErrors of numpy's and the readers' parsing of its
+    arguments turned into ParameterErrors, which `adaptfuzz.cli.main` reports like every other
+    bad input (as it does a file that cannot be read)."""
     def run(args):
         try:
             return func(args)
-        except AdaptfuzzError as exc:
-            print(f"adaptfuzz: error: {exc}", file=sys.stderr)
-            return 2
-        except (OSError, ValueError) as exc:
-            print(f"adaptfuzz: error: {exc}", file=sys.stderr)
-            return 2
+        except AdaptfuzzError:
+            raise
+        except ValueError as exc:
+            raise ParameterError(str(exc)) from None
     return run
 
 
