@@ -52,11 +52,14 @@ def page(app_factory, tmp_path):
             pg = ctx.new_page()
             errors = []
             pg.on("pageerror", lambda e: errors.append(str(e)))
+            frames = []  # the text frames the page receives over its websocket
+            pg.on("websocket", lambda ws: ws.on("framereceived", lambda p: frames.append(p) if isinstance(p, str) else None))
             pg.goto(app.url, timeout=120000)
             pg.wait_for_function(f"() => window.Bokeh && Bokeh.documents.length && {model('run_info')}"
                                  f" && {model('run_info')}.data.seq[0] >= 1", timeout=120000)
             pg.app = app
             pg.errors = errors
+            pg.ws_frames = frames
             yield pg
         finally:
             ctx.close()
@@ -127,9 +130,14 @@ def test_tune_gamma_in_the_browser(page, tmp_path):
 
     # a change of gamma through the field: plots and metrics follow
     n = run_number(pg)
+    pg.ws_frames.clear()
     type_into(pg, "af-controller-gamma", "300")
     wait_run_after(pg, n)
     r300 = check_matches(pg, 300)
+    # ... in one message: the run's curves, its metrics and its counter arrive together
+    ids = [pg.evaluate(f"{model(name)}.id") for name in ("runs", "metrics-table", "run_info")]
+    carrying = [f for f in pg.ws_frames if any(f'"id": "{i}"' in f or f'"id":"{i}"' in f for i in ids)]
+    assert len(carrying) == 1 and all(i in carrying[0] for i in ids), [f[:200] for f in carrying]
     assert r300.metrics["rms_e1_steady"] > 1.5 * first.metrics["rms_e1_steady"]
     prev = drawn(pg, "previous-e1_steady")  # the overlay holds the run before
     assert np.max(np.abs(prev)) == np.max(np.abs(first.e[first.t >= 5.0, 0]))

@@ -12,6 +12,7 @@ import math
 import secrets
 import time
 import traceback
+from contextlib import contextmanager
 from functools import partial
 
 import numpy as np
@@ -75,6 +76,52 @@ _LOG_TICK_JS = """
 const p = Math.log10(tick);
 return (Math.abs(p - Math.round(p)) < 1e-6 ? "1e" + Math.round(p) : tick.toExponential(0).replace("+", "")).padStart(6);
 """
+
+
+@contextmanager
+def _one_message(doc):
+    """Send the changes made inside to the page as one message.
+
+    Bokeh's server sends a message per changed property, even under ``doc.hold``, and the page
+    applies each in its own task and may paint its plots between two of them: a redraw painted
+    some plots two or three times. A PATCH-DOC message of Bokeh's protocol holds a list of
+    changes; here the session's handler of document changes collects them while they are made
+    (held, so that Bokeh combines repeated changes of a property), and they go to each
+    connection of the session as one message. Outside a server session (a bare document, as in
+    the tests), or with a Bokeh server whose session has none of these parts, the changes go
+    as Bokeh sends them.
+
+    Parameters
+    ----------
+    doc : bokeh.document.Document
+        The document, changed inside the block (by a callback that holds its lock, as a
+        next-tick callback does).
+    """
+    session = getattr(getattr(doc, "session_context", None), "_session", None)
+    conns = getattr(session, "_subscribed_connections", None)
+    if session is None or conns is None or not hasattr(session, "_pending_writes"):
+        doc.hold("combine")
+        try:
+            yield
+        finally:
+            doc.unhold()
+        return
+    events = []
+    session._document_patched = events.append  # shadows the method that sends one message per change
+    doc.hold("combine")
+    try:
+        yield
+    finally:
+        try:
+            doc.unhold()  # hands the held changes to the handler above
+        finally:
+            del session._document_patched
+        writes = session._pending_writes
+        for conn in list(conns):
+            # a change the page itself made is not echoed to it (as Bokeh does)
+            mine = [e for e in events if not (e.setter is session and conn is session._current_patch_connection)]
+            if mine and writes is not None:
+                writes.append(conn._socket.send_message(conn.protocol.create("PATCH-DOC", mine)))
 
 
 def _columns(runs: dict) -> dict:
@@ -658,8 +705,7 @@ class AppView:
             return
         kind, value = fut.result()
         t0 = time.perf_counter()
-        self.doc.hold("combine")  # one message to the browser for the whole redraw
-        try:
+        with _one_message(self.doc):  # the page applies the redraw at once and paints each plot once
             with validate(False):  # the values are made here, of the right types: Bokeh's checks cost more than the draw
                 if kind == "error":
                     self._show_error(value)
@@ -672,8 +718,6 @@ class AppView:
                                   "core_ms": [value.sim_ms if ok else 0.0], "server_ms": [(now - t_req[0]) * 1e3],
                                   "requested": [t_req[1] * 1e3], "sent": [(t_req[1] + now - t_req[0]) * 1e3],
                                   "draw_ms": [(now - t0) * 1e3], "superseded": [self.superseded]}
-        finally:
-            self.doc.unhold()
 
     def _show_error(self, exc) -> None:
         msg = str(exc) if isinstance(exc, AdaptfuzzError) else f"internal error: {type(exc).__name__}: {exc}"
