@@ -51,6 +51,39 @@ if (proto != null && typeof proto._update === "function" && !proto._af_same_css)
     proto._update = function (css) { if (this.el.textContent !== css) update.call(this, css); };
     proto._af_same_css = true;
 }
+const visual = Bokeh.require("core/visuals/visual");
+const vproto = visual && visual.VisualProperties ? visual.VisualProperties.prototype : null;
+if (vproto != null && typeof vproto._get_css_value === "function") {
+    vproto._get_css_value = function (name) { return ""; };
+}
+"""
+
+
+#: Rewrites the cells of a DataTable (``table``) whose value changed, when its source's data
+#: change keeps the number of rows; else redraws the grid as BokehJS does.
+_TABLE_CELLS_JS = """
+const view = Bokeh.index.find_one(table);
+if (view == null) return;
+const grid = view.grid;
+const rows = grid.getDataLength();
+view.data.init(table.source, table.view);
+if (grid.getDataLength() !== rows || view._af_cells == null) {
+    view.updateGrid();
+    view._af_cells = [];
+}
+const columns = grid.getColumns();
+const seen = view._af_cells;
+for (let r = 0; r < grid.getDataLength(); r++) {
+    const item = view.data.getItem(r);
+    const was = seen[r] ?? (seen[r] = []);
+    for (let c = 0; c < columns.length; c++) {
+        const v = item[columns[c].field];
+        if (was[c] !== v) {
+            if (c in was) grid.updateCell(r, c);
+            was[c] = v;
+        }
+    }
+}
 """
 
 
@@ -516,21 +549,22 @@ class AppView:
         for panel, fig in figs.items():
             if panel != "e1_steady":
                 fig.add_layout(self.time_span)
+            # the legend is that of the first plot only: BokehJS rebuilds a legend's elements on every
+            # change of its renderers' data, so the other plots have none (rather than a hidden one)
+            def legend(label, panel=panel):
+                return {"legend_label": label} if panel == "x1" else {}
             for name in BASELINES:
                 r = fig.line(f"{name}_{panel}_t", f"{name}_{panel}_y", source=self.src[name], color=BASELINE_COLORS[name],
-                             line_width=1.2,
-                             alpha=0.8, legend_label=name)
+                             line_width=1.2, alpha=0.8, **legend(name))
                 self.overlays.append((name, r))
             r = fig.line(f"previous_{panel}_t", f"previous_{panel}_y", source=self.src["previous"], color=PREVIOUS,
-                         line_width=1.3,
-                         legend_label="previous run")
+                         line_width=1.3, **legend("previous run"))
             self.overlays.append(("previous", r))
             if panel == "x1":
                 fig.line("current_ref_t", "current_ref_y", source=self.src["current"], color="black", line_dash="dashed", line_width=1.2,
-                         legend_label="reference x1*")
+                         **legend("reference x1*"))
             cur = fig.line(f"current_{panel}_t", f"current_{panel}_y", source=self.src["current"], color=CURRENT,
-                           line_width=1.6,
-                           legend_label="this run")
+                           line_width=1.6, **legend("this run"))
             fig.y_range = Range1d(-1.0, 1.0)  # set from this run's data: cheaper to draw than an automatic range
             # tick labels of a fixed number of characters in a monospace font: a new y range keeps the
             # axis' width, which would otherwise lay out the whole page again
@@ -541,15 +575,10 @@ class AppView:
             self.autoscale[panel] = (fig, ["ref"] if panel == "x1" else [])
             fig.add_tools(HoverTool(renderers=[cur], tooltips=[("t", f"@current_{panel}_t{{0.000}} s"),
                                                                ("value", f"@current_{panel}_y{{0.0000e}}")]))
-            fig.legend.location = "top_right"
-            fig.legend.click_policy = "hide"
-            fig.legend.label_text_font_size = "8pt"
-            fig.legend.background_fill_alpha = 0.6
-            fig.legend.spacing = 0
-            fig.legend.padding = 2
+        leg = self.fig_x.legend
+        leg.location, leg.click_policy, leg.label_text_font_size = "top_right", "hide", "8pt"
+        leg.background_fill_alpha, leg.spacing, leg.padding = 0.6, 0, 2
         self.legend_items = {item.label.value: item for item in self.fig_x.legend[0].items}
-        self.fig_e.legend.visible = self.fig_u.legend.visible = self.fig_v.legend.visible = False
-        self.fig_es.legend.visible = False
 
         # Theta-hat over the rule grid, with a time slider shared by the rule viewer and the surface
         self.theta_mapper = LinearColorMapper(palette=list(reversed(RdBu11)), low=-1, high=1)
@@ -618,19 +647,21 @@ class AppView:
         self.system_row = row(self.fig_surface, self.rules, visible=False)
         self.metrics_src = ColumnDataSource({c: [] for c in ["metric", "current", "change", "previous", *BASELINES]},
                                             name="metrics-table")
-        cols = [TableColumn(field="metric", title="metric", width=120), TableColumn(field="current", title="this run", width=68),
-                TableColumn(field="change", title="vs previous", width=68), TableColumn(field="previous", title="previous", width=68)]
-        cols += [TableColumn(field=n, title={"feedback-linearization": "fb-lin.", "sliding-mode": "sliding"}.get(n, n), width=58)
+        # the columns keep these widths (the table does not fit them to its width: that rewrote its style
+        # sheet on every redraw); a baseline's column holds a value of 4 significant digits
+        cols = [TableColumn(field="metric", title="metric", width=116), TableColumn(field="current", title="this run", width=66),
+                TableColumn(field="change", title="vs previous", width=66), TableColumn(field="previous", title="previous", width=66)]
+        cols += [TableColumn(field=n, title={"feedback-linearization": "fb-lin.", "sliding-mode": "sliding"}.get(n, n), width=62)
                  for n in BASELINES]
         self.metrics_cols = {c.field: c for c in cols}
         self.metrics = DataTable(source=self.metrics_src, columns=cols, width=sum(c.width for c in cols) + 4,
                                  height=25 * (len(METRIC_KEYS) + 3) + 4,
-                                 index_position=None, sortable=False, reorderable=False, name="metrics",
+                                 index_position=None, sortable=False, reorderable=False, name="metrics", autosize_mode="none",
                                  css_classes=_css("metrics"))
         # new data of the same length leave the table's row indices as they were, so BokehJS does not
-        # redraw its rows; its grid is told to, which costs far less than re-rendering the table
-        self.metrics_src.js_on_change("data", CustomJS(args={"table": self.metrics}, code=(
-            "const view = Bokeh.index.find_one(table); if (view != null) view.updateGrid();")))
+        # redraw its rows; the cells whose text changed are rewritten in place, which costs far less
+        # than re-rendering the table (or its rows, whose new elements all need their styles)
+        self.metrics_src.js_on_change("data", CustomJS(args={"table": self.metrics}, code=_TABLE_CELLS_JS))
         self.metrics_note = Div(text="<b>metrics</b> (steady: t ≥ steady_from; lower is better for each; baselines when chosen)",
                                 width=sum(c.width for c in cols),
                                 styles={"color": "#555", "font-size": "11px"})
