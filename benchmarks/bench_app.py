@@ -64,14 +64,15 @@ HOOK = """() => {
         v.repaint = () => { repaint(); window.af_paint = performance.now(); window.af_paints += 1; };
     }
     const info = doc.get_model_by_name("run_info");
-    const e1 = doc.get_model_by_name("runs") ?? doc.get_model_by_name("current-e1");  // (one source per curve before)
+    // the sources of the runs' curves: two slots (one source of two runs, or one per curve, before)
+    const runs = ["run-a", "run-b", "runs", "current-e1"].map(n => doc.get_model_by_name(n)).filter(s => s != null);
     window.af_change = async (gamma) => {
         const n = info.data.seq[0];
         let t_data = null;
         let epoch_data = null;
         const got = new Promise(resolve => {
             const on_data = () => { if (t_data === null) { t_data = performance.now(); epoch_data = Date.now(); } };
-            e1.properties.data.change.connect(on_data);
+            for (const src of runs) src.properties.data.change.connect(on_data);
             const on_info = () => { if (info.data.seq[0] > n) { resolve(); } };
             info.properties.data.change.connect(on_info);
         });

@@ -83,11 +83,17 @@ def type_into(pg, css_class: str, text: str) -> None:
     box.press("Enter")
 
 
+def slot(pg, run: str = "current") -> str:
+    """The name of the source of this run's curves ("current") or of the previous run's."""
+    now = pg.evaluate(f"{model('run_info')}.data.current[0]")
+    return now if run == "current" else {"run-a": "run-b", "run-b": "run-a"}[now]
+
+
 def drawn(pg, name: str) -> np.ndarray:
-    """The drawn values of a curve, "RUN-PANEL" (its source's column RUN_PANEL_y, without the NaN padding)."""
+    """The drawn values of a curve, "RUN-PANEL" (its source's column PANEL_y, without the NaN padding)."""
     run, panel = name.split("-", 1)
-    src = "runs" if run in ("current", "previous") else run
-    y = np.asarray(pg.evaluate(f"Array.from({model(src)}.data[{f'{run}_{panel}_y'!r}])"), dtype=float)
+    src = slot(pg, run) if run in ("current", "previous") else run
+    y = np.asarray(pg.evaluate(f"Array.from({model(src)}.data[{f'{panel}_y'!r}])"), dtype=float)
     return y[np.isfinite(y)]
 
 
@@ -108,11 +114,12 @@ def api(gamma) -> dict:
 def check_matches(pg, gamma):
     r = api(gamma)
     steady = r.t >= 5.0
-    # min-max decimation keeps the extremes: the drawn curves span exactly what the run spans
+    # min-max decimation keeps the extremes: the drawn curves span exactly what the run spans (in the
+    # page's single precision)
     e1 = drawn(pg, "current-e1_steady")
-    assert np.max(np.abs(e1)) == pytest.approx(np.max(np.abs(r.e[steady, 0])), rel=0, abs=0)
+    assert np.max(np.abs(e1)) == np.float32(np.max(np.abs(r.e[steady, 0])))
     u = drawn(pg, "current-u")
-    assert (u.min(), u.max()) == (r.u.min(), r.u.max())
+    assert (u.min(), u.max()) == (np.float32(r.u.min()), np.float32(r.u.max()))
     assert shown_metric(pg, "rms_e1_steady") == f"{r.metrics['rms_e1_steady']:.4g}"
     assert shown_metric(pg, "max_abs_u") == f"{r.metrics['max_abs_u']:.4g}"
     # ... and the table on the page shows them (not only its data)
@@ -135,12 +142,12 @@ def test_tune_gamma_in_the_browser(page, tmp_path):
     wait_run_after(pg, n)
     r300 = check_matches(pg, 300)
     # ... in one message: the run's curves, its metrics and its counter arrive together
-    ids = [pg.evaluate(f"{model(name)}.id") for name in ("runs", "metrics-table", "run_info")]
+    ids = [pg.evaluate(f"{model(name)}.id") for name in (slot(pg), "metrics-table", "run_info")]
     carrying = [f for f in pg.ws_frames if any(f'"id": "{i}"' in f or f'"id":"{i}"' in f for i in ids)]
     assert len(carrying) == 1 and all(i in carrying[0] for i in ids), [f[:200] for f in carrying]
     assert r300.metrics["rms_e1_steady"] > 1.5 * first.metrics["rms_e1_steady"]
     prev = drawn(pg, "previous-e1_steady")  # the overlay holds the run before
-    assert np.max(np.abs(prev)) == np.max(np.abs(first.e[first.t >= 5.0, 0]))
+    assert np.max(np.abs(prev)) == np.float32(np.max(np.abs(first.e[first.t >= 5.0, 0])))
 
     # a bad value: the CLI's message beside the control, the last good run stays drawn
     try:
@@ -178,6 +185,23 @@ def test_tune_gamma_in_the_browser(page, tmp_path):
     data = np.loadtxt(csv, delimiter=",", skiprows=1)
     assert data.shape[0] == r1000.t.size
     np.testing.assert_allclose(data[:, 5], r1000.e[:, 0], rtol=1e-8, atol=1e-12)
+
+    # a click on the legend's "this run" hides this run's line in the first plot, and it stays hidden
+    # in the next run (whose curves come in the other of the two sources)
+    def x1_line_visible(run):
+        return pg.evaluate(f"""(() => {{
+            const src = {model(slot(pg, run))};
+            const fig = [...{DOC}.all_models].find(m => m.type == "Figure" && m.title.text.endsWith("and reference"));
+            return fig.renderers.find(r => r.data_source === src).visible; }})()""")
+    assert x1_line_visible("current") and x1_line_visible("previous")
+    pg.locator(".bk-item", has_text="this run").first.click()
+    assert not x1_line_visible("current") and x1_line_visible("previous")
+    n = run_number(pg)
+    type_into(pg, "af-controller-gamma", "1100")
+    wait_run_after(pg, n)
+    assert not x1_line_visible("current") and x1_line_visible("previous")
+    pg.locator(".bk-item", has_text="this run").first.click()
+    assert x1_line_visible("current")
 
     # latency: from a change of the control to the redrawn page, median over 20 changes
     times = []

@@ -132,10 +132,10 @@ def test_baseline_overlay_and_previous_run():
     page.settle()
     v.controls["controller.gamma"].field.value = "500"
     page.settle()
-    assert np.isfinite(v.src["previous"].data["previous_e1_y"]).sum() > 0
+    assert np.isfinite(v.slots[1 - v.current].data["e1_y"]).sum() > 0
     v.baseline_box.active = [0, 1]  # pid, lqr
     page.settle()
-    assert np.isfinite(v.src["pid"].data["pid_u_y"]).sum() > 0 and np.isfinite(v.src["lqr"].data["lqr_u_y"]).sum() > 0
+    assert np.isfinite(v.src["pid"].data["u_y"]).sum() > 0 and np.isfinite(v.src["lqr"].data["u_y"]).sum() > 0
     assert v.metrics_src.data["pid"][0] == "ok" and v.metrics_src.data["wang"][0] == ""
     labels = [item.label.value for item in v.fig_x.legend[0].items]
     assert {"pid", "lqr", "previous run", "this run"} <= set(labels) and "wang" not in labels

@@ -19,7 +19,8 @@ import numpy as np
 from bokeh.core.property.validation import validate
 from bokeh.layouts import column, row
 from bokeh.models import (BasicTicker, BoxAnnotation, Button, Checkbox, CheckboxGroup, ColorBar, ColumnDataSource,
-                          CustomJS, CustomJSTickFormatter, DataTable, Div, FixedTicker, HoverTool, Label, LinearColorMapper,
+                          CustomJS, CustomJSTickFormatter, DataTable, Div, FixedTicker, HoverTool, Label, Legend, LegendItem,
+                          LinearColorMapper,
                           Range1d, Select, Slider, Span, TableColumn, TabPanel, Tabs, TextAreaInput,
                           TextInput)
 from bokeh.palettes import Category10_10, RdBu11
@@ -33,7 +34,8 @@ from .session import BASELINES, Edits, Run, experiment_toml, run_experiment, tra
 __all__ = ["AppView"]
 
 SET_LABELS_5 = ("NL", "NS", "Z", "PS", "PL")
-PANELS = ("x1", "ref", "e1", "e1_steady", "u", "V")
+#: The curves of a run drawn in the time plots, one per plot (the reference, "ref", is drawn with "x1").
+CURVES = ("x1", "e1", "e1_steady", "u", "V")
 WIDTH, HEIGHT = 420, 250
 CURRENT, PREVIOUS = "#1f5fbf", "#9a9a9a"
 BASELINE_COLORS = dict(zip(BASELINES, [Category10_10[i] for i in (1, 2, 3, 4, 6)]))
@@ -157,23 +159,34 @@ def _one_message(doc):
                 writes.append(conn._socket.send_message(conn.protocol.create("PATCH-DOC", mine)))
 
 
-def _columns(runs: dict) -> dict:
-    """Runs' curves as the columns of one source, ``{run}_{panel}_t`` and ``{run}_{panel}_y``,
-    padded with NaN (which draws nothing) to the longest; a run given as None gets NaN columns.
+def _columns(curves: dict | None, panels: tuple[str, ...] = CURVES) -> dict:
+    """A run's curves as the columns of one source, ``{panel}_t`` and ``{panel}_y``, in float32
+    and padded with NaN (which draws nothing) to the longest; None gives empty columns.
 
-    One assignment of a source is one message to the page: this run and the previous one share
-    a source, so that the page receives and paints their curves at once (with a message per
-    curve, it paints between them, and again).
+    One assignment of a source is one change in the page's message: a run's curves share a
+    source. Single precision halves what is sent, and keeps 7 significant digits, more than a
+    plot or its hover shows.
+
+    Parameters
+    ----------
+    curves : dict of str to (array, array), or None
+        Panel name to the curve's times and values (`adaptfuzz.app.session.Traces.curves`).
+    panels : tuple of str, default CURVES
+        The panels to take.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        The columns, name to a float32 array.
     """
-    n = max([len(t) for curves in runs.values() if curves is not None for t, _ in curves.values()], default=0)
+    n = max((len(curves[p][0]) for p in panels), default=0) if curves is not None else 0
     out = {}
-    for run, curves in runs.items():
-        for p in PANELS:
-            t, y = curves[p] if curves is not None else ((), ())
-            for c, v in (("t", t), ("y", y)):
-                col = np.full(n, np.nan)
-                col[:len(v)] = v
-                out[f"{run}_{p}_{c}"] = col
+    for p in panels:
+        t, y = curves[p] if curves is not None else ((), ())
+        for c, v in (("t", t), ("y", y)):
+            col = np.full(n, np.nan, dtype=np.float32)
+            col[:len(v)] = v
+            out[f"{p}_{c}"] = col
     return out
 
 
@@ -476,9 +489,11 @@ class AppView:
         # run counter and timings live in a source that nothing draws (the browser test reads it)
         self.verdict = Div(text="running…", name="verdict", width=1200, height=28)
         # requested and sent: the clock times (ms since the epoch) of the request and of the redraw
-        # ready to send, for timing the path from the page to the server and back
+        # ready to send, for timing the path from the page to the server and back; current: the name
+        # of the source of this run's curves
         self.run_info = ColumnDataSource({"seq": [0], "build_ms": [0.0], "core_ms": [0.0], "server_ms": [0.0],
-                                          "draw_ms": [0.0], "superseded": [0], "requested": [0.0], "sent": [0.0]},
+                                          "draw_ms": [0.0], "superseded": [0], "requested": [0.0], "sent": [0.0],
+                                          "current": ["run-a"]},
                                          name="run_info")
         self.status = Div(text="", name="status", width=1200, visible=False,
                           styles={"color": "#b00020", "font-size": "13px"})
@@ -516,11 +531,13 @@ class AppView:
         self.dl_csv.js_on_click(CustomJS(args={"token": self.token, "file": "trajectory.csv"}, code=js))
 
         # time plots
-        # this run and the previous one in one source, each baseline in its own: a pair of columns
-        # per run and panel
-        runs = ColumnDataSource(_columns({"current": None, "previous": None}), name="runs")
-        self.src = {"current": runs, "previous": runs} | {name: ColumnDataSource(_columns({name: None}), name=name)
-                                                          for name in BASELINES}
+        # a run's curves in one source; this run and the previous one in two slots that swap roles when
+        # a new run comes (the previous run's curves are in the page already: only the new run is sent);
+        # the reference and each baseline in a source of its own
+        self.slots = [ColumnDataSource(_columns(None), name=f"run-{k}") for k in "ab"]
+        self.current = 0  # the slot of this run; the other holds the previous run
+        self.ref_src = ColumnDataSource(_columns(None, ("ref",)), name="reference")
+        self.src = {name: ColumnDataSource(_columns(None), name=name) for name in BASELINES}
         tools = "xpan,xwheel_zoom,box_zoom,reset,save"
         t_end = float(exp.built.settings.t_end)
         self.fig_x = figure(width=WIDTH, height=HEIGHT, title=f"{self.x1_name} and reference", tools=tools,
@@ -546,25 +563,23 @@ class AppView:
         self.overlays = []
         self.autoscale = {}
         figs = {"x1": self.fig_x, "e1": self.fig_e, "e1_steady": self.fig_es, "u": self.fig_u, "V": self.fig_v}
+        self.slot_lines = {}
+        legend = {}
         for panel, fig in figs.items():
             if panel != "e1_steady":
                 fig.add_layout(self.time_span)
-            # the legend is that of the first plot only: BokehJS rebuilds a legend's elements on every
-            # change of its renderers' data, so the other plots have none (rather than a hidden one)
-            def legend(label, panel=panel):
-                return {"legend_label": label} if panel == "x1" else {}
             for name in BASELINES:
-                r = fig.line(f"{name}_{panel}_t", f"{name}_{panel}_y", source=self.src[name], color=BASELINE_COLORS[name],
-                             line_width=1.2, alpha=0.8, **legend(name))
+                r = fig.line(f"{panel}_t", f"{panel}_y", source=self.src[name], color=BASELINE_COLORS[name], line_width=1.2,
+                             alpha=0.8)
                 self.overlays.append((name, r))
-            r = fig.line(f"previous_{panel}_t", f"previous_{panel}_y", source=self.src["previous"], color=PREVIOUS,
-                         line_width=1.3, **legend("previous run"))
-            self.overlays.append(("previous", r))
+                if panel == "x1":
+                    legend[name] = r
             if panel == "x1":
-                fig.line("current_ref_t", "current_ref_y", source=self.src["current"], color="black", line_dash="dashed", line_width=1.2,
-                         **legend("reference x1*"))
-            cur = fig.line(f"current_{panel}_t", f"current_{panel}_y", source=self.src["current"], color=CURRENT,
-                           line_width=1.6, **legend("this run"))
+                legend["reference x1*"] = fig.line("ref_t", "ref_y", source=self.ref_src, color="black", line_dash="dashed",
+                                                   line_width=1.2)
+            # styled and layered by `_roles`: this run's line on top, the previous run's under the baselines
+            self.slot_lines[panel] = [fig.line(f"{panel}_t", f"{panel}_y", source=src, color=CURRENT, line_width=1.6)
+                                      for src in self.slots]
             fig.y_range = Range1d(-1.0, 1.0)  # set from this run's data: cheaper to draw than an automatic range
             # tick labels of a fixed number of characters in a monospace font: a new y range keeps the
             # axis' width, which would otherwise lay out the whole page again
@@ -573,12 +588,25 @@ class AppView:
             fig.yaxis.major_label_text_font_size = "8pt"
             fig.min_border_left = 60
             self.autoscale[panel] = (fig, ["ref"] if panel == "x1" else [])
-            fig.add_tools(HoverTool(renderers=[cur], tooltips=[("t", f"@current_{panel}_t{{0.000}} s"),
-                                                               ("value", f"@current_{panel}_y{{0.0000e}}")]))
-        leg = self.fig_x.legend
-        leg.location, leg.click_policy, leg.label_text_font_size = "top_right", "hide", "8pt"
-        leg.background_fill_alpha, leg.spacing, leg.padding = 0.6, 0, 2
-        self.legend_items = {item.label.value: item for item in self.fig_x.legend[0].items}
+            # the line's name is its role (a new list of renderers would cost a walk of the document)
+            fig.add_tools(HoverTool(renderers=self.slot_lines[panel], tooltips=[
+                ("run", "$name"), ("t", f"@{panel}_t{{0.000}} s"), ("value", f"@{panel}_y{{0.0000e}}")]))
+        # the legend is that of the first plot only: BokehJS rebuilds a legend's elements on every change
+        # of its renderers' data, so the other plots have none (rather than a hidden one), and the entries
+        # of the two runs show lines that draw nothing (their data never change); hiding one by a click
+        # hides the line of that role in the first plot
+        x1 = self.slot_lines["x1"]
+        self.role_lines = {"this run": self.fig_x.line([], [], color=CURRENT, line_width=1.6),
+                           "previous run": self.fig_x.line([], [], color=PREVIOUS, line_width=1.3)}
+        for role, r in self.role_lines.items():
+            r.js_on_change("visible", CustomJS(args={"lines": x1, "info": self.run_info, "previous": role == "previous run"}, code=(
+                "const now = info.data.current[0] == 'run-a' ? 0 : 1; lines[previous ? 1 - now : now].visible = cb_obj.visible;")))
+        legend |= self.role_lines
+        order = [*BASELINES, "previous run", "reference x1*", "this run"]
+        self.legend_items = {label: LegendItem(label=label, renderers=[legend[label]]) for label in order}
+        self.fig_x.add_layout(Legend(items=list(self.legend_items.values()), location="top_right", click_policy="hide",
+                                     label_text_font_size="8pt", background_fill_alpha=0.6, spacing=0, padding=2))
+        self._roles()
 
         # Theta-hat over the rule grid, with a time slider shared by the rule viewer and the surface
         self.theta_mapper = LinearColorMapper(palette=list(reversed(RdBu11)), low=-1, high=1)
@@ -748,7 +776,8 @@ class AppView:
             self.run_info.data = {"seq": [seq], "build_ms": [value.build_ms if ok else 0.0],
                                   "core_ms": [value.sim_ms if ok else 0.0], "server_ms": [(now - t_req[0]) * 1e3],
                                   "requested": [t_req[1] * 1e3], "sent": [(t_req[1] + now - t_req[0]) * 1e3],
-                                  "draw_ms": [(now - t0) * 1e3], "superseded": [self.superseded]}
+                                  "draw_ms": [(now - t0) * 1e3], "superseded": [self.superseded],
+                                  "current": [self.slots[self.current].name]}
 
     def _show_error(self, exc) -> None:
         msg = str(exc) if isinstance(exc, AdaptfuzzError) else f"internal error: {type(exc).__name__}: {exc}"
@@ -776,6 +805,10 @@ class AppView:
         # the previous run is that of the settings before (a change of the overlays alone keeps it)
         if self.run is not None and not self.pin_prev.active and self.run.edits != run.edits:
             self.previous = self.run.traces
+            # this run's slot becomes the previous run's, with its curves in the page already
+            self.current = 1 - self.current
+            for panel, lines in self.slot_lines.items():  # in the first plot, as its legend says
+                lines[self.current].visible = self.role_lines["this run"].visible if panel == "x1" else True
         self.run = run
         self.edits.assigned = dict(snapshot.assigned)
         self.edits.settle(exp)
@@ -786,12 +819,13 @@ class AppView:
         self.status.visible = False
 
         cur = run.traces.curves
-        _set_data(self.src["current"], _columns({"current": cur,
-                                                 "previous": self.previous.curves if self.previous is not None else None}))
+        _set_data(self.slots[self.current], _columns(cur))
+        _set_data(self.ref_src, _columns(cur, ("ref",)))
+        self._roles()
         notes = []
         for name in BASELINES:
             tr = run.baselines.get(name)
-            _set_data(self.src[name], _columns({name: tr.curves if hasattr(tr, "curves") else None}))
+            _set_data(self.src[name], _columns(tr.curves if hasattr(tr, "curves") else None))
             if isinstance(tr, str):
                 notes.append(f"{name}: {html.escape(tr)}")
             elif tr is not None and tr.status != "ok":
@@ -849,10 +883,22 @@ class AppView:
                 lo, hi = 10.0 ** lo, 10.0 ** hi
             r.start, r.end, r.reset_start, r.reset_end = lo, hi, lo, hi
 
+    def _roles(self) -> None:
+        """Style the slots' lines by their roles: this run's in blue on top of the other lines, the
+        previous run's in grey under them (drawn before the glyphs, with the grid); each is named by
+        its role, which the hover tool shows."""
+        for panel, lines in self.slot_lines.items():
+            for k, r in enumerate(lines):
+                now = k == self.current
+                r.level, r.name = ("glyph", "this run") if now else ("underlay", "previous run")
+                r.glyph.line_color, r.glyph.line_width = (CURRENT, 1.6) if now else (PREVIOUS, 1.3)
+
     def _overlay_visibility(self) -> None:
         chosen = {self.baseline_box.labels[i] for i in self.baseline_box.active}
         for name, r in self.overlays:
-            r.visible = self.show_prev.active if name == "previous" else name in chosen
+            r.visible = name in chosen
+        for panel, lines in self.slot_lines.items():
+            lines[1 - self.current].visible = self.show_prev.active and (panel != "x1" or self.role_lines["previous run"].visible)
         shown = {"this run", "reference x1*", *chosen} | ({"previous run"} if self.show_prev.active and self.previous else set())
         items = [item for label, item in self.legend_items.items() if label in shown]
         if items != list(self.fig_x.legend[0].items):  # a new list of models costs a walk of the document
