@@ -598,9 +598,14 @@ class AppView:
         x1 = self.slot_lines["x1"]
         self.role_lines = {"this run": self.fig_x.line([], [], color=CURRENT, line_width=1.6),
                            "previous run": self.fig_x.line([], [], color=PREVIOUS, line_width=1.3)}
+        # (the lines are found by tag and role when clicked: a callback that referred to them would make
+        # the legend depend on their data)
+        for r in x1:
+            r.tags = ["x1-run"]
         for role, r in self.role_lines.items():
-            r.js_on_change("visible", CustomJS(args={"lines": x1, "info": self.run_info, "previous": role == "previous run"}, code=(
-                "const now = info.data.current[0] == 'run-a' ? 0 : 1; lines[previous ? 1 - now : now].visible = cb_obj.visible;")))
+            r.js_on_change("visible", CustomJS(args={"role": role}, code=(
+                "for (const m of cb_obj.document.all_models) {"
+                " if (m.tags.includes('x1-run') && m.name == role) m.visible = cb_obj.visible; }")))
         legend |= self.role_lines
         order = [*BASELINES, "previous run", "reference x1*", "this run"]
         self.legend_items = {label: LegendItem(label=label, renderers=[legend[label]]) for label in order}
