@@ -41,11 +41,18 @@ CURRENT, PREVIOUS = "#1f5fbf", "#9a9a9a"
 BASELINE_COLORS = dict(zip(BASELINES, [Category10_10[i] for i in (1, 2, 3, 4, 6)]))
 
 
-#: BokehJS (3.x) rewrites the style sheet that places each renderer of a plot on every paint, even
-#: with the same text, and each rewrite makes the browser recompute the page's styles when the
-#: next renderer reads one: a redraw of the plots then costs a style pass per renderer. This
-#: leaves a sheet alone when its text is the same (and does nothing on a BokehJS without it).
-_SAME_CSS_JS = """
+#: Two shortcuts of BokehJS (3.x) run in the page when its document is ready (each does nothing on
+#: a BokehJS without the part it replaces):
+#:
+#: - BokehJS rewrites the style sheet that places each renderer of a plot on every paint, even with
+#:   the same text, and each rewrite makes the browser recompute the page's styles when the next
+#:   renderer reads one: a redraw of the plots then cost a style pass per renderer. An unchanged
+#:   sheet is left alone.
+#: - Every colour, width, font... of a glyph, axis or text is first looked up as a CSS variable of
+#:   its element (``--bk-text-color``...), with one computed style per look-up, and each of them
+#:   recomputes the styles that a change left stale. Neither Bokeh's style sheets nor this page set
+#:   such variables, so the look-up always comes back empty: it is skipped.
+_PAGE_JS = """
 const dom = Bokeh.require("core/dom");
 const proto = dom && dom.InlineStyleSheet ? dom.InlineStyleSheet.prototype : null;
 if (proto != null && typeof proto._update === "function" && !proto._af_same_css) {
@@ -709,7 +716,7 @@ class AppView:
                        self.system_row)
         self.header.tags = [self.run_info]  # in the document (a bare source as a root stalls the page's loading)
         self.doc.add_root(row(self.tabs, right))
-        self.doc.js_on_event("document_ready", CustomJS(code=_SAME_CSS_JS))
+        self.doc.js_on_event("document_ready", CustomJS(code=_PAGE_JS))
         self.doc.title = f"adaptfuzz app: {exp.name}"
 
     # ------------------------------------------------------------------ edits and runs
