@@ -326,6 +326,7 @@ class _ControlWidgets:
         self.template = None
         self.field = None
         self._quiet = False
+        self._shown = ""  # the message's text
         self._on_text = on_text
         widgets = []
         if ctl.kind == "choice":
@@ -434,7 +435,8 @@ class _ControlWidgets:
             The message (shown as plain text, in red); None or empty hides it.
         """
         text = html.escape(message) if message else ""
-        if self.message.text != text or self.message.visible != bool(message):
+        if text != self._shown:  # (reading a property costs nearly as much as assigning it)
+            self._shown = text
             self.message.text = text
             self.message.visible = bool(message)
 
@@ -543,6 +545,7 @@ class AppView:
         # the reference and each baseline in a source of its own
         self.slots = [ColumnDataSource(_columns(None), name=f"run-{k}") for k in "ab"]
         self.current = 0  # the slot of this run; the other holds the previous run
+        self._roles_of = None  # the slot styled as this run's
         self.ref_src = ColumnDataSource(_columns(None, ("ref",)), name="reference")
         self.src = {name: ColumnDataSource(_columns(None), name=name) for name in BASELINES}
         tools = "xpan,xwheel_zoom,box_zoom,reset,save"
@@ -899,6 +902,9 @@ class AppView:
         """Style the slots' lines by their roles: this run's in blue on top of the other lines, the
         previous run's in grey under them (drawn before the glyphs, with the grid); each is named by
         its role, which the hover tool shows."""
+        if self._roles_of == self.current:  # (assigning a property its own value costs as much as a change)
+            return
+        self._roles_of = self.current
         for panel, lines in self.slot_lines.items():
             for k, r in enumerate(lines):
                 now = k == self.current
@@ -947,7 +953,13 @@ class AppView:
         if key is None or key != self._sets_key:
             self._sets_key = key
             self._draw_membership(fls, system)
-        self._draw_theta_grid(run, fls, system)
+            self._draw_theta_grid(run, fls, system)
+        th = run.result.theta
+        # the largest |Theta-hat| over the run (fmin and fmax pass over NaNs without copying the history)
+        lim = max(-float(np.fmin.reduce(th, axis=None)), float(np.fmax.reduce(th, axis=None))) if th.size else 1.0
+        if not math.isfinite(lim):
+            lim = float(np.nanmax(np.abs(th))) if np.isfinite(th).any() else 1.0
+        self.theta_mapper.low, self.theta_mapper.high = -max(lim, 1e-12), max(lim, 1e-12)
 
     def _draw_membership(self, fls, system) -> None:
         palette = Category10_10
@@ -981,9 +993,6 @@ class AppView:
         grid = fls is not None and fls.n_inputs == 2
         self.fig_theta.visible = grid
         self.fig_theta_bars.visible = not grid and run.result.theta.shape[1] > 0
-        th = run.result.theta
-        lim = float(np.nanmax(np.abs(th))) if th.size and np.isfinite(th).any() else 1.0
-        self.theta_mapper.low, self.theta_mapper.high = -max(lim, 1e-12), max(lim, 1e-12)
         if grid:
             n1, n2 = (len(p) for p in fls.partitions)
             ax = self.fig_theta
