@@ -606,8 +606,9 @@ class AppView:
         # of the two runs show lines that draw nothing (their data never change); hiding one by a click
         # hides the line of that role in the first plot
         x1 = self.slot_lines["x1"]
-        self.role_lines = {"this run": self.fig_x.line([], [], color=CURRENT, line_width=1.6),
-                           "previous run": self.fig_x.line([], [], color=PREVIOUS, line_width=1.3)}
+        # (one point, which a line does not draw: BokehJS draws no legend entry for a glyph without data)
+        self.role_lines = {"this run": self.fig_x.line([np.nan], [np.nan], color=CURRENT, line_width=1.6),
+                           "previous run": self.fig_x.line([np.nan], [np.nan], color=PREVIOUS, line_width=1.3)}
         # (the lines are found by tag and role when clicked: a callback that referred to them would make
         # the legend depend on their data)
         for r in x1:
