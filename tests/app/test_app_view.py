@@ -14,7 +14,7 @@ pytest.importorskip("tomli_w", reason="the app needs the 'app' extra: pip instal
 from bokeh.document import Document  # noqa: E402
 
 from adaptfuzz import Experiment, io, simulate
-from adaptfuzz.app.view import AppView
+from adaptfuzz.app.view import CURRENT, AppView
 from adaptfuzz.fuzzy import system_from_grid
 
 
@@ -139,3 +139,28 @@ def test_baseline_overlay_and_previous_run():
     assert v.metrics_src.data["pid"][0] == "ok" and v.metrics_src.data["wang"][0] == ""
     labels = [item.label.value for item in v.fig_x.legend[0].items]
     assert {"pid", "lqr", "previous run", "this run"} <= set(labels) and "wang" not in labels
+
+
+def test_runs_take_turns_in_two_slots_and_a_pinned_run_stays():
+    page = Page(short())
+    v = page.view
+    page.settle()
+    gamma = v.controls["controller.gamma"].field
+    first, m0 = v.slots[v.current].data, v.run.traces.metrics
+    gamma.value = "500"
+    page.settle()
+    # the run before is drawn from the data the page holds already: its slot was not assigned again
+    assert v.slots[1 - v.current].data is first
+    lines = v.slot_lines["e1"]
+    assert (lines[v.current].level, lines[v.current].name, lines[v.current].glyph.line_color) == ("glyph", "this run", CURRENT)
+    assert (lines[1 - v.current].level, lines[1 - v.current].name) == ("underlay", "previous run")
+    r = simulate(short().with_overrides(["controller.gamma=500"]))
+    e1 = v.slots[v.current].data["e1_y"]
+    assert e1.dtype == np.float32 and np.nanmax(np.abs(e1)) == np.float32(np.max(np.abs(r.e[:, 0])))
+    v.pin_prev.active = True  # the next run replaces this one; the pinned one stays
+    now = v.current
+    gamma.value = "700"
+    page.settle()
+    assert v.current == now and v.slots[1 - now].data is first
+    table = v.metrics_src.data
+    assert table["previous"][table["metric"].index("rms_e1_steady")] == f"{m0['rms_e1_steady']:.4g}"
