@@ -159,10 +159,14 @@ def _one_message(doc):
         finally:
             del session._document_patched
         writes = session._pending_writes
+        if writes is None:  # not under the document's lock: Bokeh's own handler says so
+            for e in events:
+                session._document_patched(e)
+            return
         for conn in list(conns):
             # a change the page itself made is not echoed to it (as Bokeh does)
             mine = [e for e in events if not (e.setter is session and conn is session._current_patch_connection)]
-            if mine and writes is not None:
+            if mine:
                 writes.append(conn._socket.send_message(conn.protocol.create("PATCH-DOC", mine)))
 
 
