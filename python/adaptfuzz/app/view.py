@@ -533,7 +533,7 @@ class AppView:
         self.pin_prev = Checkbox(label="keep it (pin as reference)", active=False, name="pin_previous")
         self.baseline_box = CheckboxGroup(labels=list(BASELINES), active=[], inline=True, name="baselines",
                                           css_classes=_css("baselines"))
-        self.show_prev.on_change("active", lambda a, o, n: self._overlay_visibility())
+        self.show_prev.on_change("active", lambda a, o, n: self._at_once(self._overlay_visibility))
         self.baseline_box.on_change("active", lambda a, o, n: self.request())
         self.dl_toml = Button(label="⤓ settings (.toml)", width=160, name="download_toml", button_type="primary",
                               css_classes=_css("download-toml"))
@@ -657,7 +657,7 @@ class AppView:
         self.fig_theta_bars.vbar(x="rule", top="theta", width=0.8, source=self.theta_bars, color=CURRENT)
         self.time = Slider(start=0.0, end=float(exp.built.settings.t_end), value=float(exp.built.settings.t_end), step=0.01,
                            width=WIDTH - 20, title="time t for Theta-hat, rules and surface [s]", name="time")
-        self.time.on_change("value", lambda a, o, n: self._draw_time())
+        self.time.on_change("value", lambda a, o, n: self._at_once(self._draw_time))
         self.time.js_link("value", self.time_span, "location")
 
         # membership functions
@@ -726,6 +726,11 @@ class AppView:
         self.doc.add_root(row(self.tabs, right))
         self.doc.js_on_event("document_ready", CustomJS(code=_PAGE_JS))
         self.doc.title = f"adaptfuzz app: {exp.name}"
+
+    def _at_once(self, draw) -> None:
+        """Call ``draw()``, its changes sent to the page as one message (see `_one_message`)."""
+        with _one_message(self.doc), validate(False):
+            draw()
 
     # ------------------------------------------------------------------ edits and runs
 
