@@ -12,13 +12,15 @@ import math
 import secrets
 import time
 import traceback
+from contextlib import contextmanager
 from functools import partial
 
 import numpy as np
 from bokeh.core.property.validation import validate
 from bokeh.layouts import column, row
 from bokeh.models import (BasicTicker, BoxAnnotation, Button, Checkbox, CheckboxGroup, ColorBar, ColumnDataSource,
-                          CustomJS, CustomJSTickFormatter, DataTable, Div, FixedTicker, HoverTool, Label, LinearColorMapper,
+                          CustomJS, CustomJSTickFormatter, DataTable, Div, FixedTicker, HoverTool, Label, Legend, LegendItem,
+                          LinearColorMapper,
                           Range1d, Select, Slider, Span, TableColumn, TabPanel, Tabs, TextAreaInput,
                           TextInput)
 from bokeh.palettes import Category10_10, RdBu11
@@ -32,23 +34,64 @@ from .session import BASELINES, Edits, Run, experiment_toml, run_experiment, tra
 __all__ = ["AppView"]
 
 SET_LABELS_5 = ("NL", "NS", "Z", "PS", "PL")
-PANELS = ("x1", "ref", "e1", "e1_steady", "u", "V")
+#: The curves of a run drawn in the time plots, one per plot (the reference, "ref", is drawn with "x1").
+CURVES = ("x1", "e1", "e1_steady", "u", "V")
 WIDTH, HEIGHT = 420, 250
 CURRENT, PREVIOUS = "#1f5fbf", "#9a9a9a"
 BASELINE_COLORS = dict(zip(BASELINES, [Category10_10[i] for i in (1, 2, 3, 4, 6)]))
 
 
-#: BokehJS (3.x) rewrites the style sheet that places each renderer of a plot on every paint, even
-#: with the same text, and each rewrite makes the browser recompute the page's styles when the
-#: next renderer reads one: a redraw of the plots then costs a style pass per renderer. This
-#: leaves a sheet alone when its text is the same (and does nothing on a BokehJS without it).
-_SAME_CSS_JS = """
+#: Two shortcuts of BokehJS (3.x) run in the page when its document is ready (each does nothing on
+#: a BokehJS without the part it replaces):
+#:
+#: - BokehJS rewrites the style sheet that places each renderer of a plot on every paint, even with
+#:   the same text, and each rewrite makes the browser recompute the page's styles when the next
+#:   renderer reads one: a redraw of the plots then cost a style pass per renderer. An unchanged
+#:   sheet is left alone.
+#: - Every colour, width, font... of a glyph, axis or text is first looked up as a CSS variable of
+#:   its element (``--bk-text-color``...), with one computed style per look-up, and each of them
+#:   recomputes the styles that a change left stale. Neither Bokeh's style sheets nor this page set
+#:   such variables, so the look-up always comes back empty: it is skipped.
+_PAGE_JS = """
 const dom = Bokeh.require("core/dom");
 const proto = dom && dom.InlineStyleSheet ? dom.InlineStyleSheet.prototype : null;
 if (proto != null && typeof proto._update === "function" && !proto._af_same_css) {
     const update = proto._update;
     proto._update = function (css) { if (this.el.textContent !== css) update.call(this, css); };
     proto._af_same_css = true;
+}
+const visual = Bokeh.require("core/visuals/visual");
+const vproto = visual && visual.VisualProperties ? visual.VisualProperties.prototype : null;
+if (vproto != null && typeof vproto._get_css_value === "function") {
+    vproto._get_css_value = function (name) { return ""; };
+}
+"""
+
+
+#: Rewrites the cells of a DataTable (``table``) whose value changed, when its source's data
+#: change keeps the number of rows; else redraws the grid as BokehJS does.
+_TABLE_CELLS_JS = """
+const view = Bokeh.index.find_one(table);
+if (view == null) return;
+const grid = view.grid;
+const rows = grid.getDataLength();
+view.data.init(table.source, table.view);
+if (grid.getDataLength() !== rows || view._af_cells == null) {
+    view.updateGrid();
+    view._af_cells = [];
+}
+const columns = grid.getColumns();
+const seen = view._af_cells;
+for (let r = 0; r < grid.getDataLength(); r++) {
+    const item = view.data.getItem(r);
+    const was = seen[r] ?? (seen[r] = []);
+    for (let c = 0; c < columns.length; c++) {
+        const v = item[columns[c].field];
+        if (was[c] !== v) {
+            if (c in was) grid.updateCell(r, c);
+            was[c] = v;
+        }
+    }
 }
 """
 
@@ -77,23 +120,84 @@ return (Math.abs(p - Math.round(p)) < 1e-6 ? "1e" + Math.round(p) : tick.toExpon
 """
 
 
-def _columns(runs: dict) -> dict:
-    """Runs' curves as the columns of one source, ``{run}_{panel}_t`` and ``{run}_{panel}_y``,
-    padded with NaN (which draws nothing) to the longest; a run given as None gets NaN columns.
+@contextmanager
+def _one_message(doc):
+    """Send the changes made inside to the page as one message.
 
-    One assignment of a source is one message to the page: this run and the previous one share
-    a source, so that the page receives and paints their curves at once (with a message per
-    curve, it paints between them, and again).
+    Bokeh's server sends a message per changed property, even under ``doc.hold``, and the page
+    applies each in its own task and may paint its plots between two of them: a redraw painted
+    some plots two or three times. A PATCH-DOC message of Bokeh's protocol holds a list of
+    changes; here the session's handler of document changes collects them while they are made
+    (held, so that Bokeh combines repeated changes of a property), and they go to each
+    connection of the session as one message. Outside a server session (a bare document, as in
+    the tests), or with a Bokeh server whose session has none of these parts, the changes go
+    as Bokeh sends them.
+
+    Parameters
+    ----------
+    doc : bokeh.document.Document
+        The document, changed inside the block (by a callback that holds its lock, as a
+        next-tick callback does).
     """
-    n = max([len(t) for curves in runs.values() if curves is not None for t, _ in curves.values()], default=0)
+    session = getattr(getattr(doc, "session_context", None), "_session", None)
+    conns = getattr(session, "_subscribed_connections", None)
+    if session is None or conns is None or not hasattr(session, "_pending_writes"):
+        doc.hold("combine")
+        try:
+            yield
+        finally:
+            doc.unhold()
+        return
+    events = []
+    session._document_patched = events.append  # shadows the method that sends one message per change
+    doc.hold("combine")
+    try:
+        yield
+    finally:
+        try:
+            doc.unhold()  # hands the held changes to the handler above
+        finally:
+            del session._document_patched
+        writes = session._pending_writes
+        if writes is None:  # not under the document's lock: Bokeh's own handler says so
+            for e in events:
+                session._document_patched(e)
+            return
+        for conn in list(conns):
+            # a change the page itself made is not echoed to it (as Bokeh does)
+            mine = [e for e in events if not (e.setter is session and conn is session._current_patch_connection)]
+            if mine:
+                writes.append(conn._socket.send_message(conn.protocol.create("PATCH-DOC", mine)))
+
+
+def _columns(curves: dict | None, panels: tuple[str, ...] = CURVES) -> dict:
+    """A run's curves as the columns of one source, ``{panel}_t`` and ``{panel}_y``, in float32
+    and padded with NaN (which draws nothing) to the longest; None gives empty columns.
+
+    One assignment of a source is one change in the page's message: a run's curves share a
+    source. Single precision halves what is sent, and keeps 7 significant digits, more than a
+    plot or its hover shows.
+
+    Parameters
+    ----------
+    curves : dict of str to (array, array), or None
+        Panel name to the curve's times and values (`adaptfuzz.app.session.Traces.curves`).
+    panels : tuple of str, default CURVES
+        The panels to take.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        The columns, name to a float32 array.
+    """
+    n = max((len(curves[p][0]) for p in panels), default=0) if curves is not None else 0
     out = {}
-    for run, curves in runs.items():
-        for p in PANELS:
-            t, y = curves[p] if curves is not None else ((), ())
-            for c, v in (("t", t), ("y", y)):
-                col = np.full(n, np.nan)
-                col[:len(v)] = v
-                out[f"{run}_{p}_{c}"] = col
+    for p in panels:
+        t, y = curves[p] if curves is not None else ((), ())
+        for c, v in (("t", t), ("y", y)):
+            col = np.full(n, np.nan, dtype=np.float32)
+            col[:len(v)] = v
+            out[f"{p}_{c}"] = col
     return out
 
 
@@ -226,6 +330,7 @@ class _ControlWidgets:
         self.template = None
         self.field = None
         self._quiet = False
+        self._shown = ""  # the message's text
         self._on_text = on_text
         widgets = []
         if ctl.kind == "choice":
@@ -334,7 +439,8 @@ class _ControlWidgets:
             The message (shown as plain text, in red); None or empty hides it.
         """
         text = html.escape(message) if message else ""
-        if self.message.text != text or self.message.visible != bool(message):
+        if text != self._shown:  # (reading a property costs nearly as much as assigning it)
+            self._shown = text
             self.message.text = text
             self.message.visible = bool(message)
 
@@ -396,9 +502,11 @@ class AppView:
         # run counter and timings live in a source that nothing draws (the browser test reads it)
         self.verdict = Div(text="running…", name="verdict", width=1200, height=28)
         # requested and sent: the clock times (ms since the epoch) of the request and of the redraw
-        # ready to send, for timing the path from the page to the server and back
+        # ready to send, for timing the path from the page to the server and back; current: the name
+        # of the source of this run's curves
         self.run_info = ColumnDataSource({"seq": [0], "build_ms": [0.0], "core_ms": [0.0], "server_ms": [0.0],
-                                          "draw_ms": [0.0], "superseded": [0], "requested": [0.0], "sent": [0.0]},
+                                          "draw_ms": [0.0], "superseded": [0], "requested": [0.0], "sent": [0.0],
+                                          "current": ["run-a"]},
                                          name="run_info")
         self.status = Div(text="", name="status", width=1200, visible=False,
                           styles={"color": "#b00020", "font-size": "13px"})
@@ -425,7 +533,7 @@ class AppView:
         self.pin_prev = Checkbox(label="keep it (pin as reference)", active=False, name="pin_previous")
         self.baseline_box = CheckboxGroup(labels=list(BASELINES), active=[], inline=True, name="baselines",
                                           css_classes=_css("baselines"))
-        self.show_prev.on_change("active", lambda a, o, n: self._overlay_visibility())
+        self.show_prev.on_change("active", lambda a, o, n: self._at_once(self._overlay_visibility))
         self.baseline_box.on_change("active", lambda a, o, n: self.request())
         self.dl_toml = Button(label="⤓ settings (.toml)", width=160, name="download_toml", button_type="primary",
                               css_classes=_css("download-toml"))
@@ -436,11 +544,14 @@ class AppView:
         self.dl_csv.js_on_click(CustomJS(args={"token": self.token, "file": "trajectory.csv"}, code=js))
 
         # time plots
-        # this run and the previous one in one source, each baseline in its own: a pair of columns
-        # per run and panel
-        runs = ColumnDataSource(_columns({"current": None, "previous": None}), name="runs")
-        self.src = {"current": runs, "previous": runs} | {name: ColumnDataSource(_columns({name: None}), name=name)
-                                                          for name in BASELINES}
+        # a run's curves in one source; this run and the previous one in two slots that swap roles when
+        # a new run comes (the previous run's curves are in the page already: only the new run is sent);
+        # the reference and each baseline in a source of its own
+        self.slots = [ColumnDataSource(_columns(None), name=f"run-{k}") for k in "ab"]
+        self.current = 0  # the slot of this run; the other holds the previous run
+        self._roles_of = None  # the slot styled as this run's
+        self.ref_src = ColumnDataSource(_columns(None, ("ref",)), name="reference")
+        self.src = {name: ColumnDataSource(_columns(None), name=name) for name in BASELINES}
         tools = "xpan,xwheel_zoom,box_zoom,reset,save"
         t_end = float(exp.built.settings.t_end)
         self.fig_x = figure(width=WIDTH, height=HEIGHT, title=f"{self.x1_name} and reference", tools=tools,
@@ -466,24 +577,23 @@ class AppView:
         self.overlays = []
         self.autoscale = {}
         figs = {"x1": self.fig_x, "e1": self.fig_e, "e1_steady": self.fig_es, "u": self.fig_u, "V": self.fig_v}
+        self.slot_lines = {}
+        legend = {}
         for panel, fig in figs.items():
             if panel != "e1_steady":
                 fig.add_layout(self.time_span)
             for name in BASELINES:
-                r = fig.line(f"{name}_{panel}_t", f"{name}_{panel}_y", source=self.src[name], color=BASELINE_COLORS[name],
-                             line_width=1.2,
-                             alpha=0.8, legend_label=name)
+                r = fig.line(f"{panel}_t", f"{panel}_y", source=self.src[name], color=BASELINE_COLORS[name], line_width=1.2,
+                             alpha=0.8)
                 self.overlays.append((name, r))
-            r = fig.line(f"previous_{panel}_t", f"previous_{panel}_y", source=self.src["previous"], color=PREVIOUS,
-                         line_width=1.3,
-                         legend_label="previous run")
-            self.overlays.append(("previous", r))
+                if panel == "x1":
+                    legend[name] = r
             if panel == "x1":
-                fig.line("current_ref_t", "current_ref_y", source=self.src["current"], color="black", line_dash="dashed", line_width=1.2,
-                         legend_label="reference x1*")
-            cur = fig.line(f"current_{panel}_t", f"current_{panel}_y", source=self.src["current"], color=CURRENT,
-                           line_width=1.6,
-                           legend_label="this run")
+                legend["reference x1*"] = fig.line("ref_t", "ref_y", source=self.ref_src, color="black", line_dash="dashed",
+                                                   line_width=1.2)
+            # styled and layered by `_roles`: this run's line on top, the previous run's under the baselines
+            self.slot_lines[panel] = [fig.line(f"{panel}_t", f"{panel}_y", source=src, color=CURRENT, line_width=1.6)
+                                      for src in self.slots]
             fig.y_range = Range1d(-1.0, 1.0)  # set from this run's data: cheaper to draw than an automatic range
             # tick labels of a fixed number of characters in a monospace font: a new y range keeps the
             # axis' width, which would otherwise lay out the whole page again
@@ -492,17 +602,31 @@ class AppView:
             fig.yaxis.major_label_text_font_size = "8pt"
             fig.min_border_left = 60
             self.autoscale[panel] = (fig, ["ref"] if panel == "x1" else [])
-            fig.add_tools(HoverTool(renderers=[cur], tooltips=[("t", f"@current_{panel}_t{{0.000}} s"),
-                                                               ("value", f"@current_{panel}_y{{0.0000e}}")]))
-            fig.legend.location = "top_right"
-            fig.legend.click_policy = "hide"
-            fig.legend.label_text_font_size = "8pt"
-            fig.legend.background_fill_alpha = 0.6
-            fig.legend.spacing = 0
-            fig.legend.padding = 2
-        self.legend_items = {item.label.value: item for item in self.fig_x.legend[0].items}
-        self.fig_e.legend.visible = self.fig_u.legend.visible = self.fig_v.legend.visible = False
-        self.fig_es.legend.visible = False
+            # the line's name is its role (a new list of renderers would cost a walk of the document)
+            fig.add_tools(HoverTool(renderers=self.slot_lines[panel], tooltips=[
+                ("run", "$name"), ("t", f"@{panel}_t{{0.000}} s"), ("value", f"@{panel}_y{{0.0000e}}")]))
+        # the legend is that of the first plot only: BokehJS rebuilds a legend's elements on every change
+        # of its renderers' data, so the other plots have none (rather than a hidden one), and the entries
+        # of the two runs show lines that draw nothing (their data never change); hiding one by a click
+        # hides the line of that role in the first plot
+        x1 = self.slot_lines["x1"]
+        # (one point, which a line does not draw: BokehJS draws no legend entry for a glyph without data)
+        self.role_lines = {"this run": self.fig_x.line([np.nan], [np.nan], color=CURRENT, line_width=1.6),
+                           "previous run": self.fig_x.line([np.nan], [np.nan], color=PREVIOUS, line_width=1.3)}
+        # (the lines are found by tag and role when clicked: a callback that referred to them would make
+        # the legend depend on their data)
+        for r in x1:
+            r.tags = ["x1-run"]
+        for role, r in self.role_lines.items():
+            r.js_on_change("visible", CustomJS(args={"role": role}, code=(
+                "for (const m of cb_obj.document.all_models) {"
+                " if (m.tags.includes('x1-run') && m.name == role) m.visible = cb_obj.visible; }")))
+        legend |= self.role_lines
+        order = [*BASELINES, "previous run", "reference x1*", "this run"]
+        self.legend_items = {label: LegendItem(label=label, renderers=[legend[label]]) for label in order}
+        self.fig_x.add_layout(Legend(items=list(self.legend_items.values()), location="top_right", click_policy="hide",
+                                     label_text_font_size="8pt", background_fill_alpha=0.6, spacing=0, padding=2))
+        self._roles()
 
         # Theta-hat over the rule grid, with a time slider shared by the rule viewer and the surface
         self.theta_mapper = LinearColorMapper(palette=list(reversed(RdBu11)), low=-1, high=1)
@@ -533,7 +657,7 @@ class AppView:
         self.fig_theta_bars.vbar(x="rule", top="theta", width=0.8, source=self.theta_bars, color=CURRENT)
         self.time = Slider(start=0.0, end=float(exp.built.settings.t_end), value=float(exp.built.settings.t_end), step=0.01,
                            width=WIDTH - 20, title="time t for Theta-hat, rules and surface [s]", name="time")
-        self.time.on_change("value", lambda a, o, n: self._draw_time())
+        self.time.on_change("value", lambda a, o, n: self._at_once(self._draw_time))
         self.time.js_link("value", self.time_span, "location")
 
         # membership functions
@@ -571,19 +695,21 @@ class AppView:
         self.system_row = row(self.fig_surface, self.rules, visible=False)
         self.metrics_src = ColumnDataSource({c: [] for c in ["metric", "current", "change", "previous", *BASELINES]},
                                             name="metrics-table")
-        cols = [TableColumn(field="metric", title="metric", width=120), TableColumn(field="current", title="this run", width=68),
-                TableColumn(field="change", title="vs previous", width=68), TableColumn(field="previous", title="previous", width=68)]
-        cols += [TableColumn(field=n, title={"feedback-linearization": "fb-lin.", "sliding-mode": "sliding"}.get(n, n), width=58)
+        # the columns keep these widths (the table does not fit them to its width: that rewrote its style
+        # sheet on every redraw); a baseline's column holds a value of 4 significant digits
+        cols = [TableColumn(field="metric", title="metric", width=116), TableColumn(field="current", title="this run", width=66),
+                TableColumn(field="change", title="vs previous", width=66), TableColumn(field="previous", title="previous", width=66)]
+        cols += [TableColumn(field=n, title={"feedback-linearization": "fb-lin.", "sliding-mode": "sliding"}.get(n, n), width=62)
                  for n in BASELINES]
         self.metrics_cols = {c.field: c for c in cols}
         self.metrics = DataTable(source=self.metrics_src, columns=cols, width=sum(c.width for c in cols) + 4,
                                  height=25 * (len(METRIC_KEYS) + 3) + 4,
-                                 index_position=None, sortable=False, reorderable=False, name="metrics",
+                                 index_position=None, sortable=False, reorderable=False, name="metrics", autosize_mode="none",
                                  css_classes=_css("metrics"))
         # new data of the same length leave the table's row indices as they were, so BokehJS does not
-        # redraw its rows; its grid is told to, which costs far less than re-rendering the table
-        self.metrics_src.js_on_change("data", CustomJS(args={"table": self.metrics}, code=(
-            "const view = Bokeh.index.find_one(table); if (view != null) view.updateGrid();")))
+        # redraw its rows; the cells whose text changed are rewritten in place, which costs far less
+        # than re-rendering the table (or its rows, whose new elements all need their styles)
+        self.metrics_src.js_on_change("data", CustomJS(args={"table": self.metrics}, code=_TABLE_CELLS_JS))
         self.metrics_note = Div(text="<b>metrics</b> (steady: t ≥ steady_from; lower is better for each; baselines when chosen)",
                                 width=sum(c.width for c in cols),
                                 styles={"color": "#555", "font-size": "11px"})
@@ -598,8 +724,13 @@ class AppView:
                        self.system_row)
         self.header.tags = [self.run_info]  # in the document (a bare source as a root stalls the page's loading)
         self.doc.add_root(row(self.tabs, right))
-        self.doc.js_on_event("document_ready", CustomJS(code=_SAME_CSS_JS))
+        self.doc.js_on_event("document_ready", CustomJS(code=_PAGE_JS))
         self.doc.title = f"adaptfuzz app: {exp.name}"
+
+    def _at_once(self, draw) -> None:
+        """Call ``draw()``, its changes sent to the page as one message (see `_one_message`)."""
+        with _one_message(self.doc), validate(False):
+            draw()
 
     # ------------------------------------------------------------------ edits and runs
 
@@ -658,8 +789,7 @@ class AppView:
             return
         kind, value = fut.result()
         t0 = time.perf_counter()
-        self.doc.hold("combine")  # one message to the browser for the whole redraw
-        try:
+        with _one_message(self.doc):  # the page applies the redraw at once and paints each plot once
             with validate(False):  # the values are made here, of the right types: Bokeh's checks cost more than the draw
                 if kind == "error":
                     self._show_error(value)
@@ -671,9 +801,8 @@ class AppView:
             self.run_info.data = {"seq": [seq], "build_ms": [value.build_ms if ok else 0.0],
                                   "core_ms": [value.sim_ms if ok else 0.0], "server_ms": [(now - t_req[0]) * 1e3],
                                   "requested": [t_req[1] * 1e3], "sent": [(t_req[1] + now - t_req[0]) * 1e3],
-                                  "draw_ms": [(now - t0) * 1e3], "superseded": [self.superseded]}
-        finally:
-            self.doc.unhold()
+                                  "draw_ms": [(now - t0) * 1e3], "superseded": [self.superseded],
+                                  "current": [self.slots[self.current].name]}
 
     def _show_error(self, exc) -> None:
         msg = str(exc) if isinstance(exc, AdaptfuzzError) else f"internal error: {type(exc).__name__}: {exc}"
@@ -701,6 +830,10 @@ class AppView:
         # the previous run is that of the settings before (a change of the overlays alone keeps it)
         if self.run is not None and not self.pin_prev.active and self.run.edits != run.edits:
             self.previous = self.run.traces
+            # this run's slot becomes the previous run's, with its curves in the page already
+            self.current = 1 - self.current
+            for panel, lines in self.slot_lines.items():  # in the first plot, as its legend says
+                lines[self.current].visible = self.role_lines["this run"].visible if panel == "x1" else True
         self.run = run
         self.edits.assigned = dict(snapshot.assigned)
         self.edits.settle(exp)
@@ -711,12 +844,13 @@ class AppView:
         self.status.visible = False
 
         cur = run.traces.curves
-        _set_data(self.src["current"], _columns({"current": cur,
-                                                 "previous": self.previous.curves if self.previous is not None else None}))
+        _set_data(self.slots[self.current], _columns(cur))
+        _set_data(self.ref_src, _columns(cur, ("ref",)))
+        self._roles()
         notes = []
         for name in BASELINES:
             tr = run.baselines.get(name)
-            _set_data(self.src[name], _columns({name: tr.curves if hasattr(tr, "curves") else None}))
+            _set_data(self.src[name], _columns(tr.curves if hasattr(tr, "curves") else None))
             if isinstance(tr, str):
                 notes.append(f"{name}: {html.escape(tr)}")
             elif tr is not None and tr.status != "ok":
@@ -774,10 +908,25 @@ class AppView:
                 lo, hi = 10.0 ** lo, 10.0 ** hi
             r.start, r.end, r.reset_start, r.reset_end = lo, hi, lo, hi
 
+    def _roles(self) -> None:
+        """Style the slots' lines by their roles: this run's in blue on top of the other lines, the
+        previous run's in grey under them (drawn before the glyphs, with the grid); each is named by
+        its role, which the hover tool shows."""
+        if self._roles_of == self.current:  # (assigning a property its own value costs as much as a change)
+            return
+        self._roles_of = self.current
+        for panel, lines in self.slot_lines.items():
+            for k, r in enumerate(lines):
+                now = k == self.current
+                r.level, r.name = ("glyph", "this run") if now else ("underlay", "previous run")
+                r.glyph.line_color, r.glyph.line_width = (CURRENT, 1.6) if now else (PREVIOUS, 1.3)
+
     def _overlay_visibility(self) -> None:
         chosen = {self.baseline_box.labels[i] for i in self.baseline_box.active}
         for name, r in self.overlays:
-            r.visible = self.show_prev.active if name == "previous" else name in chosen
+            r.visible = name in chosen
+        for panel, lines in self.slot_lines.items():
+            lines[1 - self.current].visible = self.show_prev.active and (panel != "x1" or self.role_lines["previous run"].visible)
         shown = {"this run", "reference x1*", *chosen} | ({"previous run"} if self.show_prev.active and self.previous else set())
         items = [item for label, item in self.legend_items.items() if label in shown]
         if items != list(self.fig_x.legend[0].items):  # a new list of models costs a walk of the document
@@ -814,7 +963,13 @@ class AppView:
         if key is None or key != self._sets_key:
             self._sets_key = key
             self._draw_membership(fls, system)
-        self._draw_theta_grid(run, fls, system)
+            self._draw_theta_grid(run, fls, system)
+        th = run.result.theta
+        # the largest |Theta-hat| over the run (fmin and fmax pass over NaNs without copying the history)
+        lim = max(-float(np.fmin.reduce(th, axis=None)), float(np.fmax.reduce(th, axis=None))) if th.size else 1.0
+        if not math.isfinite(lim):
+            lim = float(np.nanmax(np.abs(th))) if np.isfinite(th).any() else 1.0
+        self.theta_mapper.low, self.theta_mapper.high = -max(lim, 1e-12), max(lim, 1e-12)
 
     def _draw_membership(self, fls, system) -> None:
         palette = Category10_10
@@ -848,9 +1003,6 @@ class AppView:
         grid = fls is not None and fls.n_inputs == 2
         self.fig_theta.visible = grid
         self.fig_theta_bars.visible = not grid and run.result.theta.shape[1] > 0
-        th = run.result.theta
-        lim = float(np.nanmax(np.abs(th))) if th.size and np.isfinite(th).any() else 1.0
-        self.theta_mapper.low, self.theta_mapper.high = -max(lim, 1e-12), max(lim, 1e-12)
         if grid:
             n1, n2 = (len(p) for p in fls.partitions)
             ax = self.fig_theta
