@@ -164,3 +164,52 @@ def test_runs_take_turns_in_two_slots_and_a_pinned_run_stays():
     assert v.current == now and v.slots[1 - now].data is first
     table = v.metrics_src.data
     assert table["previous"][table["metric"].index("rms_e1_steady")] == f"{m0['rms_e1_steady']:.4g}"
+
+
+class _Session:
+    """The parts of a Bokeh server session that sending a redraw as one message uses."""
+
+    def __init__(self, conns, writes):
+        self._subscribed_connections = conns
+        self._pending_writes = writes
+        self._current_patch_connection = None
+        self.one_by_one = []
+
+    def _document_patched(self, event):
+        self.one_by_one.append(event)
+
+
+class _Event:
+    setter = None
+
+
+def test_a_redraw_goes_as_one_message_or_as_bokeh_sends_it():
+    from adaptfuzz.app.view import _send_together
+
+    class Conn:
+        class protocol:  # noqa: N801 - Bokeh's attribute name
+            @staticmethod
+            def create(kind, events):
+                return (kind, tuple(events))
+
+        def __init__(self):
+            self.sent = []
+            self._socket = self
+
+        def send_message(self, message):
+            self.sent.append(message)
+            return message
+
+    events = [_Event(), _Event()]
+    a, b = Conn(), Conn()
+    s = _Session({a, b}, [])
+    _send_together(s, s._subscribed_connections, events)
+    assert a.sent == b.sent == [("PATCH-DOC", tuple(events))] and len(s._pending_writes) == 2
+    assert s.one_by_one == []
+    # a connection without the socket it is written through, or no document lock: Bokeh's own way
+    s = _Session({object()}, [])
+    _send_together(s, s._subscribed_connections, events)
+    assert s.one_by_one == events and s._pending_writes == []
+    s = _Session({a}, None)
+    _send_together(s, s._subscribed_connections, events)
+    assert s.one_by_one == events

@@ -158,16 +158,30 @@ def _one_message(doc):
             doc.unhold()  # hands the held changes to the handler above
         finally:
             del session._document_patched
-        writes = session._pending_writes
-        if writes is None:  # not under the document's lock: Bokeh's own handler says so
-            for e in events:
-                session._document_patched(e)
-            return
-        for conn in list(conns):
-            # a change the page itself made is not echoed to it (as Bokeh does)
-            mine = [e for e in events if not (e.setter is session and conn is session._current_patch_connection)]
-            if mine:
-                writes.append(conn._socket.send_message(conn.protocol.create("PATCH-DOC", mine)))
+        _send_together(session, conns, events)
+
+
+def _send_together(session, conns, events) -> None:
+    """Send a session's document changes ``events`` to each of its connections ``conns`` as one
+    PATCH-DOC message; through Bokeh's own handler, a message per change, when the session is
+    not under the document's lock or its connections lack the parts used here."""
+    writes = session._pending_writes
+    messages = []
+    if writes is not None:
+        try:
+            for conn in list(conns):
+                # a change the page itself made is not echoed to it (as Bokeh does)
+                mine = [e for e in events if not (e.setter is session and conn is session._current_patch_connection)]
+                if mine:
+                    messages.append((conn._socket.send_message, conn.protocol.create("PATCH-DOC", mine)))
+        except AttributeError:
+            writes = None
+    if writes is None:
+        for e in events:
+            session._document_patched(e)
+        return
+    for send, message in messages:
+        writes.append(send(message))
 
 
 def _columns(curves: dict | None, panels: tuple[str, ...] = CURVES) -> dict:
