@@ -449,7 +449,15 @@ pub fn simulate(
 
         // integrate over [t_k, t_k+1), unless the plant advances itself over the period
         let mut failed: Option<String> = None;
-        let advanced = !continuous && plant.advance(t, &mut z, u, disturbance.value(t), ts);
+        // d(t_k): the first RK4 stage's, or the held value of a plant that advances itself
+        let d_k = if continuous {
+            0.0
+        } else if t.to_bits() == d_end.0.to_bits() {
+            d_end.1
+        } else {
+            disturbance.value(t)
+        };
+        let advanced = !continuous && plant.advance(t, &mut z, u, d_k, ts);
         for s in 0..if advanced { 0 } else { settings.substeps } {
             let t0 = t + s as f64 * h;
             if continuous {
@@ -470,7 +478,13 @@ pub fn simulate(
                     break;
                 }
             } else {
-                let d0 = if t0.to_bits() == d_end.0.to_bits() { d_end.1 } else { disturbance.value(t0) };
+                let d0 = if s == 0 {
+                    d_k
+                } else if t0.to_bits() == d_end.0.to_bits() {
+                    d_end.1
+                } else {
+                    disturbance.value(t0)
+                };
                 plant.derivative(t0, &z, u, d0, &mut k1);
                 axpy(&mut zs, &z, 0.5 * h, &k1);
                 let dm = disturbance.value(t0 + 0.5 * h);
