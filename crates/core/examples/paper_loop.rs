@@ -25,6 +25,8 @@ fn main() {
     let mut last = None;
     for _ in 0..reps {
         let mut ctl = controller.clone();
+        // the previous run's logs go before this run allocates its own, as the C loop frees
+        drop(last.take());
         let (c0, t0) = (cpu_ns(), Instant::now());
         let (logs, _) = simulate(&plant, &mut ctl, &reference, &disturbance, &X0, &settings, &Sensor::default(), &Actuator::default()).unwrap();
         wall.push(t0.elapsed().as_secs_f64() * 1e9 / n);

@@ -153,6 +153,9 @@ impl Plant for CartPole {
     fn wrapped_states(&self) -> Vec<usize> {
         alloc::vec![2]
     }
+    fn as_any(&self) -> Option<&dyn core::any::Any> {
+        Some(self)
+    }
     fn without_friction(&self) -> Box<dyn Plant> {
         Box::new(CartPole { wheel_friction: None, hinge_friction: None, ..self.clone() })
     }

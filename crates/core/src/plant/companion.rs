@@ -165,6 +165,9 @@ impl Plant for CompanionPlant {
         Vec::new()
     }
     /// The model has no friction: a copy.
+    fn as_any(&self) -> Option<&dyn core::any::Any> {
+        Some(self)
+    }
     fn without_friction(&self) -> Box<dyn Plant> {
         Box::new(self.clone())
     }

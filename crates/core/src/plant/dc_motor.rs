@@ -124,6 +124,9 @@ impl Plant for DcMotor {
         Vec::new()
     }
     /// The friction model removed; the viscous coefficient b is the motor's damping and stays.
+    fn as_any(&self) -> Option<&dyn core::any::Any> {
+        Some(self)
+    }
     fn without_friction(&self) -> Box<dyn Plant> {
         Box::new(DcMotor { friction: None, ..self.clone() })
     }

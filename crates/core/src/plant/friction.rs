@@ -215,7 +215,7 @@ impl Friction {
     }
 
     /// Force and rate for an optional model whose state (if it has one) is `x[zi]`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn eval_opt(f: &Option<Friction>, v: f64, x: &[f64], zi: usize) -> (f64, f64) {
         match f {
             None => (0.0, 0.0),

@@ -61,6 +61,12 @@ pub trait Plant: Send + Sync + PlantClone {
     /// A copy with every friction model removed, the nominal plant that model-based baselines
     /// are designed on (a plant without a friction model returns a copy of itself).
     fn without_friction(&self) -> Box<dyn Plant>;
+    /// The plant as [`Any`](core::any::Any) when the loop knows its concrete type (each core
+    /// model), so that a run of it is compiled for that type, the derivative inlined into the
+    /// integrator; None (the default) runs the plant through its trait object.
+    fn as_any(&self) -> Option<&dyn core::any::Any> {
+        None
+    }
 
     /// Sampled-data mode: advance `x` in place from `t` over one control period `h` with `u` and
     /// `d` held (zero-order hold, `d` sampled at `t`), for a plant that steps itself, such as a

@@ -61,7 +61,7 @@ impl Plant for Pendulum {
         2 + self.friction.as_ref().map_or(0, Friction::states)
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivative(&self, _t: f64, x: &[f64], u: f64, d: f64, dx: &mut [f64]) {
         let (x1, x2) = (x[0], x[1]);
         let m = self.mc + self.mp;
@@ -106,6 +106,9 @@ impl Plant for Pendulum {
     /// None: within its bound of pi/2 wrapping the angle would change nothing.
     fn wrapped_states(&self) -> Vec<usize> {
         Vec::new()
+    }
+    fn as_any(&self) -> Option<&dyn core::any::Any> {
+        Some(self)
     }
     fn without_friction(&self) -> Box<dyn Plant> {
         Box::new(Pendulum { friction: None, ..self.clone() })

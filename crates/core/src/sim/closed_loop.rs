@@ -10,7 +10,7 @@
 use crate::control::baselines::wrap_angle;
 use crate::control::{Controller, StepInput};
 use crate::error::check;
-use crate::plant::Plant;
+use crate::plant::{CartPole, CompanionPlant, DcMotor, Pendulum, Plant};
 use crate::sim::Signal;
 use crate::Error;
 use alloc::{format, string::String, vec, vec::Vec};
@@ -307,7 +307,6 @@ pub fn simulate(
 ) -> crate::Result<(Logs, Status)> {
     let nx = plant.dim();
     let n = settings.tracked.len();
-    let np = controller.params().len();
     check::len("x0", x0, nx)?;
     check::all_finite("x0", x0)?;
     if let Some(&i) = settings.tracked.iter().find(|&&i| i >= nx) {
@@ -324,13 +323,41 @@ pub fn simulate(
             return Err(Error::new(name, format!("must have one value per plant state ({nx}), got {}", v.len())));
         }
     }
-    let continuous = settings.mode == TimeMode::Continuous;
-    if continuous && (actuator.delay > 0 || actuator.rate_limit.is_finite()) {
+    if settings.mode == TimeMode::Continuous && (actuator.delay > 0 || actuator.rate_limit.is_finite()) {
         return Err(Error::new("mode", "continuous mode takes neither a transport delay nor a rate limit (they are sampled-data effects)"));
     }
-    if continuous {
+    if settings.mode == TimeMode::Continuous {
         controller.check_continuous()?;
     }
+    // the core's models run through a loop compiled for each (the derivative inlined into the
+    // RK4 stages), any other plant through its trait object
+    macro_rules! run_as {
+        ($($model:ty),*) => {{
+            $(if let Some(p) = plant.as_any().and_then(|a| a.downcast_ref::<$model>()) {
+                return run(p, controller, reference, disturbance, x0, settings, sensor, actuator);
+            })*
+            run(plant, controller, reference, disturbance, x0, settings, sensor, actuator)
+        }};
+    }
+    run_as!(Pendulum, CartPole, DcMotor, CompanionPlant)
+}
+
+/// The closed loop of [`simulate`] for a plant of type `P`, on a validated configuration.
+#[allow(clippy::too_many_arguments)]
+fn run<P: Plant + ?Sized>(
+    plant: &P,
+    controller: &mut dyn Controller,
+    reference: &Signal,
+    disturbance: &Signal,
+    x0: &[f64],
+    settings: &Settings,
+    sensor: &Sensor,
+    actuator: &Actuator,
+) -> crate::Result<(Logs, Status)> {
+    let nx = plant.dim();
+    let n = settings.tracked.len();
+    let np = controller.params().len();
+    let continuous = settings.mode == TimeMode::Continuous;
     let theta_every = settings.theta_every.max(1);
     let n_psi = controller.regressor().len();
 
@@ -579,7 +606,7 @@ impl Observer<'_> {
 /// sample), controller output and adaptation rate at the stage's Theta-hat, plant derivative.
 #[inline]
 #[allow(clippy::too_many_arguments)]
-fn stage(obs: &mut Observer<'_>, t: f64, z: &[f64], dz: &mut [f64], controller: &mut dyn Controller, plant: &dyn Plant, disturbance: &Signal, saturation: f64) -> crate::Result<f64> {
+fn stage<P: Plant + ?Sized>(obs: &mut Observer<'_>, t: f64, z: &[f64], dz: &mut [f64], controller: &mut dyn Controller, plant: &P, disturbance: &Signal, saturation: f64) -> crate::Result<f64> {
     let nx = obs.y.len();
     obs.observe(t, &z[..nx]);
     controller.params_mut().copy_from_slice(&z[nx..]);
