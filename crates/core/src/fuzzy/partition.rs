@@ -80,7 +80,9 @@ impl TriangularPartition {
             return (n - 2, 1.0);
         }
         let i = match self.uniform {
-            Some((x0, inv_dx)) => (((x - x0) * inv_dx) as usize).min(n - 2),
+            // (x - x0) inv_dx > 0 here (x > x0): through i64, the same truncation in one
+            // conversion instead of the saturating one of `as usize`
+            Some((x0, inv_dx)) => ((((x - x0) * inv_dx) as i64) as usize).min(n - 2),
             None => b.partition_point(|&c| c <= x) - 1,
         };
         let w = (x - b[i]) / (b[i + 1] - b[i]);

@@ -211,11 +211,23 @@ impl Actuator {
             if k >= d { out } else { 0.0 }
         };
         let step = self.rate_limit * ts;
-        let limited = delayed.clamp(state.u_prev - step, state.u_prev + step);
-        let u = limited.clamp(-self.saturation, self.saturation);
+        let limited = clamp(delayed, state.u_prev - step, state.u_prev + step);
+        let u = clamp(limited, -self.saturation, self.saturation);
         state.k = k + 1;
         state.u_prev = u;
         u
+    }
+}
+
+/// `x` clamped to [lo, hi] as `f64::clamp` does it (the same comparisons, so the same bits, a
+/// NaN kept), for bounds known to be ordered: without its check of them, which keeps it inline.
+#[inline(always)]
+fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    let x = if x < lo { lo } else { x };
+    if x > hi {
+        hi
+    } else {
+        x
     }
 }
 
@@ -414,6 +426,7 @@ fn run<P: Plant + ?Sized>(
 
     let ts = settings.ts;
     let h = ts / settings.substeps as f64;
+    let h6 = h / 6.0;
     let mut status = Status::Ok;
     // periods until the next logged row, and logged rows until the next Theta-hat row (counters
     // rather than a remainder per period)
@@ -522,8 +535,8 @@ fn run<P: Plant + ?Sized>(
                 d_end = (t0 + h, disturbance.value(t0 + h));
                 plant.derivative(t0 + h, &zs, u, d_end.1, &mut k4);
             }
-            for (i, zi) in z.iter_mut().enumerate() {
-                *zi += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+            for ((((zi, &a), &b), &c), &d) in z.iter_mut().zip(&k1).zip(&k2).zip(&k3).zip(&k4) {
+                *zi += h6 * (a + 2.0 * (b + c) + d);
             }
             if continuous {
                 controller.constrain(&mut z[nx..]);
@@ -534,7 +547,7 @@ fn run<P: Plant + ?Sized>(
         }
         let t_next = (k + 1) as f64 * ts;
         // one pass over the state and the bounds while the run is sound; the reason only on failure
-        let sound = failed.is_none() && z.iter().all(|v| v.is_finite()) && settings.bounds.iter().all(|&(i, b)| z[i].abs() <= b);
+        let sound = failed.is_none() && z.iter().fold(true, |ok, v| ok & v.is_finite()) && settings.bounds.iter().all(|&(i, b)| z[i].abs() <= b);
         if !sound && failed.is_none() {
             if let Some(i) = z.iter().position(|v| !v.is_finite()) {
                 failed = Some(if i < nx { format!("state {i} is not finite") } else { format!("theta[{}] is not finite", i - nx) });
@@ -552,7 +565,7 @@ fn run<P: Plant + ?Sized>(
 
 /// Append one row (true state, reference, true error, commands, monitors) to the logs.
 #[allow(clippy::too_many_arguments)]
-#[inline]
+#[inline(always)]
 fn log_row(logs: &mut Logs, t: f64, x: &[f64], r: &[f64], settings: &Settings, u_cmd: f64, u: f64, controller: &dyn Controller) {
     let n = logs.n;
     logs.t.push(t);

@@ -93,7 +93,11 @@ impl Signal {
     #[inline]
     pub fn derivatives(&self, t: f64, out: &mut [f64]) {
         if out.len() <= MAX_ORDERS {
-            self.fill(t, out);
+            // a sine (the usual reference) inline, anything else through the general pass
+            match self {
+                Signal::Sine { amplitude, omega, phase, offset } => sine_fill(*amplitude, *omega, *phase, *offset, t, out),
+                _ => self.fill(t, out),
+            }
         } else {
             for (k, o) in out.iter_mut().enumerate() {
                 *o = self.derivative(t, k);
@@ -110,24 +114,7 @@ impl Signal {
                     *o = *c;
                 }
             }
-            Signal::Sine { amplitude, omega, phase, offset } => {
-                let (s, c) = (omega * t + phase).sin_cos();
-                let mut wk = 1.0;
-                for (k, o) in out.iter_mut().enumerate() {
-                    let v = match k % 4 {
-                        0 => s,
-                        1 => c,
-                        2 => -s,
-                        _ => -c,
-                    };
-                    // powi(k) multiplies the same factors for k <= 3 (omega (omega omega) is
-                    // (omega omega) omega): beyond, its squarings may round otherwise
-                    let w = if k <= 3 { wk } else { omega.powi(k as i32) };
-                    let d = amplitude * w * v;
-                    *o = if k == 0 { d + offset } else { d };
-                    wk *= omega;
-                }
-            }
+            Signal::Sine { amplitude, omega, phase, offset } => sine_fill(*amplitude, *omega, *phase, *offset, t, out),
             Signal::Step { time, before, after } => {
                 out.fill(0.0);
                 if let Some(o) = out.first_mut() {
@@ -157,6 +144,27 @@ impl Signal {
                 }
             }
         }
+    }
+}
+
+/// [`Signal::fill`] of a sine: one sin_cos serves every order, omega^k a running product.
+#[inline(always)]
+fn sine_fill(amplitude: f64, omega: f64, phase: f64, offset: f64, t: f64, out: &mut [f64]) {
+    let (s, c) = (omega * t + phase).sin_cos();
+    let mut wk = 1.0;
+    for (k, o) in out.iter_mut().enumerate() {
+        let v = match k % 4 {
+            0 => s,
+            1 => c,
+            2 => -s,
+            _ => -c,
+        };
+        // powi(k) multiplies the same factors for k <= 3 (omega (omega omega) is
+        // (omega omega) omega): beyond, its squarings may round otherwise
+        let w = if k <= 3 { wk } else { omega.powi(k as i32) };
+        let d = amplitude * w * v;
+        *o = if k == 0 { d + offset } else { d };
+        wk *= omega;
     }
 }
 
