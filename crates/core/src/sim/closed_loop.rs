@@ -343,29 +343,32 @@ pub fn simulate(
     }
     // the core's models run through a loop compiled for each (the derivative inlined into the
     // RK4 stages), any other plant through its trait object
+    let job = Run { controller, reference, disturbance, x0, settings, sensor, actuator };
     macro_rules! run_as {
         ($($model:ty),*) => {{
             $(if let Some(p) = plant.as_any().and_then(|a| a.downcast_ref::<$model>()) {
-                return run(p, controller, reference, disturbance, x0, settings, sensor, actuator);
+                return run(p, job);
             })*
-            run(plant, controller, reference, disturbance, x0, settings, sensor, actuator)
+            run(plant, job)
         }};
     }
     run_as!(Pendulum, CartPole, DcMotor, CompanionPlant)
 }
 
-/// The closed loop of [`simulate`] for a plant of type `P`, on a validated configuration.
-#[allow(clippy::too_many_arguments)]
-fn run<P: Plant + ?Sized>(
-    plant: &P,
-    controller: &mut dyn Controller,
-    reference: &Signal,
-    disturbance: &Signal,
-    x0: &[f64],
-    settings: &Settings,
-    sensor: &Sensor,
-    actuator: &Actuator,
-) -> crate::Result<(Logs, Status)> {
+/// Everything of a validated run but its plant: the arguments of [`simulate`].
+struct Run<'a> {
+    controller: &'a mut dyn Controller,
+    reference: &'a Signal,
+    disturbance: &'a Signal,
+    x0: &'a [f64],
+    settings: &'a Settings,
+    sensor: &'a Sensor,
+    actuator: &'a Actuator,
+}
+
+/// The closed loop of [`simulate`] for a plant of type `P`.
+fn run<P: Plant + ?Sized>(plant: &P, job: Run<'_>) -> crate::Result<(Logs, Status)> {
+    let Run { controller, reference, disturbance, x0, settings, sensor, actuator } = job;
     let nx = plant.dim();
     let n = settings.tracked.len();
     let np = controller.params().len();
@@ -447,7 +450,7 @@ fn run<P: Plant + ?Sized>(
         if logged {
             if to_theta == 0 {
                 logs.theta_t.push(t);
-                logs.theta.extend_from_slice(controller.params());
+                append(&mut logs.theta, controller.params());
             }
             to_theta = if to_theta == 0 { theta_every - 1 } else { to_theta - 1 };
         }
@@ -547,7 +550,7 @@ fn run<P: Plant + ?Sized>(
         }
         let t_next = (k + 1) as f64 * ts;
         // one pass over the state and the bounds while the run is sound; the reason only on failure
-        let sound = failed.is_none() && z.iter().fold(true, |ok, v| ok & v.is_finite()) && settings.bounds.iter().all(|&(i, b)| z[i].abs() <= b);
+        let sound = failed.is_none() && z.iter().fold(true, |ok, v| ok & v.is_finite()) && settings.bounds.iter().fold(true, |ok, &(i, b)| ok & (z[i].abs() <= b));
         if !sound && failed.is_none() {
             if let Some(i) = z.iter().position(|v| !v.is_finite()) {
                 failed = Some(if i < nx { format!("state {i} is not finite") } else { format!("theta[{}] is not finite", i - nx) });
@@ -569,8 +572,8 @@ fn run<P: Plant + ?Sized>(
 fn log_row(logs: &mut Logs, t: f64, x: &[f64], r: &[f64], settings: &Settings, u_cmd: f64, u: f64, controller: &dyn Controller) {
     let n = logs.n;
     logs.t.push(t);
-    logs.x.extend_from_slice(x);
-    logs.x_ref.extend_from_slice(&r[..n]);
+    append(&mut logs.x, x);
+    append(&mut logs.x_ref, &r[..n]);
     for (j, (&i, &rj)) in settings.tracked.iter().zip(&r[..n]).enumerate() {
         let e = x[i] - rj;
         logs.e.push(if !settings.wrap.is_empty() && settings.wrap.contains(&j) { wrap_angle(e) } else { e });
@@ -583,6 +586,20 @@ fn log_row(logs: &mut Logs, t: f64, x: &[f64], r: &[f64], settings: &Settings, u
         logs.regressor.extend_from_slice(controller.regressor());
     }
     logs.rows += 1;
+}
+
+/// `src` appended to `dst` in blocks of eight values, each copied by inline moves, and the
+/// rest one by one: the copy of a row never goes through memmove, whose wide (AVX-512) copy of a
+/// Theta-hat row slows the whole loop down more than the moves it saves.
+#[inline(always)]
+fn append(dst: &mut Vec<f64>, src: &[f64]) {
+    let mut blocks = src.chunks_exact(8);
+    for b in &mut blocks {
+        dst.extend_from_slice(b);
+    }
+    for &v in blocks.remainder() {
+        dst.push(v);
+    }
 }
 
 /// Scratch of one measurement: the period's noise sample, measured state, reference and error.
