@@ -166,6 +166,9 @@ impl Controller for AdaptiveFuzzyController {
     fn constrain(&self, theta: &mut [f64]) {
         self.law.constrain(theta);
     }
+    fn as_any_mut(&mut self) -> Option<&mut dyn core::any::Any> {
+        Some(self)
+    }
 }
 
 #[cfg(test)]

@@ -85,6 +85,12 @@ pub trait Controller: Send + ControllerClone {
     /// Restore a [`state`](Controller::state) (of the same length; the controller is unchanged
     /// on an error).
     fn set_state(&mut self, state: &[f64]) -> crate::Result<()>;
+    /// The controller as [`Any`](core::any::Any) when the loop knows its concrete type, so that
+    /// a run of it is compiled for that type (its step inlined into the loop); None (the
+    /// default) runs the controller through its trait object.
+    fn as_any_mut(&mut self) -> Option<&mut dyn core::any::Any> {
+        None
+    }
 }
 
 /// A boxed copy of a controller (a simulation works on a copy); implemented for every `Clone`

@@ -8,7 +8,7 @@
 //! state, so that Lyapunov arguments hold up to integration error.
 
 use crate::control::baselines::wrap_angle;
-use crate::control::{Controller, StepInput};
+use crate::control::{AdaptiveFuzzyController, Controller, StepInput};
 use crate::error::check;
 use crate::plant::{CartPole, CompanionPlant, DcMotor, Pendulum, Plant};
 use crate::sim::Signal;
@@ -343,7 +343,15 @@ pub fn simulate(
     }
     // the core's models run through a loop compiled for each (the derivative inlined into the
     // RK4 stages), any other plant through its trait object
-    let job = Run { controller, reference, disturbance, x0, settings, sensor, actuator };
+    // the adaptive FLS controller, too, is compiled into the loop; any other through its trait object
+    if let Some(c) = controller.as_any_mut().and_then(|a| a.downcast_mut::<AdaptiveFuzzyController>()) {
+        return with_plant(plant, Run { controller: c, reference, disturbance, x0, settings, sensor, actuator });
+    }
+    with_plant(plant, Run { controller, reference, disturbance, x0, settings, sensor, actuator })
+}
+
+/// [`run`] compiled for the plant's type when it is a core model, else through the trait object.
+fn with_plant<C: Controller + ?Sized>(plant: &dyn Plant, job: Run<'_, C>) -> crate::Result<(Logs, Status)> {
     macro_rules! run_as {
         ($($model:ty),*) => {{
             $(if let Some(p) = plant.as_any().and_then(|a| a.downcast_ref::<$model>()) {
@@ -356,8 +364,8 @@ pub fn simulate(
 }
 
 /// Everything of a validated run but its plant: the arguments of [`simulate`].
-struct Run<'a> {
-    controller: &'a mut dyn Controller,
+struct Run<'a, C: ?Sized> {
+    controller: &'a mut C,
     reference: &'a Signal,
     disturbance: &'a Signal,
     x0: &'a [f64],
@@ -367,7 +375,7 @@ struct Run<'a> {
 }
 
 /// The closed loop of [`simulate`] for a plant of type `P`.
-fn run<P: Plant + ?Sized>(plant: &P, job: Run<'_>) -> crate::Result<(Logs, Status)> {
+fn run<P: Plant + ?Sized, C: Controller + ?Sized>(plant: &P, job: Run<'_, C>) -> crate::Result<(Logs, Status)> {
     let Run { controller, reference, disturbance, x0, settings, sensor, actuator } = job;
     let nx = plant.dim();
     let n = settings.tracked.len();
@@ -550,7 +558,13 @@ fn run<P: Plant + ?Sized>(plant: &P, job: Run<'_>) -> crate::Result<(Logs, Statu
         }
         let t_next = (k + 1) as f64 * ts;
         // one pass over the state and the bounds while the run is sound; the reason only on failure
-        let sound = failed.is_none() && z.iter().fold(true, |ok, v| ok & v.is_finite()) && settings.bounds.iter().fold(true, |ok, &(i, b)| ok & (z[i].abs() <= b));
+        let mut sound = failed.is_none();
+        for v in &z {
+            sound &= v.is_finite();
+        }
+        for &(i, b) in &settings.bounds {
+            sound &= z[i].abs() <= b;
+        }
         if !sound && failed.is_none() {
             if let Some(i) = z.iter().position(|v| !v.is_finite()) {
                 failed = Some(if i < nx { format!("state {i} is not finite") } else { format!("theta[{}] is not finite", i - nx) });
@@ -569,7 +583,7 @@ fn run<P: Plant + ?Sized>(plant: &P, job: Run<'_>) -> crate::Result<(Logs, Statu
 /// Append one row (true state, reference, true error, commands, monitors) to the logs.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn log_row(logs: &mut Logs, t: f64, x: &[f64], r: &[f64], settings: &Settings, u_cmd: f64, u: f64, controller: &dyn Controller) {
+fn log_row<C: Controller + ?Sized>(logs: &mut Logs, t: f64, x: &[f64], r: &[f64], settings: &Settings, u_cmd: f64, u: f64, controller: &C) {
     let n = logs.n;
     logs.t.push(t);
     append(&mut logs.x, x);
@@ -583,7 +597,7 @@ fn log_row(logs: &mut Logs, t: f64, x: &[f64], r: &[f64], settings: &Settings, u
     logs.e1.push(controller.e1());
     logs.v.push(controller.lyapunov());
     if logs.n_psi > 0 {
-        logs.regressor.extend_from_slice(controller.regressor());
+        append(&mut logs.regressor, controller.regressor());
     }
     logs.rows += 1;
 }
@@ -636,7 +650,7 @@ impl Observer<'_> {
 /// sample), controller output and adaptation rate at the stage's Theta-hat, plant derivative.
 #[inline]
 #[allow(clippy::too_many_arguments)]
-fn stage<P: Plant + ?Sized>(obs: &mut Observer<'_>, t: f64, z: &[f64], dz: &mut [f64], controller: &mut dyn Controller, plant: &P, disturbance: &Signal, saturation: f64) -> crate::Result<f64> {
+fn stage<P: Plant + ?Sized, C: Controller + ?Sized>(obs: &mut Observer<'_>, t: f64, z: &[f64], dz: &mut [f64], controller: &mut C, plant: &P, disturbance: &Signal, saturation: f64) -> crate::Result<f64> {
     let nx = obs.y.len();
     obs.observe(t, &z[..nx]);
     controller.params_mut().copy_from_slice(&z[nx..]);
