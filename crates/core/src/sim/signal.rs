@@ -90,7 +90,7 @@ impl Signal {
     /// [`Signal::derivative`] of each order. Up to [`MAX_ORDERS`] values are computed in one pass:
     /// one sin_cos per sine serves every order and omega^k is a running product (the same
     /// products as `powi` up to k = 3; `powi` itself beyond).
-    #[inline]
+    #[inline(always)]
     pub fn derivatives(&self, t: f64, out: &mut [f64]) {
         if out.len() <= MAX_ORDERS {
             // a sine (the usual reference) inline, anything else through the general pass
