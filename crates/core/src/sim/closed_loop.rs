@@ -8,9 +8,9 @@
 //! state, so that Lyapunov arguments hold up to integration error.
 
 use crate::control::baselines::wrap_angle;
-use crate::control::{Controller, StepInput};
+use crate::control::{AdaptiveFuzzyController, Controller, StepInput};
 use crate::error::check;
-use crate::plant::Plant;
+use crate::plant::{CartPole, CompanionPlant, DcMotor, Pendulum, Plant};
 use crate::sim::Signal;
 use crate::Error;
 use alloc::{format, string::String, vec, vec::Vec};
@@ -211,11 +211,23 @@ impl Actuator {
             if k >= d { out } else { 0.0 }
         };
         let step = self.rate_limit * ts;
-        let limited = delayed.clamp(state.u_prev - step, state.u_prev + step);
-        let u = limited.clamp(-self.saturation, self.saturation);
+        let limited = clamp(delayed, state.u_prev - step, state.u_prev + step);
+        let u = clamp(limited, -self.saturation, self.saturation);
         state.k = k + 1;
         state.u_prev = u;
         u
+    }
+}
+
+/// `x` clamped to [lo, hi] as `f64::clamp` does it (the same comparisons, so the same bits, a
+/// NaN kept), for bounds known to be ordered: without its check of them, which keeps it inline.
+#[inline(always)]
+fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    let x = if x < lo { lo } else { x };
+    if x > hi {
+        hi
+    } else {
+        x
     }
 }
 
@@ -307,7 +319,6 @@ pub fn simulate(
 ) -> crate::Result<(Logs, Status)> {
     let nx = plant.dim();
     let n = settings.tracked.len();
-    let np = controller.params().len();
     check::len("x0", x0, nx)?;
     check::all_finite("x0", x0)?;
     if let Some(&i) = settings.tracked.iter().find(|&&i| i >= nx) {
@@ -324,13 +335,52 @@ pub fn simulate(
             return Err(Error::new(name, format!("must have one value per plant state ({nx}), got {}", v.len())));
         }
     }
-    let continuous = settings.mode == TimeMode::Continuous;
-    if continuous && (actuator.delay > 0 || actuator.rate_limit.is_finite()) {
+    if settings.mode == TimeMode::Continuous && (actuator.delay > 0 || actuator.rate_limit.is_finite()) {
         return Err(Error::new("mode", "continuous mode takes neither a transport delay nor a rate limit (they are sampled-data effects)"));
     }
-    if continuous {
+    if settings.mode == TimeMode::Continuous {
         controller.check_continuous()?;
     }
+    // the core's models run through a loop compiled for each (the derivative inlined into the
+    // RK4 stages), any other plant through its trait object
+    // the adaptive FLS controller, too, is compiled into the loop; any other through its trait object
+    if let Some(c) = controller.as_any_mut().and_then(|a| a.downcast_mut::<AdaptiveFuzzyController>()) {
+        return with_plant(plant, Run { controller: c, reference, disturbance, x0, settings, sensor, actuator });
+    }
+    with_plant(plant, Run { controller, reference, disturbance, x0, settings, sensor, actuator })
+}
+
+/// [`run`] compiled for the plant's type when it is a core model, else through the trait object.
+fn with_plant<C: Controller + ?Sized>(plant: &dyn Plant, job: Run<'_, C>) -> crate::Result<(Logs, Status)> {
+    macro_rules! run_as {
+        ($($model:ty),*) => {{
+            $(if let Some(p) = plant.as_any().and_then(|a| a.downcast_ref::<$model>()) {
+                return run(p, job);
+            })*
+            run(plant, job)
+        }};
+    }
+    run_as!(Pendulum, CartPole, DcMotor, CompanionPlant)
+}
+
+/// Everything of a validated run but its plant: the arguments of [`simulate`].
+struct Run<'a, C: ?Sized> {
+    controller: &'a mut C,
+    reference: &'a Signal,
+    disturbance: &'a Signal,
+    x0: &'a [f64],
+    settings: &'a Settings,
+    sensor: &'a Sensor,
+    actuator: &'a Actuator,
+}
+
+/// The closed loop of [`simulate`] for a plant of type `P`.
+fn run<P: Plant + ?Sized, C: Controller + ?Sized>(plant: &P, job: Run<'_, C>) -> crate::Result<(Logs, Status)> {
+    let Run { controller, reference, disturbance, x0, settings, sensor, actuator } = job;
+    let nx = plant.dim();
+    let n = settings.tracked.len();
+    let np = controller.params().len();
+    let continuous = settings.mode == TimeMode::Continuous;
     let theta_every = settings.theta_every.max(1);
     let n_psi = controller.regressor().len();
 
@@ -387,6 +437,7 @@ pub fn simulate(
 
     let ts = settings.ts;
     let h = ts / settings.substeps as f64;
+    let h6 = h / 6.0;
     let mut status = Status::Ok;
     // periods until the next logged row, and logged rows until the next Theta-hat row (counters
     // rather than a remainder per period)
@@ -407,7 +458,7 @@ pub fn simulate(
         if logged {
             if to_theta == 0 {
                 logs.theta_t.push(t);
-                logs.theta.extend_from_slice(controller.params());
+                append(&mut logs.theta, controller.params());
             }
             to_theta = if to_theta == 0 { theta_every - 1 } else { to_theta - 1 };
         }
@@ -449,7 +500,15 @@ pub fn simulate(
 
         // integrate over [t_k, t_k+1), unless the plant advances itself over the period
         let mut failed: Option<String> = None;
-        let advanced = !continuous && plant.advance(t, &mut z, u, disturbance.value(t), ts);
+        // d(t_k): the first RK4 stage's, or the held value of a plant that advances itself
+        let d_k = if continuous {
+            0.0
+        } else if t.to_bits() == d_end.0.to_bits() {
+            d_end.1
+        } else {
+            disturbance.value(t)
+        };
+        let advanced = !continuous && plant.advance(t, &mut z, u, d_k, ts);
         for s in 0..if advanced { 0 } else { settings.substeps } {
             let t0 = t + s as f64 * h;
             if continuous {
@@ -470,7 +529,13 @@ pub fn simulate(
                     break;
                 }
             } else {
-                let d0 = if t0.to_bits() == d_end.0.to_bits() { d_end.1 } else { disturbance.value(t0) };
+                let d0 = if s == 0 {
+                    d_k
+                } else if t0.to_bits() == d_end.0.to_bits() {
+                    d_end.1
+                } else {
+                    disturbance.value(t0)
+                };
                 plant.derivative(t0, &z, u, d0, &mut k1);
                 axpy(&mut zs, &z, 0.5 * h, &k1);
                 let dm = disturbance.value(t0 + 0.5 * h);
@@ -481,8 +546,8 @@ pub fn simulate(
                 d_end = (t0 + h, disturbance.value(t0 + h));
                 plant.derivative(t0 + h, &zs, u, d_end.1, &mut k4);
             }
-            for (i, zi) in z.iter_mut().enumerate() {
-                *zi += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+            for ((((zi, &a), &b), &c), &d) in z.iter_mut().zip(&k1).zip(&k2).zip(&k3).zip(&k4) {
+                *zi += h6 * (a + 2.0 * (b + c) + d);
             }
             if continuous {
                 controller.constrain(&mut z[nx..]);
@@ -493,7 +558,13 @@ pub fn simulate(
         }
         let t_next = (k + 1) as f64 * ts;
         // one pass over the state and the bounds while the run is sound; the reason only on failure
-        let sound = failed.is_none() && z.iter().all(|v| v.is_finite()) && settings.bounds.iter().all(|&(i, b)| z[i].abs() <= b);
+        let mut sound = failed.is_none();
+        for v in &z {
+            sound &= v.is_finite();
+        }
+        for &(i, b) in &settings.bounds {
+            sound &= z[i].abs() <= b;
+        }
         if !sound && failed.is_none() {
             if let Some(i) = z.iter().position(|v| !v.is_finite()) {
                 failed = Some(if i < nx { format!("state {i} is not finite") } else { format!("theta[{}] is not finite", i - nx) });
@@ -511,12 +582,12 @@ pub fn simulate(
 
 /// Append one row (true state, reference, true error, commands, monitors) to the logs.
 #[allow(clippy::too_many_arguments)]
-#[inline]
-fn log_row(logs: &mut Logs, t: f64, x: &[f64], r: &[f64], settings: &Settings, u_cmd: f64, u: f64, controller: &dyn Controller) {
+#[inline(always)]
+fn log_row<C: Controller + ?Sized>(logs: &mut Logs, t: f64, x: &[f64], r: &[f64], settings: &Settings, u_cmd: f64, u: f64, controller: &C) {
     let n = logs.n;
     logs.t.push(t);
-    logs.x.extend_from_slice(x);
-    logs.x_ref.extend_from_slice(&r[..n]);
+    append(&mut logs.x, x);
+    append(&mut logs.x_ref, &r[..n]);
     for (j, (&i, &rj)) in settings.tracked.iter().zip(&r[..n]).enumerate() {
         let e = x[i] - rj;
         logs.e.push(if !settings.wrap.is_empty() && settings.wrap.contains(&j) { wrap_angle(e) } else { e });
@@ -526,9 +597,23 @@ fn log_row(logs: &mut Logs, t: f64, x: &[f64], r: &[f64], settings: &Settings, u
     logs.e1.push(controller.e1());
     logs.v.push(controller.lyapunov());
     if logs.n_psi > 0 {
-        logs.regressor.extend_from_slice(controller.regressor());
+        append(&mut logs.regressor, controller.regressor());
     }
     logs.rows += 1;
+}
+
+/// `src` appended to `dst` in blocks of eight values, each copied by inline moves, and the
+/// rest one by one: the copy of a row never goes through memmove, whose wide (AVX-512) copy of a
+/// Theta-hat row slows the whole loop down more than the moves it saves.
+#[inline(always)]
+fn append(dst: &mut Vec<f64>, src: &[f64]) {
+    let mut blocks = src.chunks_exact(8);
+    for b in &mut blocks {
+        dst.extend_from_slice(b);
+    }
+    for &v in blocks.remainder() {
+        dst.push(v);
+    }
 }
 
 /// Scratch of one measurement: the period's noise sample, measured state, reference and error.
@@ -565,7 +650,7 @@ impl Observer<'_> {
 /// sample), controller output and adaptation rate at the stage's Theta-hat, plant derivative.
 #[inline]
 #[allow(clippy::too_many_arguments)]
-fn stage(obs: &mut Observer<'_>, t: f64, z: &[f64], dz: &mut [f64], controller: &mut dyn Controller, plant: &dyn Plant, disturbance: &Signal, saturation: f64) -> crate::Result<f64> {
+fn stage<P: Plant + ?Sized, C: Controller + ?Sized>(obs: &mut Observer<'_>, t: f64, z: &[f64], dz: &mut [f64], controller: &mut C, plant: &P, disturbance: &Signal, saturation: f64) -> crate::Result<f64> {
     let nx = obs.y.len();
     obs.observe(t, &z[..nx]);
     controller.params_mut().copy_from_slice(&z[nx..]);
