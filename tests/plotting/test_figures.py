@@ -112,3 +112,17 @@ def test_membership_with_fixed_margins_keeps_every_label_inside(figures, tmp_pat
     assert box.x0 >= 0 and box.y0 >= 0 and box.x1 <= w and box.y1 <= h
     left, right = (a.get_window_extent() for a in fig.axes)
     assert right.x0 - left.x1 > 40   # the second axis's labels fit between the two (pixels)
+
+
+def test_a_runs_figures_are_each_drawn_once(monkeypatch, tmp_path):
+    """tight_layout leaves a placeholder layout engine behind, for which savefig would draw the
+    whole figure once without output before drawing the file: save drops it."""
+    from matplotlib.figure import Figure
+
+    from adaptfuzz.plotting.experiment import write_run
+
+    draws = []
+    draw = Figure.draw
+    monkeypatch.setattr(Figure, "draw", lambda self, renderer: draws.append(self) or draw(self, renderer))
+    files = write_run(simulate("paper"), tmp_path)
+    assert len(files) == 5 and len(draws) == 5 and len(set(map(id, draws))) == 5

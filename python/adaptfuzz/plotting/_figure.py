@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.layout_engine import PlaceHolderLayoutEngine
 from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullLocator
 
 __all__ = ["DPI", "figure", "subplots", "save", "thin", "plot", "sub", "sup", "HAT", "log_axis", "margins"]
@@ -93,6 +94,10 @@ def save(fig, path, dpi: int = DPI) -> Path:
         ``path``.
     """
     path = Path(path)
+    if isinstance(fig.get_layout_engine(), PlaceHolderLayoutEngine):
+        # left by tight_layout, which has placed the axes: savefig would draw the whole figure
+        # once without output before drawing it into the file (a layout engine's pass)
+        fig.set_layout_engine(None)
     fig.savefig(path, dpi=dpi)
     return path
 
