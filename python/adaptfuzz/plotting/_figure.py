@@ -13,7 +13,7 @@ from matplotlib.figure import Figure
 from matplotlib.layout_engine import PlaceHolderLayoutEngine
 from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullLocator
 
-__all__ = ["DPI", "figure", "subplots", "save", "thin", "plot", "sub", "sup", "HAT", "log_axis", "margins"]
+__all__ = ["DPI", "PNG_COMPRESS_LEVEL", "figure", "subplots", "save", "thin", "plot", "sub", "sup", "HAT", "log_axis", "margins"]
 
 _SUB = str.maketrans("0123456789+-=()", "₀₁₂₃₄₅₆₇₈₉₊₋₌₍₎")
 _SUP = str.maketrans("0123456789+-=()", "⁰¹²³⁴⁵⁶⁷⁸⁹⁺⁻⁼⁽⁾")
@@ -25,6 +25,11 @@ HAT = "\u0302"
 #: Resolution of the saved figures (dots per inch). Figures are created at it, so that the layout
 #: is measured with the text sizes the file is drawn with (and matplotlib's text caches serve both).
 DPI = 110
+
+#: zlib level of the saved PNG files: 3 encodes the figures in two thirds of the time of PIL's
+#: default 6, for files about 7 % larger (measured on the paper run's five figures: 0.075 s
+#: against 0.11 s, 444 kB against 416 kB).
+PNG_COMPRESS_LEVEL = 3
 
 #: Thinning buckets per pixel of the figure's width: two, so that a bucket is at most half a pixel
 #: column of any axes in the figure.
@@ -77,7 +82,7 @@ def subplots(nrows: int = 1, ncols: int = 1, *, figsize=None, dpi: int = DPI, **
 
 
 def save(fig, path, dpi: int = DPI) -> Path:
-    """Write a figure to a file.
+    """Write a figure to a file (a PNG at zlib level `PNG_COMPRESS_LEVEL`).
 
     Parameters
     ----------
@@ -98,7 +103,10 @@ def save(fig, path, dpi: int = DPI) -> Path:
         # left by tight_layout, which has placed the axes: savefig would draw the whole figure
         # once without output before drawing it into the file (a layout engine's pass)
         fig.set_layout_engine(None)
-    fig.savefig(path, dpi=dpi)
+    if path.suffix.lower() == ".png":
+        fig.savefig(path, dpi=dpi, pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
+    else:
+        fig.savefig(path, dpi=dpi)
     return path
 
 
