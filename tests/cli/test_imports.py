@@ -59,3 +59,36 @@ def test_the_trajectory_is_written_as_numpy_writes_it(tmp_path):
     write_csv(tmp_path / "a.csv", data, header, rows=1000)
     np.savetxt(tmp_path / "b.csv", data, delimiter=",", header=",".join(header), comments="", fmt="%.9g")
     assert (tmp_path / "a.csv").read_bytes() == (tmp_path / "b.csv").read_bytes()
+
+
+#: Runs the command line in a fresh interpreter and prints what was imported when the figure processes started.
+EARLY = """
+import json, sys
+from adaptfuzz.plotting import parallel
+seen = []
+start = parallel.FigureProcesses.__init__
+def record(self, *args, **kwargs):
+    seen.append(sorted(m for m in ("numpy", "scipy", "adaptfuzz.config", "adaptfuzz.cli.run") if m in sys.modules))
+    start(self, *args, **kwargs)
+parallel.FigureProcesses.__init__ = record
+from adaptfuzz.cli import main
+code = main(sys.argv[1:])
+print(json.dumps({"code": code, "seen": seen}))
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="figures are drawn in forked processes on Linux only")
+def test_run_starts_its_figure_processes_before_importing_numpy(tmp_path):
+    done = subprocess.run([sys.executable, "-c", EARLY, "run", "paper", "--out", str(tmp_path)], capture_output=True,
+                          text=True, timeout=300, env={**os.environ, "ADAPTFUZZ_FIGURE_PROCESSES": "2"})
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout.strip().splitlines()[-1]) == {"code": 0, "seen": [[]]}
+    assert {"fig6.png", "membership.png", "friction.png", "theta.png", "lyapunov.png"} <= {p.name for p in tmp_path.iterdir()}
+
+
+def test_an_abbreviated_no_figures_ends_the_processes_started_ahead(tmp_path):
+    done = subprocess.run([sys.executable, "-c", EARLY, "run", "paper", "--no-fig", "--out", str(tmp_path)],
+                          capture_output=True, text=True, timeout=300, env={**os.environ, "ADAPTFUZZ_FIGURE_PROCESSES": "2"})
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout.strip().splitlines()[-1]) == {"code": 0, "seen": [[]]}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["metrics.json", "trajectory.csv"]

@@ -1,13 +1,19 @@
 """The ``adaptfuzz`` command line: one module per command group (run, config, study, compare,
-fis, export, montecarlo, tune, app), each adding its parser with ``add_parser(sub)``."""
+fis, export, montecarlo, tune, app), each adding its parser with ``add_parser(sub)``.
+
+The command groups are imported when the parser is built. A command line that will draw a run's
+figures (``run`` without ``--no-figures``) starts the processes that draw them before that, while
+the process has imported little more than Python itself: they import matplotlib while this
+process imports numpy, scipy and the command and simulates (`adaptfuzz.plotting.parallel`).
+"""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 
 from ..errors import AdaptfuzzError
-from . import app, compare, config, export, fis, montecarlo, run, study, tune
 
 __all__ = ["main", "build_parser"]
 
@@ -23,16 +29,21 @@ class Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     p = Parser(prog="adaptfuzz", description="Lyapunov-based adaptive fuzzy control: design, simulate, verify.")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    from . import app, compare, config, export, fis, montecarlo, run, study, tune
+
     for group in (run, config, study, compare, fis, export, montecarlo, tune, app):
         group.add_parser(sub)
     return p
 
 
 def main(argv=None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
     try:
-        return args.func(args)
+        with _figures_ahead(argv) as drawing:
+            args = build_parser().parse_args(argv)
+            if drawing is not None and args.command == "run":
+                args.figure_processes = drawing
+            return args.func(args)
     except AdaptfuzzError as exc:
         print(f"adaptfuzz: error: {_one_line(str(exc))}", file=sys.stderr)
         return 2
@@ -43,6 +54,17 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("adaptfuzz: interrupted", file=sys.stderr)
         return 130
+
+
+def _figures_ahead(argv: list[str]):
+    """Processes started to draw a run's figures when the command line reads as one that draws
+    them (``run``, no ``--no-figures``, no help), else nothing; ended on leaving the block
+    (`adaptfuzz.cli.run.cmd_run` ends them at once when the parsed arguments want no figures)."""
+    if argv[:1] != ["run"] or any(a in ("--no-figures", "-h", "--help") for a in argv):
+        return contextlib.nullcontext()
+    from ..plotting.parallel import FigureProcesses
+
+    return FigureProcesses()
 
 
 def _one_line(text: str) -> str:

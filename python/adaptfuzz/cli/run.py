@@ -105,8 +105,15 @@ def print_metrics(result) -> None:
 
 
 def cmd_run(args) -> int:
-    # the figure processes start first: they import matplotlib while the experiment loads and runs
-    with FigureProcesses() if not args.no_figures else contextlib.nullcontext() as drawing:
+    # the figure processes start first (`adaptfuzz.cli.main` starts them before the command is even
+    # imported): they import matplotlib while the experiment loads and runs
+    drawing = getattr(args, "figure_processes", None)
+    if drawing is not None and args.no_figures:   # "--no-fig", abbreviated: not foreseen
+        drawing.close()
+        drawing = None
+    if drawing is None and not args.no_figures:
+        drawing = FigureProcesses()
+    with drawing if drawing is not None else contextlib.nullcontext():
         from ..simulation import simulate
 
         exp = experiment_of(args)

@@ -193,8 +193,10 @@ def _end(conn, process) -> None:
 
 def _prepare() -> None:
     """What every drawing needs first, done once before the helpers are forked: matplotlib and
-    the figure modules imported and the fonts loaded (the figures' labels are plain text: no
-    mathtext parser is built)."""
+    the figure modules imported, the fonts loaded (the figures' labels are plain text: no
+    mathtext parser is built), and the modules of a run's classes, which reading the run needs
+    (this process may have been forked before the caller imported them)."""
+    from .. import simulation  # noqa: F401  (the Result class and the experiment's, unpickled)
     from . import experiment, stability, swingup  # noqa: F401  (imported for the helpers)
     from ._figure import HAT, log_axis, subplots
 
