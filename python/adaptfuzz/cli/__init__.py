@@ -2,9 +2,10 @@
 fis, export, montecarlo, tune, app), each adding its parser with ``add_parser(sub)``.
 
 The command groups are imported when the parser is built. A command line that will draw a run's
-figures (``run`` without ``--no-figures``) starts the processes that draw them before that, while
-the process has imported little more than Python itself: they import matplotlib while this
-process imports numpy, scipy and the command and simulates (`adaptfuzz.plotting.parallel`).
+figures (``run`` without ``--no-figures``) starts the processes that draw them before that, once
+numpy and the classes of a run are imported (both processes need them): they import matplotlib
+while this process imports scipy and the command, loads the experiment and simulates
+(`adaptfuzz.plotting.parallel`).
 """
 
 from __future__ import annotations
@@ -62,6 +63,7 @@ def _figures_ahead(argv: list[str]):
     (`adaptfuzz.cli.run.cmd_run` ends them at once when the parsed arguments want no figures)."""
     if argv[:1] != ["run"] or any(a in ("--no-figures", "-h", "--help") for a in argv):
         return contextlib.nullcontext()
+    from .. import simulation  # noqa: F401  (numpy and the run's classes, which both processes need)
     from ..plotting.parallel import FigureProcesses
 
     return FigureProcesses()
