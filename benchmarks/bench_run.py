@@ -61,6 +61,13 @@ def run_once(pythonpath: Path, out: Path, extra: list[str], env: dict) -> tuple[
     return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
+def wait_for_load(below: float, longest: float = 120.0) -> None:
+    """Wait until the 1-minute load average is below ``below``, at most ``longest`` seconds."""
+    end = time.monotonic() + longest
+    while os.getloadavg()[0] >= below and time.monotonic() < end:
+        time.sleep(2.0)
+
+
 def pixels(a: Path, b: Path) -> str:
     from PIL import Image
 
@@ -78,6 +85,8 @@ def main() -> None:
     ap.add_argument("--baseline", required=True, help="git revision to compare with (e.g. main)")
     ap.add_argument("--previous", help="a second, later revision to compare with (e.g. the one before this change)")
     ap.add_argument("--runs", type=int, default=7, help="runs of each variant (default 7)")
+    ap.add_argument("--wait-load", type=float, metavar="LOAD",
+                    help="before each run, wait (up to 2 minutes) until the 1-minute load average is below LOAD")
     args = ap.parse_args()
     rev = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", args.baseline], check=True, capture_output=True,
                          text=True).stdout.strip()
@@ -109,6 +118,9 @@ def main() -> None:
         load = [os.getloadavg()[0]]
         for _ in range(args.runs):
             for name, (path, extra, env) in variants.items():
+                if args.wait_load is not None:
+                    wait_for_load(args.wait_load)
+                load.append(os.getloadavg()[0])
                 wall, used = run_once(path, outs[name], extra, env)
                 times[name].append(wall)
                 cpu[name].append(used)

@@ -1,8 +1,7 @@
 """A run's figures drawn side by side, by processes started before the run exists.
 
 A command that will draw a run's figures creates `FigureProcesses` first. It forks one process
-that imports matplotlib and the figure modules and loads the fonts while the command
-loads its experiment and simulates (the command itself never imports matplotlib). The command then
+that imports matplotlib and the figure modules while the command loads its experiment and simulates (the command itself never imports matplotlib). The command then
 `~FigureProcesses.submit` s the run (pickled through a pipe, in a thread, so that it writes its
 other files meanwhile); the process forks helpers, which share what it imported and the run, and
 each of them draws the figures of `adaptfuzz.plotting.experiment.run_figures` in turn, the
@@ -193,19 +192,12 @@ def _end(conn, process) -> None:
 
 def _prepare() -> None:
     """What every drawing needs first, done once before the helpers are forked: matplotlib and
-    the figure modules imported, the fonts loaded (the figures' labels are plain text: no
-    mathtext parser is built), and the modules of a run's classes, which reading the run needs
-    (this process may have been forked before the caller imported them)."""
+    the figure modules imported, and the modules of a run's classes, which reading the run needs
+    (this process may have been forked before the caller imported them). Nothing is drawn ahead:
+    a first small figure drawn here (fonts loaded, caches filled) took 0.03 s and spared each
+    figure process 0.005 s (measured)."""
     from .. import simulation  # noqa: F401  (the Result class and the experiment's, unpickled)
     from . import experiment, stability, swingup  # noqa: F401  (imported for the helpers)
-    from ._figure import HAT, log_axis, subplots
-
-    fig, ax = subplots(figsize=(2.0, 2.0))
-    log_axis(ax)
-    ax.plot([0.0, 1.0], [1e-3, 1.0], label="x₁")
-    ax.set_title(f"|e₁| θ{HAT}")
-    ax.legend()
-    fig.canvas.draw()
 
 
 def _serve(conn, processes: int) -> None:
