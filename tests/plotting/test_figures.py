@@ -9,6 +9,7 @@ import math
 import pytest
 
 from adaptfuzz import simulate
+from adaptfuzz.config.experiment import packaged_experiments
 from adaptfuzz.plotting import _figure
 
 
@@ -126,3 +127,20 @@ def test_a_runs_figures_are_each_drawn_once(monkeypatch, tmp_path):
     monkeypatch.setattr(Figure, "draw", lambda self, renderer: draws.append(self) or draw(self, renderer))
     files = write_run(simulate("paper"), tmp_path)
     assert len(files) == 5 and len(draws) == 5 and len(set(map(id, draws))) == 5
+
+
+@pytest.mark.parametrize("name", packaged_experiments())
+def test_the_layout_with_ticks_placed_once_is_tight_layouts(monkeypatch, tmp_path, name):
+    """Every packaged experiment's run figures, byte for byte those laid out by matplotlib's own tight_layout."""
+    from adaptfuzz.plotting import experiment, stability, swingup
+
+    r = simulate(name)
+    (tmp_path / "ours").mkdir()
+    ours = experiment.write_run(r, tmp_path / "ours")
+    for mod in (experiment, stability, swingup):
+        monkeypatch.setattr(mod, "tight_layout", lambda fig: fig.tight_layout())
+    (tmp_path / "theirs").mkdir()
+    theirs = experiment.write_run(r, tmp_path / "theirs")
+    assert [p.name for p in ours] == [p.name for p in theirs] and len(ours) >= 3
+    for a, b in zip(ours, theirs):
+        assert a.read_bytes() == b.read_bytes(), a.name

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._figure import plot, save, subplots
+from ._figure import plot, save, subplots, tight_layout
 
 
 def overlay(runs: dict, path, title: str = ""):
@@ -65,5 +65,5 @@ def overlay(runs: dict, path, title: str = ""):
     if any("clipped" in line.get_label() for line in ax[1].lines):   # the top legend names the runs otherwise
         ax[1].legend(fontsize=7, loc="upper right")
     ax[0].set_title(title)
-    fig.tight_layout()
+    tight_layout(fig)
     return save(fig, path)

@@ -8,7 +8,7 @@ from typing import Callable
 
 import numpy as np
 
-from ._figure import HAT, figure, log_axis, margins, plot, save, sub, subplots
+from ._figure import HAT, figure, log_axis, margins, plot, save, sub, subplots, tight_layout
 
 SET_LABELS_5 = ("NL", "NS", "Z", "PS", "PL")
 
@@ -91,7 +91,7 @@ def fig6(result, path):
     m = result.metrics
     fig.suptitle(f"{exp.name if exp else ''}: steady RMS |e1| = {m['rms_e1_steady']:.2e} {units[0]}, "
                  f"max |u| = {m['max_abs_u']:.1f} {unit}, verdict {result.verdict}{status}", fontsize=11)
-    fig.tight_layout()
+    tight_layout(fig)
     return save(fig, path)
 
 
@@ -172,7 +172,7 @@ def friction(model, path, vmax: float = 1.0, v_unit: str = "rad/s", f_unit: str 
     ax.set_title(f"{title}: Fc={model.fc:g}, Fv={model.fv:g}, Fs={model.fs:g}, vs={model.vs:g}")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
+    tight_layout(fig)
     return save(fig, path)
 
 
@@ -216,7 +216,7 @@ def theta(result, path):
         ax[1].plot(result.theta_final, "o")
         ax[1].set_xlabel("rule")
         ax[1].set_title(f"final θ{HAT}")
-    fig.tight_layout()
+    tight_layout(fig)
     return save(fig, path)
 
 

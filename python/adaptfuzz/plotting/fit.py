@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._figure import save, subplots
+from ._figure import save, subplots, tight_layout
 
 __all__ = ["fit_report"]
 
@@ -79,5 +79,5 @@ def fit_report(before, after, X, y, path: str | Path, *, held=None, title: str =
         ax.set_title(f"{va.name}: sets before (dashed) and after (solid); ticks: data", fontsize=9)
         ax.grid(alpha=0.3)
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+    tight_layout(fig)
     return save(fig, path)

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._figure import save, subplots
+from ._figure import save, subplots, tight_layout
 
 __all__ = ["gamma_sweep"]
 
@@ -42,5 +42,5 @@ def gamma_sweep(study: dict, path) -> Path:
     ax.set_title(f"{study['experiment']}: steady error against gamma, " + "θ\u0302(0) = " + study["theta0"])
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
-    fig.tight_layout()
+    tight_layout(fig)
     return save(fig, path)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._figure import save, subplots
+from ._figure import save, subplots, tight_layout
 
 __all__ = ["write_figures"]
 
@@ -76,7 +76,7 @@ def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carl
         for ax in (ax_h, ax_c):
             ax.grid(alpha=0.3)
     fig.suptitle(f"{title}: distributions (ECDF lines at 5, 50, 95 %)", fontsize=10)
-    fig.tight_layout()
+    tight_layout(fig)
     p1 = out / "montecarlo-distributions.png"
     save(fig, p1)
 
@@ -112,7 +112,7 @@ def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carl
     if keys:
         axes.flat[0].legend(fontsize=7)
     fig.suptitle(f"{title}: {metric} against each varied key", fontsize=10)
-    fig.tight_layout()
+    tight_layout(fig)
     p2 = out / "montecarlo-scatter.png"
     save(fig, p2)
     return [p1, p2]

@@ -10,7 +10,7 @@ from typing import Callable
 import numpy as np
 
 from ..analysis import excitation, theta_norm
-from ._figure import HAT, log_axis, plot, save, subplots
+from ._figure import HAT, log_axis, plot, save, subplots, tight_layout
 
 
 def lyapunov(result, path):
@@ -48,7 +48,7 @@ def lyapunov(result, path):
     unit = result.experiment.built.plant.input_unit if fuzzy else ""
     ax[1].set_ylabel(f"||θ{HAT}|| [{unit}]" if unit else f"||θ{HAT}||")
     ax[1].grid(alpha=0.3)
-    fig.tight_layout()
+    tight_layout(fig)
     return save(fig, path)
 
 
@@ -78,7 +78,7 @@ def estimates(result, path):
     ax.set_xlabel("time [s]")
     ax.legend(fontsize=8, ncol=2)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
+    tight_layout(fig)
     return save(fig, path)
 
 
@@ -115,7 +115,7 @@ def pe(result, path, window: float | None = None):
     ax.set_xlabel("window start t0 [s]")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
+    tight_layout(fig)
     return save(fig, path)
 
 
@@ -159,7 +159,7 @@ def theta_norms(runs, path, radius: float | None = None):
     ax[1].set_xscale("log")
     ax[1].set_xlabel("steady RMS |e1| [rad] (no bar: lost)")
     ax[1].grid(alpha=0.3, axis="x", which="both")
-    fig.tight_layout()
+    tight_layout(fig)
     return save(fig, path)
 
 

@@ -6,7 +6,7 @@ import numpy as np
 
 from matplotlib.patches import Rectangle
 
-from ._figure import save, subplots
+from ._figure import save, subplots, tight_layout
 
 __all__ = ["swingup_strip"]
 
@@ -52,5 +52,5 @@ def swingup_strip(result, path, frames: int = 12):
         a.set_yticks([])
         a.set_title(f"t={result.t[k]:.1f}s\nx={x:+.2f}", fontsize=7)
     fig.suptitle(f"{result.experiment.name}: swing-up and balance", fontsize=9)
-    fig.tight_layout()
+    tight_layout(fig)
     return save(fig, path)

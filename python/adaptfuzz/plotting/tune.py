@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._figure import save, subplots
+from ._figure import save, subplots, tight_layout
 
 __all__ = ["convergence_figure", "heldout_figure"]
 
@@ -81,7 +81,7 @@ def convergence_figure(candidates: list[dict], path: str | Path, *, parameters, 
     bx.grid(alpha=0.3)
     bx.legend(fontsize=7, loc="best")
     fig.suptitle(f"{title}: convergence", fontsize=10)
-    fig.tight_layout()
+    tight_layout(fig)
     return save(fig, path)
 
 
@@ -145,5 +145,5 @@ def heldout_figure(rows: dict[str, list[dict]], path: str | Path, *, metric: str
     bx.set_title("success", fontsize=9)
     n = len(next(iter(rows.values()))) if rows else 0
     fig.suptitle(f"{title}: {n} held-out scenarios", fontsize=10)
-    fig.tight_layout()
+    tight_layout(fig)
     return save(fig, path)
