@@ -61,7 +61,7 @@ def run_once(pythonpath: Path, out: Path, extra: list[str], env: dict) -> tuple[
     return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
-def wait_for_load(below: float, longest: float = 120.0) -> None:
+def wait_for_load(below: float, longest: float = 30.0) -> None:
     """Wait until the 1-minute load average is below ``below``, at most ``longest`` seconds."""
     end = time.monotonic() + longest
     while os.getloadavg()[0] >= below and time.monotonic() < end:
@@ -86,7 +86,7 @@ def main() -> None:
     ap.add_argument("--previous", help="a second, later revision to compare with (e.g. the one before this change)")
     ap.add_argument("--runs", type=int, default=7, help="runs of each variant (default 7)")
     ap.add_argument("--wait-load", type=float, metavar="LOAD",
-                    help="before each run, wait (up to 2 minutes) until the 1-minute load average is below LOAD")
+                    help="before each run, wait (up to 30 s) until the 1-minute load average is below LOAD")
     args = ap.parse_args()
     rev = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", args.baseline], check=True, capture_output=True,
                          text=True).stdout.strip()
@@ -147,32 +147,35 @@ this revision {here} against {rev}{f" and {prev}" if prev else ""}. {args.runs} 
 |---|---|---|---|---|
 {chr(10).join(rows)}
 
-What changed: the package imports its parts on first use; matplotlib is imported by processes forked
-at the start of `run`, which draw the figures side by side while the command loads, simulates and
-writes its files (`adaptfuzz.plotting.parallel`); figures are drawn on Agg canvases without pyplot,
-laid out at the resolution they are saved at, and lines longer than the figure is wide are thinned
-to the first, last, smallest and largest point of each half-pixel column; the trajectory CSV is
-formatted many rows at a time. Then: labels and log-axis ticks are plain Unicode text (x₁*, |e₁|, θ̂ₗ, 10⁻³),
-so that no mathtext parser is built or run (52 mathtext parse calls and the parser's build per process before, none now);
-log axes keep their labelled powers of ten and a major grid, without the unlabelled minor ticks and minor
-grid lines (258 tick objects for the five figures, 337 before); the membership figure, whose labels do not
-depend on the data, has fixed margins instead of tight_layout; a second drawing process starts from half
-a core left idle by the load (before: 1.5 cores), which, on 2 cores, is a load average up to 1.5 (before: 0.5).
+What changed, against {rev}: a figure laid out by tight_layout kept the placeholder layout engine
+tight_layout leaves behind, for which savefig drew the whole figure once more without output before
+drawing the file; it is dropped before saving, so each figure is drawn once (0.25 s of CPU over the
+five figures). tight_layout itself runs with each axis's ticks placed once per pass instead of once
+for every measurement that needs them (the same files byte for byte on every packaged experiment,
+0.03 s). PNG files are written at zlib level 3 (0.075 s of encoding against 0.11 s, files 7 % larger,
+the same pixels). `adaptfuzz run` forks its drawing process in `cli.main`, once numpy and the run's
+classes are imported and before scipy, the command modules and the experiment, so that matplotlib's
+import overlaps all of the command's own work; the drawing process no longer draws a warm-up figure
+(0.03 s on its way to the figures, 0.005 s saved per figure process). Two processes draw whenever two
+cores are usable (before: only while the load average left half a core idle, which the command's own
+previous runs use up): the command's process only waits for them, and with each figure drawn once the
+second costs little CPU.
 
-Where the time goes (CPU seconds, measured on this machine under load with `python -X importtime` and
-`cProfile`): Python, numpy and `adaptfuzz.cli` 0.26 s; `scipy.linalg` 0.18-0.30 s (the Lyapunov solve of the
-design); matplotlib 0.40-0.52 s in the drawing process; the five figures, warm, 1.0-1.1 s in one process
-(1.1-1.3 s before; fig6 0.40-0.46 s, the long pole of two processes), tight_layout still a third of it; the
-simulation 0.01 s; the trajectory CSV 0.05 s. Fixed margins for every figure would take another 0.5 s of CPU
-off, but their tick labels, and so the margins tight_layout finds, change with the experiment (left margin
-0.68-1.13 in over the packaged experiments), so only the membership figure has them. Two processes draw at
-the same time when part of a core is idle (their drawings overlap in time: at a load of 1.4-1.5, 1.8 s
-against 2.8 s in one process); with every core held by other work they are no faster and use more CPU. One second end to end needs a quiet machine: about 0.5 s until
-the run is handed to the drawing processes, and then the longer of the two shares of the figures.
+Where the time goes (measured on this machine with `python -X importtime`, `cProfile` and per-figure
+CPU times, medians of 7): the command's process: Python, numpy and the run's classes 0.12 s, then the
+fork; the command modules 0.03 s; `scipy.linalg` 0.16 s (0.13 s of it scipy's array-API layer, which
+touches every lazily loaded numpy submodule: f2py, testing, random, ma, polynomial), loading the
+experiment and its design 0.01 s, the simulation 0.012 s, the trajectory CSV 0.05 s. The drawing
+process: matplotlib and the figure modules 0.30-0.33 s. The five figures, warm, in one process 0.71 s
+of CPU ({rev}: 0.90 s): fig6 0.28 s, theta 0.15 s, lyapunov 0.12 s, membership 0.10 s, friction 0.07 s;
+two processes share them, the costliest first, about 0.36 s each. On a quiet machine the drawing
+process is ready about 0.45 s after the start, when the run arrives, and the figures end about 0.4 s
+later. What is left is matplotlib's own work: creating the tick objects (about 1 ms each, 232 of them,
+45 outside the view), text layout and rasterising; tight_layout's remaining share is about 0.07 s
+(fixed margins measured 0.78 s against 0.89 s before the ticks were placed once).
 
 Files of the last runs, {rev} against this revision: metrics.json {"identical" if same["metrics.json"] else "DIFFERENT"},
-trajectory.csv {"identical" if same["trajectory.csv"] else "DIFFERENT"}; figures (the layout is measured at the saved
-resolution, which moves some edges by a pixel):
+trajectory.csv {"identical" if same["trajectory.csv"] else "DIFFERENT"}; figures, pixel by pixel:
 
 {chr(10).join(f"- {f}: {d}" for f, d in diffs.items())}
 
@@ -180,7 +183,7 @@ Reproduce:
 
 ```
 python3 -m pip install -e .
-python3 benchmarks/bench_run.py --baseline {rev}{f" --previous {prev}" if prev else ""} --runs {args.runs}
+python3 benchmarks/bench_run.py --baseline {rev}{f" --previous {prev}" if prev else ""} --runs {args.runs}{f" --wait-load {args.wait_load:g}" if args.wait_load is not None else ""}
 ```"""
     write_section("bench_run", text)
     print(text)

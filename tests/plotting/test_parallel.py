@@ -86,9 +86,9 @@ def test_a_bad_number_of_processes_names_the_variable(monkeypatch, value):
 
 
 @pytest.mark.skipif(not hasattr(os, "sched_getaffinity"), reason="the usable cores are known on Linux")
-@pytest.mark.parametrize("cores, load, expected", [(2, 0.0, 2), (2, 0.4, 2), (2, 1.0, 2), (2, 1.4, 2), (2, 1.6, 1),
-                                                   (2, 9.0, 1), (6, 0.0, 4), (6, 3.6, 3), (6, 5.0, 2),
-                                                   (6, 5.6, 1), (1, 0.0, 1)])
+@pytest.mark.parametrize("cores, load, expected", [(2, 0.0, 2), (2, 0.4, 2), (2, 1.0, 2), (2, 1.4, 2), (2, 1.6, 2),
+                                                   (2, 9.0, 2), (6, 0.0, 4), (6, 3.6, 3), (6, 5.0, 2),
+                                                   (6, 5.6, 2), (6, 12.0, 2), (1, 0.0, 1), (1, 3.0, 1)])
 def test_without_the_variable_the_idle_cores_draw(monkeypatch, cores, load, expected):
     monkeypatch.delenv("ADAPTFUZZ_FIGURE_PROCESSES", raising=False)
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: set(range(cores)))

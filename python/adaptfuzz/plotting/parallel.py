@@ -9,8 +9,7 @@ costliest first, until none is left. `~FigureProcesses.wait` returns their files
 `adaptfuzz.plotting.experiment.write_run` writes them, or raises what a drawing raised.
 
 The files are those `write_run` writes, byte for byte. Without ``fork`` (only Linux forks here:
-macOS's system libraries are not safe to fork), with one usable core or none left idle by the
-machine's load (`default_processes`), or when the environment variable
+macOS's system libraries are not safe to fork), with one usable core (`default_processes`), or when the environment variable
 ``ADAPTFUZZ_FIGURE_PROCESSES`` is 1, the figures are drawn in the calling process.
 """
 
@@ -41,12 +40,12 @@ MAX_PROCESSES = 4
 def default_processes() -> int:
     """The processes that draw a run's figures: ``ADAPTFUZZ_FIGURE_PROCESSES`` when set, else one
     and one more for each core the machine's load leaves idle (cores minus the 1-minute load
-    average, a core counted from half of it idle), at most the usable cores and `MAX_PROCESSES`.
-    The process count follows the idle share rather than whole idle cores: with a core mostly
-    idle, a second process draws on it while the first draws beside the machine's other work; on
-    a machine whose other work holds every core it only competes with the first (measured: no
-    faster, and more CPU time). Measured on 2 cores at a load average of 1.4-1.5: `adaptfuzz run
-    paper` 1.8 s with two processes, 2.8 s with one.
+    average, a core counted from half of it idle), at least two when two cores are usable, at
+    most the usable cores and `MAX_PROCESSES`. Two draw even when the machine's other work holds
+    every core: the command's own process waits for them, and each figure is drawn once, so the
+    second costs little (measured on 2 cores at a load average of 1.3-3.0, 5 runs each:
+    `adaptfuzz run paper` 1.22 s with two processes, 1.77 s with one, 1.64 s of CPU against
+    1.57 s). The 1-minute load average counts the previous runs of the command itself.
 
     Returns
     -------
@@ -75,7 +74,7 @@ def default_processes() -> int:
         idle = int(cores - os.getloadavg()[0] + 0.5)
     except (AttributeError, OSError):   # no load average here
         idle = cores
-    return max(1, min(cores, 1 + max(idle, 0), MAX_PROCESSES))
+    return max(1, min(cores, max(1 + idle, 2), MAX_PROCESSES))
 
 
 class FigureProcesses:
