@@ -13,7 +13,8 @@ from matplotlib.figure import Figure
 from matplotlib.layout_engine import PlaceHolderLayoutEngine
 from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullLocator
 
-__all__ = ["DPI", "PNG_COMPRESS_LEVEL", "figure", "subplots", "save", "thin", "plot", "sub", "sup", "HAT", "log_axis", "margins", "tight_layout"]
+__all__ = ["DPI", "PNG_COMPRESS_LEVEL", "figure", "subplots", "save", "thin", "plot", "sub", "sup", "HAT", "log_axis",
+           "margins", "tight_layout"]
 
 _SUB = str.maketrans("0123456789+-=()", "₀₁₂₃₄₅₆₇₈₉₊₋₌₍₎")
 _SUP = str.maketrans("0123456789+-=()", "⁰¹²³⁴⁵⁶⁷⁸⁹⁺⁻⁼⁽⁾")
@@ -283,8 +284,8 @@ def tight_layout(fig) -> None:
     until the layout is applied. Here the ticks each axis places first serve every later
     measurement of the same pass (measured: 0.03 s less over the paper run's five figures, 0.73 s
     against 0.76 s, 0.015 s of it on Fig. 6); the figure is drawn afterwards with its ticks
-    placed for the final layout. Should matplotlib rename the method that places an axis's ticks, this is
-    ``fig.tight_layout()`` unchanged.
+    placed for the final layout. Should matplotlib rename the method that places an axis's
+    ticks, this is ``fig.tight_layout()`` unchanged.
 
     Parameters
     ----------

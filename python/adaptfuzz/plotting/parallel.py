@@ -1,7 +1,8 @@
 """A run's figures drawn side by side, by processes started before the run exists.
 
 A command that will draw a run's figures creates `FigureProcesses` first. It forks one process
-that imports matplotlib and the figure modules while the command loads its experiment and simulates (the command itself never imports matplotlib). The command then
+that imports matplotlib and the figure modules while the command loads its experiment and
+simulates (the command itself never imports matplotlib). The command then
 `~FigureProcesses.submit` s the run (pickled through a pipe, in a thread, so that it writes its
 other files meanwhile); the process forks helpers, which share what it imported and the run, and
 each of them draws the figures of `adaptfuzz.plotting.experiment.run_figures` in turn, the
@@ -9,8 +10,8 @@ costliest first, until none is left. `~FigureProcesses.wait` returns their files
 `adaptfuzz.plotting.experiment.write_run` writes them, or raises what a drawing raised.
 
 The files are those `write_run` writes, byte for byte. Without ``fork`` (only Linux forks here:
-macOS's system libraries are not safe to fork), with one usable core (`default_processes`), or when the environment variable
-``ADAPTFUZZ_FIGURE_PROCESSES`` is 1, the figures are drawn in the calling process.
+macOS's system libraries are not safe to fork), with one usable core (`default_processes`), or
+when the environment variable ``ADAPTFUZZ_FIGURE_PROCESSES`` is 1, the figures are drawn in the calling process.
 """
 
 from __future__ import annotations
