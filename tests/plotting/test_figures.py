@@ -18,7 +18,7 @@ def figures(monkeypatch):
     """The figures drawn, kept open instead of saved."""
     kept = []
     # the modules first: one imported while _figure.save is replaced would keep the replacement
-    for mod in ("experiment", "compare", "stability"):
+    for mod in ("experiment", "compare", "stability", "swingup"):
         monkeypatch.setattr(f"adaptfuzz.plotting.{mod}.save", lambda fig, path, dpi=110: kept.append(fig) or path)
     monkeypatch.setattr(_figure, "save", lambda fig, path, dpi=110: kept.append(fig) or path)
     return kept

@@ -292,7 +292,7 @@ def tight_layout(fig) -> None:
     fig : matplotlib.figure.Figure
         The figure.
     """
-    axes = [axis for ax in fig.axes for axis in (ax.xaxis, ax.yaxis)]
+    axes = [axis for ax in fig.axes for axis in (ax.xaxis, ax.yaxis) if callable(getattr(axis, "_update_ticks", None))]
     for axis in axes:
         axis._update_ticks = _once(axis._update_ticks)
     try:
