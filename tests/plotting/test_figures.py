@@ -9,6 +9,7 @@ import math
 import pytest
 
 from adaptfuzz import simulate
+from adaptfuzz.config.experiment import packaged_experiments
 from adaptfuzz.plotting import _figure
 
 
@@ -17,7 +18,7 @@ def figures(monkeypatch):
     """The figures drawn, kept open instead of saved."""
     kept = []
     # the modules first: one imported while _figure.save is replaced would keep the replacement
-    for mod in ("experiment", "compare", "stability"):
+    for mod in ("experiment", "compare", "stability", "swingup"):
         monkeypatch.setattr(f"adaptfuzz.plotting.{mod}.save", lambda fig, path, dpi=110: kept.append(fig) or path)
     monkeypatch.setattr(_figure, "save", lambda fig, path, dpi=110: kept.append(fig) or path)
     return kept
@@ -112,3 +113,34 @@ def test_membership_with_fixed_margins_keeps_every_label_inside(figures, tmp_pat
     assert box.x0 >= 0 and box.y0 >= 0 and box.x1 <= w and box.y1 <= h
     left, right = (a.get_window_extent() for a in fig.axes)
     assert right.x0 - left.x1 > 40   # the second axis's labels fit between the two (pixels)
+
+
+def test_a_runs_figures_are_each_drawn_once(monkeypatch, tmp_path):
+    """tight_layout leaves a placeholder layout engine behind, for which savefig would draw the
+    whole figure once without output before drawing the file: save drops it."""
+    from matplotlib.figure import Figure
+
+    from adaptfuzz.plotting.experiment import write_run
+
+    draws = []
+    draw = Figure.draw
+    monkeypatch.setattr(Figure, "draw", lambda self, renderer: draws.append(self) or draw(self, renderer))
+    files = write_run(simulate("paper"), tmp_path)
+    assert len(files) == 5 and len(draws) == 5 and len(set(map(id, draws))) == 5
+
+
+@pytest.mark.parametrize("name", packaged_experiments())
+def test_the_layout_with_ticks_placed_once_is_tight_layouts(monkeypatch, tmp_path, name):
+    """Every packaged experiment's run figures, byte for byte those laid out by matplotlib's own tight_layout."""
+    from adaptfuzz.plotting import experiment, stability, swingup
+
+    r = simulate(name)
+    (tmp_path / "ours").mkdir()
+    ours = experiment.write_run(r, tmp_path / "ours")
+    for mod in (experiment, stability, swingup):
+        monkeypatch.setattr(mod, "tight_layout", lambda fig: fig.tight_layout())
+    (tmp_path / "theirs").mkdir()
+    theirs = experiment.write_run(r, tmp_path / "theirs")
+    assert [p.name for p in ours] == [p.name for p in theirs] and len(ours) >= 3
+    for a, b in zip(ours, theirs):
+        assert a.read_bytes() == b.read_bytes(), a.name

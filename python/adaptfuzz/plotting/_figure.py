@@ -10,9 +10,11 @@ from pathlib import Path
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.layout_engine import PlaceHolderLayoutEngine
 from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullLocator
 
-__all__ = ["DPI", "figure", "subplots", "save", "thin", "plot", "sub", "sup", "HAT", "log_axis", "margins"]
+__all__ = ["DPI", "PNG_COMPRESS_LEVEL", "figure", "subplots", "save", "thin", "plot", "sub", "sup", "HAT", "log_axis",
+           "margins", "tight_layout"]
 
 _SUB = str.maketrans("0123456789+-=()", "₀₁₂₃₄₅₆₇₈₉₊₋₌₍₎")
 _SUP = str.maketrans("0123456789+-=()", "⁰¹²³⁴⁵⁶⁷⁸⁹⁺⁻⁼⁽⁾")
@@ -24,6 +26,11 @@ HAT = "\u0302"
 #: Resolution of the saved figures (dots per inch). Figures are created at it, so that the layout
 #: is measured with the text sizes the file is drawn with (and matplotlib's text caches serve both).
 DPI = 110
+
+#: zlib level of the saved PNG files: 3 encodes the figures in two thirds of the time of PIL's
+#: default 6, for files about 7 % larger (measured on the paper run's five figures: 0.075 s
+#: against 0.11 s, 444 kB against 416 kB).
+PNG_COMPRESS_LEVEL = 3
 
 #: Thinning buckets per pixel of the figure's width: two, so that a bucket is at most half a pixel
 #: column of any axes in the figure.
@@ -76,7 +83,7 @@ def subplots(nrows: int = 1, ncols: int = 1, *, figsize=None, dpi: int = DPI, **
 
 
 def save(fig, path, dpi: int = DPI) -> Path:
-    """Write a figure to a file.
+    """Write a figure to a file (a PNG at zlib level `PNG_COMPRESS_LEVEL`).
 
     Parameters
     ----------
@@ -93,7 +100,14 @@ def save(fig, path, dpi: int = DPI) -> Path:
         ``path``.
     """
     path = Path(path)
-    fig.savefig(path, dpi=dpi)
+    if isinstance(fig.get_layout_engine(), PlaceHolderLayoutEngine):
+        # left by tight_layout, which has placed the axes: savefig would draw the whole figure
+        # once without output before drawing it into the file (a layout engine's pass)
+        fig.set_layout_engine(None)
+    if path.suffix.lower() == ".png":
+        fig.savefig(path, dpi=dpi, pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
+    else:
+        fig.savefig(path, dpi=dpi)
     return path
 
 
@@ -259,3 +273,42 @@ def margins(fig, left: float, right: float, bottom: float, top: float, wgap: flo
     ah = (h - top - bottom - (rows - 1) * hgap) / rows
     fig.subplots_adjust(left=left / w, right=1 - right / w, bottom=bottom / h, top=1 - top / h,
                         wspace=wgap / aw, hspace=hgap / ah)
+
+
+def tight_layout(fig) -> None:
+    """``fig.tight_layout()``: the same layout, with the ticks of each axis placed once.
+
+    tight_layout measures each axes' decorations several times over (its tick labels, again to
+    place the axis label beside them, again to place the title above them), and each time
+    matplotlib locates, formats and places every tick of the axis anew, although nothing moves
+    until the layout is applied. Here the ticks each axis places first serve every later
+    measurement of the same pass (measured: 0.03 s less over the paper run's five figures, 0.73 s
+    against 0.76 s, 0.015 s of it on Fig. 6); the figure is drawn afterwards with its ticks
+    placed for the final layout. Should matplotlib rename the method that places an axis's
+    ticks, this is ``fig.tight_layout()`` unchanged.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    """
+    axes = [axis for ax in fig.axes for axis in (ax.xaxis, ax.yaxis) if callable(getattr(axis, "_update_ticks", None))]
+    for axis in axes:
+        axis._update_ticks = _once(axis._update_ticks)
+    try:
+        fig.tight_layout()
+    finally:
+        for axis in axes:
+            vars(axis).pop("_update_ticks", None)
+
+
+def _once(place):
+    """``place``, called at most once: its first answer is every later call's."""
+    answer = []
+
+    def placed():
+        if not answer:
+            answer.append(place())
+        return answer[0]
+
+    return placed

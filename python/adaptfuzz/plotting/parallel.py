@@ -1,8 +1,8 @@
 """A run's figures drawn side by side, by processes started before the run exists.
 
 A command that will draw a run's figures creates `FigureProcesses` first. It forks one process
-that imports matplotlib and the figure modules and loads the fonts while the command
-loads its experiment and simulates (the command itself never imports matplotlib). The command then
+that imports matplotlib and the figure modules while the command loads its experiment and
+simulates (the command itself never imports matplotlib). The command then
 `~FigureProcesses.submit` s the run (pickled through a pipe, in a thread, so that it writes its
 other files meanwhile); the process forks helpers, which share what it imported and the run, and
 each of them draws the figures of `adaptfuzz.plotting.experiment.run_figures` in turn, the
@@ -10,9 +10,8 @@ costliest first, until none is left. `~FigureProcesses.wait` returns their files
 `adaptfuzz.plotting.experiment.write_run` writes them, or raises what a drawing raised.
 
 The files are those `write_run` writes, byte for byte. Without ``fork`` (only Linux forks here:
-macOS's system libraries are not safe to fork), with one usable core or none left idle by the
-machine's load (`default_processes`), or when the environment variable
-``ADAPTFUZZ_FIGURE_PROCESSES`` is 1, the figures are drawn in the calling process.
+macOS's system libraries are not safe to fork), with one usable core (`default_processes`), or
+when the environment variable ``ADAPTFUZZ_FIGURE_PROCESSES`` is 1, the figures are drawn in the calling process.
 """
 
 from __future__ import annotations
@@ -42,12 +41,12 @@ MAX_PROCESSES = 4
 def default_processes() -> int:
     """The processes that draw a run's figures: ``ADAPTFUZZ_FIGURE_PROCESSES`` when set, else one
     and one more for each core the machine's load leaves idle (cores minus the 1-minute load
-    average, a core counted from half of it idle), at most the usable cores and `MAX_PROCESSES`.
-    The process count follows the idle share rather than whole idle cores: with a core mostly
-    idle, a second process draws on it while the first draws beside the machine's other work; on
-    a machine whose other work holds every core it only competes with the first (measured: no
-    faster, and more CPU time). Measured on 2 cores at a load average of 1.4-1.5: `adaptfuzz run
-    paper` 1.8 s with two processes, 2.8 s with one.
+    average, a core counted from half of it idle), at least two when two cores are usable, at
+    most the usable cores and `MAX_PROCESSES`. Two draw even when the machine's other work holds
+    every core: the command's own process waits for them, and each figure is drawn once, so the
+    second costs little (measured on 2 cores at a load average of 1.3-3.0, 5 runs each:
+    `adaptfuzz run paper` 1.22 s with two processes, 1.77 s with one, 1.64 s of CPU against
+    1.57 s). The 1-minute load average counts the previous runs of the command itself.
 
     Returns
     -------
@@ -76,7 +75,7 @@ def default_processes() -> int:
         idle = int(cores - os.getloadavg()[0] + 0.5)
     except (AttributeError, OSError):   # no load average here
         idle = cores
-    return max(1, min(cores, 1 + max(idle, 0), MAX_PROCESSES))
+    return max(1, min(cores, max(1 + idle, 2), MAX_PROCESSES))
 
 
 class FigureProcesses:
@@ -193,17 +192,12 @@ def _end(conn, process) -> None:
 
 def _prepare() -> None:
     """What every drawing needs first, done once before the helpers are forked: matplotlib and
-    the figure modules imported and the fonts loaded (the figures' labels are plain text: no
-    mathtext parser is built)."""
+    the figure modules imported, and the modules of a run's classes, which reading the run needs
+    (this process may have been forked before the caller imported them). Nothing is drawn ahead:
+    a first small figure drawn here (fonts loaded, caches filled) took 0.03 s and spared each
+    figure process 0.005 s (measured)."""
+    from .. import simulation  # noqa: F401  (the Result class and the experiment's, unpickled)
     from . import experiment, stability, swingup  # noqa: F401  (imported for the helpers)
-    from ._figure import HAT, log_axis, subplots
-
-    fig, ax = subplots(figsize=(2.0, 2.0))
-    log_axis(ax)
-    ax.plot([0.0, 1.0], [1e-3, 1.0], label="x₁")
-    ax.set_title(f"|e₁| θ{HAT}")
-    ax.legend()
-    fig.canvas.draw()
 
 
 def _serve(conn, processes: int) -> None:
