@@ -16,6 +16,7 @@ when the environment variable ``ADAPTFUZZ_FIGURE_PROCESSES`` is 1, the figures a
 
 from __future__ import annotations
 
+import gc
 import multiprocessing
 import os
 import pickle
@@ -213,6 +214,10 @@ def _serve(conn, processes: int) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)   # Ctrl-C reaches the caller, which ends this process
     try:
         _prepare()
+        # what is imported lives as long as the process: the collector leaves it alone from here
+        # on, in this process and in the helpers forked from it (2 % fewer instructions drawing
+        # the paper run's figures, counted by callgrind)
+        gc.freeze()
         try:
             result, out = pickle.loads(conn.recv_bytes())
         except (EOFError, OSError):   # the caller ended without a run
