@@ -261,11 +261,15 @@ impl AdaptiveLaw {
         }
         let s = -e1 * ts;
         let mut u = 0.0;
+        // Gamma as long as Theta-hat (one rate per consequent), so that theta[l]'s bounds check
+        // also covers gamma[l]
+        let theta = &mut self.theta[..];
+        let gamma = &self.gamma[..theta.len()];
         for c in 0..N {
             let (l, w) = (index[c], weight[c]);
-            let th = self.theta[l];
+            let th = theta[l];
             u += w * th;
-            self.theta[l] = th + self.gamma[l] * w * s;
+            theta[l] = th + gamma[l] * w * s;
         }
         u
     }

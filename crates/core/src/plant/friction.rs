@@ -41,13 +41,8 @@ impl StribeckFriction {
     /// Friction force (or torque) opposing motion at velocity `v`.
     #[inline]
     pub fn force(&self, v: f64) -> f64 {
-        let s = if v > 0.0 {
-            1.0
-        } else if v < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
+        // 1 - 0, 0 - 1 or 0 - 0 (a NaN too): sign(v) with sign(0) = +0, without branches
+        let s = f64::from(u8::from(v > 0.0)) - f64::from(u8::from(v < 0.0));
         self.with_sign(s, v)
     }
 
@@ -219,10 +214,10 @@ impl Friction {
     pub(crate) fn eval_opt(f: &Option<Friction>, v: f64, x: &[f64], zi: usize) -> (f64, f64) {
         match f {
             None => (0.0, 0.0),
-            Some(m) => {
-                let z = if m.states() > 0 { x[zi] } else { 0.0 };
-                m.force_and_rate(v, z)
-            }
+            // the static models read no state: one dispatch on the model, no state index
+            Some(Friction::Stribeck(m)) => (m.force(v), 0.0),
+            Some(Friction::Tanh(m)) => (m.force(v), 0.0),
+            Some(m) => m.force_and_rate(v, x[zi]),
         }
     }
 }
