@@ -536,22 +536,18 @@ fn run<P: Plant + ?Sized, C: Controller + ?Sized>(plant: &P, job: Run<'_, C>) ->
                 } else {
                     disturbance.value(t0)
                 };
-                plant.derivative(t0, &z, u, d0, &mut k1);
-                axpy(&mut zs, &z, 0.5 * h, &k1);
-                let dm = disturbance.value(t0 + 0.5 * h);
-                plant.derivative(t0 + 0.5 * h, &zs, u, dm, &mut k2);
-                axpy(&mut zs, &z, 0.5 * h, &k2);
-                plant.derivative(t0 + 0.5 * h, &zs, u, dm, &mut k3);
-                axpy(&mut zs, &z, h, &k3);
-                d_end = (t0 + h, disturbance.value(t0 + h));
-                plant.derivative(t0 + h, &zs, u, d_end.1, &mut k4);
+                if let Ok(x) = <&mut [f64; 2]>::try_from(&mut z[..]) {
+                    // a two-state plant (the pendulum) on arrays of known length: the stages'
+                    // values stay in registers rather than going through the heap scratch
+                    let (mut zs2, [mut a, mut b, mut c, mut d]) = ([0.0; 2], [[0.0; 2]; 4]);
+                    rk4_sampled(plant, t0, h, h6, u, d0, disturbance, &mut d_end, x, &mut zs2, [&mut a, &mut b, &mut c, &mut d]);
+                } else {
+                    rk4_sampled(plant, t0, h, h6, u, d0, disturbance, &mut d_end, &mut z, &mut zs, [&mut k1, &mut k2, &mut k3, &mut k4]);
+                }
+                continue;
             }
-            for ((((zi, &a), &b), &c), &d) in z.iter_mut().zip(&k1).zip(&k2).zip(&k3).zip(&k4) {
-                *zi += h6 * (a + 2.0 * (b + c) + d);
-            }
-            if continuous {
-                controller.constrain(&mut z[nx..]);
-            }
+            rk4_sum(&mut z, h6, [&k1, &k2, &k3, &k4]);
+            controller.constrain(&mut z[nx..]);
         }
         if continuous && failed.is_none() {
             controller.params_mut().copy_from_slice(&z[nx..]);
@@ -670,6 +666,35 @@ fn measure(sensor: &Sensor, has_quant: bool, v: f64, i: usize) -> f64 {
         }
     }
     v
+}
+
+/// One sampled-data RK4 step of `h` (`h6` = h / 6) from `t0` with `u` held and the disturbance at the stage
+/// times (`d0` at `t0`, `d_end` left at `t0 + h` for the next step to reuse): `z` advanced in place,
+/// `zs` and `k` its scratch.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn rk4_sampled<P: Plant + ?Sized>(plant: &P, t0: f64, h: f64, h6: f64, u: f64, d0: f64, disturbance: &Signal, d_end: &mut (f64, f64), z: &mut [f64], zs: &mut [f64], k: [&mut [f64]; 4]) {
+    let [k1, k2, k3, k4] = k;
+    plant.derivative(t0, z, u, d0, k1);
+    axpy(zs, z, 0.5 * h, k1);
+    // the disturbance at the midpoint stages and at the last, in one call
+    let (dm, d1) = disturbance.value_pair(t0 + 0.5 * h, t0 + h);
+    *d_end = (t0 + h, d1);
+    plant.derivative(t0 + 0.5 * h, zs, u, dm, k2);
+    axpy(zs, z, 0.5 * h, k2);
+    plant.derivative(t0 + 0.5 * h, zs, u, dm, k3);
+    axpy(zs, z, h, k3);
+    plant.derivative(t0 + h, zs, u, d1, k4);
+    rk4_sum(z, h6, [k1, k2, k3, k4]);
+}
+
+/// z += h/6 (k1 + 2 (k2 + k3) + k4), with `h6` = h / 6.
+#[inline(always)]
+fn rk4_sum(z: &mut [f64], h6: f64, k: [&[f64]; 4]) {
+    let [k1, k2, k3, k4] = k;
+    for ((((zi, &a), &b), &c), &d) in z.iter_mut().zip(k1).zip(k2).zip(k3).zip(k4) {
+        *zi += h6 * (a + 2.0 * (b + c) + d);
+    }
 }
 
 #[inline(always)]

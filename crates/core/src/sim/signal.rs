@@ -34,6 +34,21 @@ impl Signal {
         }
     }
 
+    /// The values at `ta` and at `tb`, each [`Signal::value`] bit for bit, in one pass over a
+    /// sum's parts (the loop needs two stage times per RK4 step: t + h/2 and t + h).
+    #[inline]
+    pub fn value_pair(&self, ta: f64, tb: f64) -> (f64, f64) {
+        match self {
+            Signal::Sum(parts) => {
+                // folded in order from the neutral element of f64's Sum, as `value` sums
+                let zero: f64 = core::iter::empty::<f64>().sum();
+                parts.iter().fold((zero, zero), |(a, b), s| (a + s.leaf_value(ta), b + s.leaf_value(tb)))
+            }
+            Signal::Scaled(k, s) => (k * s.leaf_value(ta), k * s.leaf_value(tb)),
+            leaf => (leaf.leaf_value(ta), leaf.leaf_value(tb)),
+        }
+    }
+
     /// The value of a constant, sine or step inline; of a sum or a scaled signal through
     /// [`Signal::value`].
     #[inline(always)]
@@ -216,6 +231,8 @@ mod tests {
             for i in 0..2000 {
                 let t = i as f64 * 1e-3 * 7.0 + if i % 2 == 0 { 0.0 } else { 0.5e-3 };
                 assert_eq!(s.value(t).to_bits(), s.derivative(t, 0).to_bits(), "{s:?} at {t}");
+                let (a, b) = s.value_pair(t, t + 0.5e-3);
+                assert_eq!((a.to_bits(), b.to_bits()), (s.value(t).to_bits(), s.value(t + 0.5e-3).to_bits()), "{s:?} at {t}");
                 for len in [1, 2, 3, 4, 5, MAX_ORDERS, MAX_ORDERS + 3] {
                     s.derivatives(t, &mut out[..len]);
                     for (k, o) in out[..len].iter().enumerate() {
