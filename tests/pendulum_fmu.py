@@ -60,15 +60,16 @@ static const double start[NV] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, @PARAMS@};
 static void rhs(const double *p, const double *x, double u, double d, double *dx)
 {
     double x1 = x[0], x2 = x[1];
-    double m = p[MC] + p[MP];
+    double inv_m = 1.0 / (p[MC] + p[MP]);
+    double mpl = p[MP] * p[L];
+    double a = mpl * inv_m, inv_mpl = 1.0 / mpl, l43 = 4.0 / 3.0 * p[L];
     double s = sin(x1), c = cos(x1);
-    double den = p[L] * (4.0 / 3.0 - p[MP] * c * c / m);
     double sg = x2 > 0.0 ? 1.0 : (x2 < 0.0 ? -1.0 : 0.0);
-    double r = x2 / p[VS];
+    double r = x2 * (1.0 / p[VS]);
     double tau = p[FC] * sg + p[FV] * x2 + p[FS] * sg * exp(-(r * r));
-    double num = p[G] * s - p[MP] * p[L] * x2 * x2 * c * s / m - tau / (p[MP] * p[L]);
+    double num = p[G] * s - a * x2 * x2 * c * s - tau * inv_mpl + c * inv_m * u;
     dx[0] = x2;
-    dx[1] = num / den + c / m / den * u + d;
+    dx[1] = num / (l43 - a * c * c) + d;
 }
 
 static void update(model *m)

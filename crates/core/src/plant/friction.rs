@@ -49,7 +49,7 @@ impl StribeckFriction {
     /// eq. (25) with `s` standing for sign(v).
     #[inline]
     fn with_sign(&self, s: f64, v: f64) -> f64 {
-        let r = v / self.vs;
+        let r = v * (1.0 / self.vs);   // the reciprocal is the model's, off the state's chain
         self.fc * s + self.fv * v + self.fs * s * (-(r * r)).exp()
     }
 
@@ -57,7 +57,7 @@ impl StribeckFriction {
     /// magnitude without the viscous term).
     #[inline]
     fn level(&self, v: f64) -> f64 {
-        let r = v / self.vs;
+        let r = v * (1.0 / self.vs);
         self.fc + self.fs * (-(r * r)).exp()
     }
 

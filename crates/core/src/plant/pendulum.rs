@@ -64,13 +64,17 @@ impl Plant for Pendulum {
     #[inline(always)]
     fn derivative(&self, _t: f64, x: &[f64], u: f64, d: f64, dx: &mut [f64]) {
         let (x1, x2) = (x[0], x[1]);
-        let m = self.mc + self.mp;
+        // the constants' reciprocals and products depend on no state: they stay off the chain of
+        // dependent operations that links one RK4 stage to the next (and the loop computes them
+        // once), so that the chain holds a single division (13-20 cycles, a product 4)
+        let inv_m = 1.0 / (self.mc + self.mp);
+        let mpl = self.mp * self.l;
+        let (a, inv_mpl, l43) = (mpl * inv_m, 1.0 / mpl, 4.0 / 3.0 * self.l);
         let (s, c) = x1.sin_cos();
-        let den = self.l * (4.0 / 3.0 - self.mp * c * c / m);
         let (tau, z_rate) = Friction::eval_opt(&self.friction, x2, x, 2);
-        let num = self.g * s - self.mp * self.l * x2 * x2 * c * s / m - tau / (self.mp * self.l);
+        let num = self.g * s - a * x2 * x2 * c * s - tau * inv_mpl + c * inv_m * u;
         dx[0] = x2;
-        dx[1] = num / den + c / m / den * u + d;
+        dx[1] = num / (l43 - a * c * c) + d;
         if dx.len() > 2 {
             dx[2] = z_rate;
         }
