@@ -5,7 +5,10 @@ write its section of benchmarks/RESULTS.md.
 
 Builds crates/core/examples/paper_loop.rs (the paper's loop through `simulate`, logs and monitors
 included) and benchmarks/c/paper_loop.c (cc -O2), then runs them interleaved, ROUNDS times (default
-7): the C loop, the core, the core with Theta-hat logged every 100th row. Each run times 101
+7): the C loop and the core, each with Theta-hat logged on every row and on every 100th (the C loop
+thinned the same way, so that each core row is compared with the C loop keeping the same logs: with
+the 4 MB Theta-hat log gone, glibc hands the smaller logs' memory back between runs and each run
+faults it in again, in both programs alike). Each run times 101
 simulations of 20 s at 1 kHz and prints medians in thread CPU time and in wall time; the table gives
 the median over the rounds of each run's median, and the median of the per-round ratios. With
 valgrind, callgrind counts the instructions per control step (the difference between 6 and 1
@@ -14,6 +17,7 @@ simulations, over 5 x 20,000 steps): on a shared machine that count does not mov
 
 from __future__ import annotations
 
+import argparse
 import os
 import shutil
 import statistics
@@ -63,9 +67,12 @@ def instructions(cmd: list[str]) -> float | None:
 
 
 def main() -> None:
-    rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 7
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("rounds", nargs="?", type=int, default=7, help="interleaved rounds (default 7)")
+    rounds = ap.parse_args().rounds
     core, c = build()
-    runs = {"c": [str(c), REPS], "core": [str(core), REPS, "1"], "core_thin": [str(core), REPS, "100"]}
+    runs = {"c": [str(c), REPS], "core": [str(core), REPS, "1"],
+            "c_thin": [str(c), REPS, "100"], "core_thin": [str(core), REPS, "100"]}
     load0 = os.getloadavg()
     got: dict[str, list[dict[str, float]]] = {k: [] for k in runs}
     for _ in range(rounds):
@@ -74,7 +81,7 @@ def main() -> None:
     load1 = os.getloadavg()
     med = {k: {f: statistics.median(r[f] for r in v) for f in v[0]} for k, v in got.items()}
     ratio = {f: statistics.median(a[f] / b[f] for a, b in zip(got["core"], got["c"])) for f in ("cpu", "wall")}
-    ratio_thin = {f: statistics.median(a[f] / b[f] for a, b in zip(got["core_thin"], got["c"])) for f in ("cpu", "wall")}
+    ratio_thin = {f: statistics.median(a[f] / b[f] for a, b in zip(got["core_thin"], got["c_thin"])) for f in ("cpu", "wall")}
     ins = {k: instructions(cmd) for k, cmd in runs.items()}
 
     def fmt_ins(k: str) -> str:
@@ -84,10 +91,12 @@ def main() -> None:
     rows = [
         ("hand-written C loop (cc -O2)", med["c"], fmt_ins("c"), "1"),
         ("core `simulate`, every log", med["core"], fmt_ins("core"), f"{ratio['cpu']:.2f} / {ratio['wall']:.2f}"),
+        ("C loop, Theta-hat every 100th row", med["c_thin"], fmt_ins("c_thin"), "1"),
         ("core, Theta-hat every 100th row (`theta_every = 100`)", med["core_thin"], fmt_ins("core_thin"),
-         f"{ratio_thin['cpu']:.2f} / {ratio_thin['wall']:.2f}"),
+         f"{ratio_thin['cpu']:.2f} / {ratio_thin['wall']:.2f} (to the C loop so thinned)"),
     ]
-    ins_ratio = f"{ins['core'] / ins['c']:.2f}" if ins["c"] else "n/a"
+    ins_ratio = (f"{ins['core'] / ins['c']:.2f}, thinned {ins['core_thin'] / ins['c_thin']:.2f}"
+                 if ins["c"] and ins["c_thin"] else "n/a")
     lines = [
         "## The core's closed loop against a tight C loop of the same maths",
         "",
@@ -107,7 +116,7 @@ def main() -> None:
         "",
         *reproduce("python3 benchmarks/bench_loop.py            # cargo build of the example, cc of the C loop, then the rounds",
                    "cargo run --release -p adaptfuzz-core --example paper_loop -- 101 [THETA_EVERY]",
-                   "cc -O2 -o paper_loop benchmarks/c/paper_loop.c -lm && ./paper_loop 101"),
+                   "cc -O2 -o paper_loop benchmarks/c/paper_loop.c -lm && ./paper_loop 101 [THETA_EVERY]"),
     ]
 
     section = "\n".join(lines)

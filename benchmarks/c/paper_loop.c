@@ -5,10 +5,11 @@
  * when its start is that instant to the bit), the reference x1* = (pi/6) sin t and its
  * derivative, the 5x5 triangular grid's regressor (the four firing rules), eq. (14) and (16), the
  * monitors E1 and V = E^T P E / 2, and the logs the core keeps (t, x, x*, e, u_cmd, u, E1, V and
- * Theta-hat every row, one array each, allocated per run). Tight: constants and reciprocals hoisted
- * out of the loop, one division per plant evaluation, one sincos for the reference.
+ * Theta-hat on every row or on every THETA_EVERY-th, one array each, allocated per run). Tight:
+ * constants and reciprocals hoisted out of the loop, one division per plant evaluation, one sincos
+ * for the reference.
  *
- *     cc -O2 -o paper_loop benchmarks/c/paper_loop.c -lm && ./paper_loop 101
+ *     cc -O2 -o paper_loop benchmarks/c/paper_loop.c -lm && ./paper_loop 101 [THETA_EVERY]
  *
  * prints the median and the best ns per control step over the runs, in thread CPU time (the time the
  * thread ran: on a shared machine it leaves out the time other processes held the core) and in wall
@@ -56,13 +57,13 @@ static inline void cell(double x, double span, double inv_dx, int *i, double *w)
 
 typedef struct { double *t, *x, *r, *e, *u_cmd, *u, *e1, *v, *theta; } Logs;
 
-static Logs logs_new(int rows) {
+static Logs logs_new(int rows, int theta_rows) {
     Logs g;
     g.t = malloc(sizeof(double) * rows); g.x = malloc(sizeof(double) * 2 * rows);
     g.r = malloc(sizeof(double) * 2 * rows); g.e = malloc(sizeof(double) * 2 * rows);
     g.u_cmd = malloc(sizeof(double) * rows); g.u = malloc(sizeof(double) * rows);
     g.e1 = malloc(sizeof(double) * rows); g.v = malloc(sizeof(double) * rows);
-    g.theta = malloc(sizeof(double) * N_RULES * rows);
+    g.theta = malloc(sizeof(double) * N_RULES * theta_rows);
     return g;
 }
 
@@ -70,8 +71,9 @@ static void logs_free(Logs *g) {
     free(g->t); free(g->x); free(g->r); free(g->e); free(g->u_cmd); free(g->u); free(g->e1); free(g->v); free(g->theta);
 }
 
-/* one run of n control periods from theta (updated in place); returns the final angle, or -1 on divergence */
-static double run(int n, double *theta, Logs *g) {
+/* one run of n control periods from theta (updated in place), Theta-hat logged on every
+ * theta_every-th row; returns the final angle, or -1 on divergence */
+static double run(int n, int theta_every, double *theta, Logs *g) {
     const double ts = 1e-3, h = ts, amp = M_PI / 6.0, gamma = 3000.0;
     /* P of poles (-5, -5) and Q = diag(100, 1); B = [0, 1]: E1 = p10 e1 + p11 e2 */
     const double p00 = 22.6, p01 = 2.0, p11 = 0.25;
@@ -94,7 +96,8 @@ static double run(int n, double *theta, Logs *g) {
         int l = i * 5 + j;
         double w00 = (1 - a) * (1 - b), w10 = a * (1 - b), w01 = (1 - a) * b, w11 = a * b;
         /* Theta-hat as used at t_k is logged before the update */
-        memcpy(g->theta + (size_t)k * N_RULES, theta, sizeof(double) * N_RULES);
+        if (k % theta_every == 0)
+            memcpy(g->theta + (size_t)(k / theta_every) * N_RULES, theta, sizeof(double) * N_RULES);
         double u = w00 * theta[l] + w10 * theta[l + 5] + w01 * theta[l + 1] + w11 * theta[l + 6];
         double E1 = p01 * e1 + p11 * e2, s = gs * E1;
         double v = 0.5 * (p00 * e1 * e1 + 2.0 * p01 * e1 * e2 + p11 * e2 * e2);
@@ -132,17 +135,19 @@ static double seconds(clockid_t clock) {
 }
 
 int main(int argc, char **argv) {
-    int reps = argc > 1 ? atoi(argv[1]) : 50, n = 20000;
+    int reps = argc > 1 ? atoi(argv[1]) : 50, n = 20000, every = argc > 2 ? atoi(argv[2]) : 1;
     double cpu[1000], wall[1000], sink = 0;
     if (reps < 1) reps = 1;
     if (reps > 1000) reps = 1000;
+    if (every < 1) every = 1;
+    int theta_rows = (n + 1 + every - 1) / every;   /* the rows 0, every, 2 every, .. <= n */
     for (int r = 0; r < reps; r++) {
         double theta[N_RULES];
         for (int q = 0; q < N_RULES; q++) theta[q] = 0.01 * ((q * 7 % 11) / 5.0 - 1.0);
         double c0 = seconds(CLOCK_THREAD_CPUTIME_ID), w0 = seconds(CLOCK_MONOTONIC);
-        Logs g = logs_new(n + 1);
-        sink += run(n, theta, &g);
-        sink += g.v[n / 2] + g.theta[(size_t)n * N_RULES];
+        Logs g = logs_new(n + 1, theta_rows);
+        sink += run(n, every, theta, &g);
+        sink += g.v[n / 2] + g.theta[(size_t)(theta_rows - 1) * N_RULES];
         logs_free(&g);
         wall[r] = (seconds(CLOCK_MONOTONIC) - w0) * 1e9 / n;
         cpu[r] = (seconds(CLOCK_THREAD_CPUTIME_ID) - c0) * 1e9 / n;
