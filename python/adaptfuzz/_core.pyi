@@ -1714,6 +1714,15 @@ def simulate(*, plant: Plant, controller: Controller, reference: Signal, x0: Arr
     Exception
         An exception raised by a Python plant, as it was, with its traceback.
     """
+def release_memory() -> int:
+    """Give back to the system the freed large blocks (run logs) that the extension keeps for reuse.
+
+    Returns
+    -------
+    int
+        The bytes given back.
+    """
+
 def metrics(t: ArrayLike, e: ArrayLike, u: ArrayLike, *, steady_from: float = 5.0, settling_band: float = 0.01) -> list[float]:
     """The metrics of a run, in the order of `adaptfuzz.metrics.KEYS` (numpy's sums, bit for bit).
 

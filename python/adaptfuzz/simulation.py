@@ -443,8 +443,17 @@ def map_chunks(chunks, *, executor=None, full: bool = False, in_flight: int | No
             done, _ = wait(list(pending), return_when=FIRST_COMPLETED)
             # the finished ones in the order they were submitted (a set has none): a single worker's
             # chunks, this process's own, are so handed back in order
-            for f in [f for f in pending if f in done]:
-                yield pending.pop(f), checked(*f.result())
+            finished = [(f, pending.pop(f)) for f in list(pending) if f in done]
+            done = None
+            while finished:
+                f, key = finished.pop(0)
+                outs = checked(*f.result())
+                # a finished future holds its chunk's outputs: no reference to it or them is left
+                # here once the caller has taken them, so that the caller frees a chunk as soon as
+                # it is done with it, while the next chunk runs (not after)
+                f = None
+                yield key, outs
+                outs = None
     finally:
         for f in pending:
             f.cancel()
@@ -503,14 +512,21 @@ def simulate_many(experiments, *, chunk: int | None = None, on_result=None, keep
     results: list[Result] = []
     ready: dict[int, list] = {}
     nxt = 0
-    for start, outs in map_chunks(chunks, executor=executor, full=True):
-        ready[start] = outs
-        while nxt in ready:  # hand the runs over in order, whatever order the chunks finish in
-            for k, out in enumerate(ready.pop(nxt)):
-                r = to_result(out, exps[nxt + k])
-                if keep:
-                    results.append(r)
-                if on_result is not None:
-                    on_result(nxt + k, r)
-            nxt += chunk
+    try:
+        for start, outs in map_chunks(chunks, executor=executor, full=True):
+            ready[start] = outs
+            del outs  # the chunk's logs are freed as soon as its runs are handed over, not at the next chunk
+            while nxt in ready:  # hand the runs over in order, whatever order the chunks finish in
+                for k, out in enumerate(ready.pop(nxt)):
+                    r = to_result(out, exps[nxt + k])
+                    if keep:
+                        results.append(r)
+                    if on_result is not None:
+                        on_result(nxt + k, r)
+                nxt += chunk
+    finally:
+        # the core keeps the log blocks of the runs already dropped, for the next chunk's runs to
+        # reuse (no fresh pages to fault in, no unmapping): once the batch is done it needs none
+        ready.clear()
+        _core.release_memory()
     return results
