@@ -1714,15 +1714,6 @@ def simulate(*, plant: Plant, controller: Controller, reference: Signal, x0: Arr
     Exception
         An exception raised by a Python plant, as it was, with its traceback.
     """
-def release_memory() -> int:
-    """Give back to the system the freed large blocks (run logs) that the extension keeps for reuse.
-
-    Returns
-    -------
-    int
-        The bytes given back.
-    """
-
 def metrics(t: ArrayLike, e: ArrayLike, u: ArrayLike, *, steady_from: float = 5.0, settling_band: float = 0.01) -> list[float]:
     """The metrics of a run, in the order of `adaptfuzz.metrics.KEYS` (numpy's sums, bit for bit).
 
@@ -1749,7 +1740,8 @@ def metrics(t: ArrayLike, e: ArrayLike, u: ArrayLike, *, steady_from: float = 5.
     ParameterError
         When t, e and u do not have as many rows.
     """
-def simulate_batch(runs: Sequence[dict[str, Any]], windows: Sequence[tuple[float, float]] | None = None) -> list[dict[str, Any]]:
+def simulate_batch(runs: Sequence[dict[str, Any]], windows: Sequence[tuple[float, float]] | None = None,
+                   logs: bool = False) -> list[dict[str, Any]]:
     """Run many closed loops in parallel (rayon, GIL released).
 
     Parameters
@@ -1758,13 +1750,16 @@ def simulate_batch(runs: Sequence[dict[str, Any]], windows: Sequence[tuple[float
         The keyword arguments of `simulate`, one dict per run.
     windows : sequence of (float, float), optional
         One ``(steady_from, settling_band)`` per run: each run's metrics are then computed in the
-        core (`metrics`) and its logs dropped there.
+        core (`metrics`), in the thread that ran it, and its logs dropped there unless ``logs``.
+    logs : bool, default False
+        With ``windows``, keep the logs too.
 
     Returns
     -------
     list of dict
         The result dicts, in the order of ``runs``; with ``windows``, each holds only "status",
-        "diverged_at", "reason" and "metrics" (a list in the order of `adaptfuzz.metrics.KEYS`).
+        "diverged_at", "reason" and "metrics" (a list in the order of `adaptfuzz.metrics.KEYS`),
+        with ``windows`` and ``logs`` the logs and "metrics".
 
     Raises
     ------

@@ -156,8 +156,11 @@ def _result(out: dict, experiment: Experiment | None, *, steady_from: float = 5.
         steady_from, settling_band, meta = b.steady_from, b.settling_band, b.controller.meta
     criteria = experiment.built.criteria if experiment is not None else {}
     meta = dict(meta or {})
-    m, verdict, reasons = _judge(out, metrics.compute(out["t"], out["e"], out["u"], steady_from=steady_from,
-                                                      settling_band=settling_band), criteria)
+    if "metrics" in out:   # computed in the core's thread that ran it, over the same window
+        m = dict(zip(metrics.KEYS, out["metrics"]))
+    else:
+        m = metrics.compute(out["t"], out["e"], out["u"], steady_from=steady_from, settling_band=settling_band)
+    m, verdict, reasons = _judge(out, m, criteria)
     return Result(
         t=out["t"], x=out["x"], x_ref=out["x_ref"], e=out["e"], u=out["u"], u_cmd=out["u_cmd"], theta=out["theta"],
         theta_t=out["theta_t"], E1=out["E1"], V=out["V"], theta_final=out["theta_final"], status=out["status"],
@@ -341,7 +344,8 @@ def run_chunk(runs: list[dict], windows: list[tuple], full: bool = False) -> tup
         ``(steady_from, settling_band, criteria)`` of each run, for its metrics (computed in the
         core, which then keeps no log) and its verdict.
     full : bool, default False
-        Return the logs (dicts of arrays) instead of the summaries of `summary`.
+        Return the logs (dicts of arrays, with the metrics the core computed over each window)
+        instead of the summaries of `summary`.
 
     Returns
     -------
@@ -353,7 +357,7 @@ def run_chunk(runs: list[dict], windows: list[tuple], full: bool = False) -> tup
     from .version import __version__
 
     if full:
-        return __version__, _core.simulate_batch(runs)
+        return __version__, _core.simulate_batch(runs, windows=[(w[0], w[1]) for w in windows], logs=True)
     outs = _core.simulate_batch(runs, windows=[(w[0], w[1]) for w in windows])
     found = []
     for out, (_, _, criteria) in zip(outs, windows):
@@ -361,6 +365,13 @@ def run_chunk(runs: list[dict], windows: list[tuple], full: bool = False) -> tup
         found.append({"status": out["status"], "diverged_at": out["diverged_at"], "reason": out["reason"], "metrics": m,
                       "verdict": verdict})
     return __version__, found
+
+
+#: Runs per core in a chunk of `simulate_many` run in this process: every run's logs are kept
+#: (5.8 MB for a paper run) and two chunks are in flight, which at half the studies' chunk stay
+#: better within the caches' reach (measured, full paper runs on 2 threads: 0.79 of the core's
+#: rate at 8 per core, 0.70 at 16).
+FULL_CHUNK_PER_CORE = 8
 
 
 def default_chunk(executor=None) -> int:
@@ -471,8 +482,9 @@ def simulate_many(experiments, *, chunk: int | None = None, on_result=None, keep
         The experiments, or packaged names or TOML paths to load.
     chunk : int, optional
         How many runs go to the core (or make one executor task) at a time (default
-        `default_chunk`). ``on_result`` is called as each chunk finishes, so that long studies
-        can show progress and save what is done before an interruption.
+        `FULL_CHUNK_PER_CORE` per core here, `default_chunk` with an executor). ``on_result`` is
+        called as each chunk finishes, so that long studies can show progress and save what is
+        done before an interruption.
     on_result : callable, optional
         ``on_result(index, result)``, called for every run in order as its chunk finishes.
     keep : bool, default True
@@ -504,29 +516,25 @@ def simulate_many(experiments, *, chunk: int | None = None, on_result=None, keep
     ['ok', 'ok']
     """
     exps = [_experiment(e, {}) for e in experiments]
-    chunk = default_chunk(executor) if chunk is None else chunk
+    if chunk is None:
+        chunk = default_chunk(executor) if executor is not None else FULL_CHUNK_PER_CORE * (os.cpu_count() or 1)
     if not isinstance(chunk, int) or isinstance(chunk, bool) or chunk < 1:
         raise ConfigError("chunk", f"must be >= 1, got {chunk!r}")
-    chunks = ((start, [_run_args(e) for e in exps[start:start + chunk]], [()] * len(exps[start:start + chunk]))
+    chunks = ((start, [_run_args(e) for e in exps[start:start + chunk]],
+               [(e.built.steady_from, e.built.settling_band, None) for e in exps[start:start + chunk]])
               for start in range(0, len(exps), chunk))
     results: list[Result] = []
     ready: dict[int, list] = {}
     nxt = 0
-    try:
-        for start, outs in map_chunks(chunks, executor=executor, full=True):
-            ready[start] = outs
-            del outs  # the chunk's logs are freed as soon as its runs are handed over, not at the next chunk
-            while nxt in ready:  # hand the runs over in order, whatever order the chunks finish in
-                for k, out in enumerate(ready.pop(nxt)):
-                    r = to_result(out, exps[nxt + k])
-                    if keep:
-                        results.append(r)
-                    if on_result is not None:
-                        on_result(nxt + k, r)
-                nxt += chunk
-    finally:
-        # the core keeps the log blocks of the runs already dropped, for the next chunk's runs to
-        # reuse (no fresh pages to fault in, no unmapping): once the batch is done it needs none
-        ready.clear()
-        _core.release_memory()
+    for start, outs in map_chunks(chunks, executor=executor, full=True):
+        ready[start] = outs
+        del outs  # the chunk's logs are freed as soon as its runs are handed over, not at the next chunk
+        while nxt in ready:  # hand the runs over in order, whatever order the chunks finish in
+            for k, out in enumerate(ready.pop(nxt)):
+                r = to_result(out, exps[nxt + k])
+                if keep:
+                    results.append(r)
+                if on_result is not None:
+                    on_result(nxt + k, r)
+            nxt += chunk
     return results

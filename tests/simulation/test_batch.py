@@ -33,12 +33,12 @@ def test_many_keeps_nothing_when_asked_and_validates_chunk():
 
 
 def test_runs_that_reuse_freed_log_blocks_equal_one_by_one():
-    # the extension keeps the large blocks of freed logs for the next runs: a run written into the
-    # blocks of other runs (here of other gammas, some diverged early) equals its own simulate
+    # the extension's allocator hands the memory of freed logs to the next runs: a run written into
+    # the memory of other runs (here of other gammas, some diverged early) equals its own simulate
     base = adaptfuzz.Experiment.load("paper").with_overrides({"simulation.t_end": 2.0, "metrics.steady_from": 1.0})
     first = [base.with_overrides({"controller.gamma": g}) for g in (1.0, 3000.0, 1e9, 300.0)]
     simulate_many(first, chunk=2, keep=False)  # keep=False frees each chunk's logs before the next chunk
-    adaptfuzz._core.simulate_batch([adaptfuzz.simulation.run_inputs(e)[0] for e in first])  # freed blocks, kept
+    adaptfuzz._core.simulate_batch([adaptfuzz.simulation.run_inputs(e)[0] for e in first])  # freed at once
     exps = [base.with_overrides({"controller.gamma": g}) for g in (500.0, 3000.0, 1e9, 50.0)]
     got = {}
     simulate_many(exps, chunk=2, keep=False, on_result=lambda i, r: got.setdefault(i, r))
@@ -49,7 +49,6 @@ def test_runs_that_reuse_freed_log_blocks_equal_one_by_one():
         for name in ("t", "x", "x_ref", "e", "u", "u_cmd", "theta", "theta_t", "E1", "V", "theta_final", "regressor"):
             np.testing.assert_array_equal(getattr(r, name), getattr(one, name), err_msg=name)
         assert r.metrics == one.metrics
-    assert adaptfuzz._core.release_memory() >= 0
 
 
 def test_batch_binding_names_the_bad_run():

@@ -4,7 +4,7 @@
 //! One file per concept. Each file uses only the files before it in this list (the `use
 //! crate::` graph is a chain from the bottom up, with no cycle):
 //!
-//! 0. `alloc`: the extension's allocator (large freed blocks, such as logs, kept for reuse)
+//! 0. `alloc`: the extension's allocator (mimalloc: freed logs' memory reused by the next runs)
 //! 1. `errors`: core errors as `adaptfuzz.errors.ParameterError`
 //! 2. `convert`: Python sequences and arrays to and from the core's slices
 //! 3. `pickling`: `__reduce__` and equality by value
@@ -38,7 +38,6 @@ mod sim;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    alloc::register(m)?;
     friction::register(m)?;
     plant::register(m)?;
     adaptation::register(m)?;

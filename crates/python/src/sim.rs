@@ -409,10 +409,12 @@ fn simulate<'py>(
 ///
 /// With `windows`, one `(steady_from, settling_band)` per run, each run's dict holds only its
 /// `status`, `diverged_at`, `reason` and `metrics` (the list of the core's metrics, in the
-/// order of `adaptfuzz.metrics.KEYS`), computed in the core: no log reaches Python.
+/// order of `adaptfuzz.metrics.KEYS`), computed in the core: no log reaches Python. With
+/// `windows` and `logs`, each dict holds the logs as well, the metrics still computed in the
+/// core's threads.
 #[pyfunction]
-#[pyo3(signature = (runs, windows = None))]
-fn simulate_batch<'py>(py: Python<'py>, runs: Vec<Bound<'py, PyDict>>, windows: Option<Vec<(f64, f64)>>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+#[pyo3(signature = (runs, windows = None, logs = false))]
+fn simulate_batch<'py>(py: Python<'py>, runs: Vec<Bound<'py, PyDict>>, windows: Option<Vec<(f64, f64)>>, logs: bool) -> PyResult<Vec<Bound<'py, PyDict>>> {
     if let Some(w) = &windows {
         if w.len() != runs.len() {
             return Err(value_error("windows", format!("must have one window per run, got {} for {} runs", w.len(), runs.len())));
@@ -452,6 +454,21 @@ fn simulate_batch<'py>(py: Python<'py>, runs: Vec<Bound<'py, PyDict>>, windows: 
         )?;
         jobs.push(j);
         failures.push(failure);
+    }
+    if let (Some(w), true) = (&windows, logs) {
+        let w: Vec<Window> = w.iter().map(|&(steady_from, settling_band)| Window { steady_from, settling_band }).collect();
+        let outs = py.detach(|| sim::simulate_batch_with_metrics(&mut jobs, &w));
+        if let Some(e) = failures.iter().find_map(take_failure) {
+            return Err(e);
+        }
+        let mut dicts = Vec::with_capacity(outs.len());
+        for (i, (out, j)) in outs.into_iter().zip(&jobs).enumerate() {
+            let (run_logs, status, m) = out.map_err(|e| value_error(&format!("runs[{i}].{}", e.field), e.message))?;
+            let d = result_dict(py, run_logs, status, j.controller.params())?;
+            d.set_item("metrics", m.to_vec())?;
+            dicts.push(d);
+        }
+        return Ok(dicts);
     }
     if let Some(w) = windows {
         let w: Vec<Window> = w.into_iter().map(|(steady_from, settling_band)| Window { steady_from, settling_band }).collect();

@@ -46,6 +46,22 @@ pub fn simulate_batch_metrics(jobs: &mut [Job], windows: &[Window]) -> Vec<crate
         .collect()
 }
 
+/// Run every job as [`simulate_batch`] does, keeping each run's logs and computing its metrics
+/// ([`metrics::compute`] over `windows[k]`) in the thread that ran it, right after the run.
+pub fn simulate_batch_with_metrics(jobs: &mut [Job], windows: &[Window]) -> Vec<crate::Result<(Logs, Status, [f64; 11])>> {
+    debug_assert_eq!(jobs.len(), windows.len());
+    jobs.par_iter_mut()
+        .zip(windows.par_iter())
+        .with_max_len(1)
+        .map(|(j, w)| {
+            let (logs, status) =
+                simulate(j.plant.as_ref(), j.controller.as_mut(), &j.reference, &j.disturbance, &j.x0, &j.settings, &j.sensor, &j.actuator)?;
+            let m = metrics::compute(&logs.t, &logs.e, logs.n, &logs.u, *w);
+            Ok((logs, status, m))
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -89,17 +105,22 @@ mod tests {
 
     #[test]
     fn batch_metrics_equal_the_metrics_of_the_logs() {
+        // with and without the logs kept: the same metrics, bit for bit, and the same logs
         let gammas = [1.0, 3000.0, 1e9];
         let windows: Vec<Window> = gammas.iter().map(|_| Window { steady_from: 1.0, settling_band: 0.02 }).collect();
         let mut jobs: Vec<Job> = gammas.iter().map(|&g| job(g)).collect();
-        let out = simulate_batch_metrics(&mut jobs, &windows);
+        let only = simulate_batch_metrics(&mut jobs, &windows);
+        let mut jobs: Vec<Job> = gammas.iter().map(|&g| job(g)).collect();
+        let kept = simulate_batch_with_metrics(&mut jobs, &windows);
         for (k, &g) in gammas.iter().enumerate() {
             let mut j = job(g);
             let (logs, status) = simulate(j.plant.as_ref(), j.controller.as_mut(), &j.reference, &j.disturbance, &j.x0, &j.settings, &j.sensor, &j.actuator).unwrap();
-            let (m, bstatus) = out[k].as_ref().unwrap();
-            assert_eq!(&status, bstatus);
-            let want = metrics::compute(&logs.t, &logs.e, logs.n, &logs.u, windows[k]);
-            assert_eq!(m.map(f64::to_bits), want.map(f64::to_bits));
+            let want = metrics::compute(&logs.t, &logs.e, logs.n, &logs.u, windows[k]).map(f64::to_bits);
+            let (m, bstatus) = only[k].as_ref().unwrap();
+            assert_eq!((&status, m.map(f64::to_bits)), (bstatus, want));
+            let (blogs, bstatus, m) = kept[k].as_ref().unwrap();
+            assert_eq!((&status, m.map(f64::to_bits)), (bstatus, want));
+            assert_eq!((&logs.t, &logs.x, &logs.u, &logs.theta), (&blogs.t, &blogs.x, &blogs.u, &blogs.theta));
         }
     }
 }

@@ -8,4 +8,4 @@ pub mod signal;
 pub use closed_loop::{simulate, Actuator, ActuatorState, Logs, Sensor, SensorNoise, Settings, Status, TimeMode};
 pub use signal::Signal;
 #[cfg(feature = "std")]
-pub use batch::{simulate_batch, simulate_batch_metrics, Job};
+pub use batch::{simulate_batch, simulate_batch_metrics, simulate_batch_with_metrics, Job};
