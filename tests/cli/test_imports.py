@@ -68,7 +68,7 @@ from adaptfuzz.plotting import parallel
 seen = []
 start = parallel.FigureProcesses.__init__
 def record(self, *args, **kwargs):
-    seen.append(sorted(m for m in ("scipy", "matplotlib", "adaptfuzz.cli.run", "adaptfuzz.cli.montecarlo") if m in sys.modules))
+    seen.append(sorted(m for m in ("numpy", "scipy", "matplotlib", "adaptfuzz.cli.run", "adaptfuzz.cli.montecarlo") if m in sys.modules))
     start(self, *args, **kwargs)
 parallel.FigureProcesses.__init__ = record
 from adaptfuzz.cli import main
@@ -78,7 +78,7 @@ print(json.dumps({"code": code, "seen": seen}))
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="figures are drawn in forked processes on Linux only")
-def test_run_starts_its_figure_processes_before_importing_scipy_or_the_command(tmp_path):
+def test_run_starts_its_figure_processes_before_importing_numpy_or_the_command(tmp_path):
     done = subprocess.run([sys.executable, "-c", EARLY, "run", "paper", "--out", str(tmp_path)], capture_output=True,
                           text=True, timeout=300, env={**os.environ, "ADAPTFUZZ_FIGURE_PROCESSES": "2"})
     assert done.returncode == 0, done.stderr
