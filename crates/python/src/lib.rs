@@ -4,7 +4,6 @@
 //! One file per concept. Each file uses only the files before it in this list (the `use
 //! crate::` graph is a chain from the bottom up, with no cycle):
 //!
-//! 0. `alloc`: the extension's allocator (mimalloc: freed logs' memory reused by the next runs)
 //! 1. `errors`: core errors as `adaptfuzz.errors.ParameterError`
 //! 2. `convert`: Python sequences and arrays to and from the core's slices
 //! 3. `pickling`: `__reduce__` and equality by value
@@ -21,7 +20,6 @@
 
 use pyo3::prelude::*;
 
-mod alloc;
 mod errors;
 mod convert;
 mod pickling;
