@@ -8,6 +8,7 @@ One reader and one writer serve ``Experiment.with_overrides``, the CLI's ``--set
 from __future__ import annotations
 
 import copy
+import functools
 import re
 import tomllib
 from typing import Any, Iterable
@@ -56,14 +57,24 @@ def parse_key(key: str, source: str | None = None) -> list[str | int]:
     >>> format_key(["controller", "design", "q", 0])
     'controller.design.q[0]'
     """
+    tokens = _tokens(str(key))
+    if tokens is None:
+        raise ConfigError(str(key), "not a dotted key (table.key, list items as key[0])", source)
+    return list(tokens)
+
+
+@functools.lru_cache(maxsize=4096)
+def _tokens(key: str) -> tuple[str | int, ...] | None:
+    """The tokens of a dotted key, None when it is not one: read once per key (a study reads the
+    same few keys for every run)."""
     tokens: list[str | int] = []
-    for seg in str(key).split("."):
+    for seg in key.split("."):
         m = _SEGMENT.match(seg)
         if not m:
-            raise ConfigError(str(key), "not a dotted key (table.key, list items as key[0])", source)
+            return None
         tokens.append(m.group(1))
         tokens += [int(x) for x in re.findall(r"\d+", m.group(2))]
-    return tokens
+    return tuple(tokens)
 
 
 def format_key(tokens: Iterable[str | int]) -> str:

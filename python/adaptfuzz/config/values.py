@@ -11,6 +11,7 @@ Each reader takes the key it reads (for the message) and a Context with the file
 from __future__ import annotations
 
 import ast
+import functools
 import math
 import operator
 from typing import TYPE_CHECKING, Any, Callable
@@ -28,8 +29,10 @@ _OPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, as
 _NAMES = {"pi": math.pi, "e": math.e, "inf": math.inf}
 
 
+@functools.lru_cache(maxsize=4096)
 def number_expression(text: str) -> float:
-    """Evaluate an arithmetic expression of numbers, pi, e and inf ("pi/6", "2*pi").
+    """Evaluate an arithmetic expression of numbers, pi, e and inf ("pi/6", "2*pi"), once per text
+    (a study reads the same expressions for every run).
 
     Parameters
     ----------
