@@ -153,20 +153,24 @@ drawing the file; it is dropped before saving, so each figure is drawn once (0.2
 five figures). tight_layout itself runs with each axis's ticks placed once per pass instead of once
 for every measurement that needs them (the same files byte for byte on every packaged experiment,
 0.03 s). PNG files are written at zlib level 3 (0.075 s of encoding against 0.11 s, files 7 % larger,
-the same pixels). `adaptfuzz run` forks its drawing process in `cli.main`, once numpy and the run's
-classes are imported and before scipy, the command modules and the experiment, so that matplotlib's
-import overlaps all of the command's own work; the drawing process no longer draws a warm-up figure
-(0.03 s on its way to the figures, 0.005 s saved per figure process). Two processes draw whenever two
-cores are usable (before: only while the load average left half a core idle, which the command's own
-previous runs use up): the command's process only waits for them, and with each figure drawn once the
-second costs little CPU.
+the same pixels). `adaptfuzz run` forks its drawing process in `cli.main`, before numpy, scipy, the
+command modules and the experiment are imported, so that matplotlib's import overlaps all of the
+command's own work; the drawing process no longer draws a warm-up figure (0.03 s on its way to the
+figures, 0.005 s saved per figure process), and freezes what it imported before drawing and forking
+its helper (2 % fewer instructions drawing). Two processes draw whenever two cores are usable
+(before: only while the load average left half a core idle, which the command's own previous runs
+use up): the command's process only waits for them, and with each figure drawn once the second costs
+little CPU. The command (`cli.entry`) gives BLAS one thread unless the environment names a number:
+a BLAS pool's threads spun on the cores after the design's small solves, beside the drawing process
+(0.1 s of CPU); and `run` ends its process once its files are written, without tearing down the
+interpreter (50-80 ms with numpy, scipy and the extension loaded).
 
 Where the time goes (measured on this machine with `python -X importtime`, `cProfile` and per-figure
-CPU times, medians of 7): the command's process: Python, numpy and the run's classes 0.12 s, then the
-fork; the command modules 0.03 s; `scipy.linalg` 0.16 s (0.13 s of it scipy's array-API layer, which
+CPU times, medians of 7): the command's process: Python 0.04 s, then the fork; numpy and the run's
+classes 0.12 s, the command modules 0.03 s; `scipy.linalg` 0.16 s (0.13 s of it scipy's array-API layer, which
 touches every lazily loaded numpy submodule: f2py, testing, random, ma, polynomial), loading the
 experiment and its design 0.01 s, the simulation 0.012 s, the trajectory CSV 0.05 s. The drawing
-process: matplotlib and the figure modules 0.30-0.33 s. The five figures, warm, in one process 0.71 s
+process: numpy, matplotlib and the figure modules 0.36-0.40 s. The five figures, warm, in one process 0.71 s
 of CPU ({rev}: 0.90 s): fig6 0.28 s, theta 0.15 s, lyapunov 0.12 s, membership 0.10 s, friction 0.07 s;
 two processes share them, the costliest first, about 0.36 s each. On a quiet machine the drawing
 process is ready about 0.45 s after the start, when the run arrives, and the figures end about 0.4 s
