@@ -33,8 +33,8 @@ def test_many_keeps_nothing_when_asked_and_validates_chunk():
 
 
 def test_runs_that_reuse_freed_log_blocks_equal_one_by_one():
-    # the extension's allocator hands the memory of freed logs to the next runs: a run written into
-    # the memory of other runs (here of other gammas, some diverged early) equals its own simulate
+    # the memory of freed logs goes to the next runs: a run written into the memory of other runs
+    # (here of other gammas, some diverged early) equals its own simulate
     base = adaptfuzz.Experiment.load("paper").with_overrides({"simulation.t_end": 2.0, "metrics.steady_from": 1.0})
     first = [base.with_overrides({"controller.gamma": g}) for g in (1.0, 3000.0, 1e9, 300.0)]
     simulate_many(first, chunk=2, keep=False)  # keep=False frees each chunk's logs before the next chunk
