@@ -455,30 +455,17 @@ fn simulate_batch<'py>(py: Python<'py>, runs: Vec<Bound<'py, PyDict>>, windows: 
         jobs.push(j);
         failures.push(failure);
     }
-    if let (Some(w), true) = (&windows, logs) {
-        let w: Vec<Window> = w.iter().map(|&(steady_from, settling_band)| Window { steady_from, settling_band }).collect();
-        let outs = py.detach(|| sim::simulate_batch_with_metrics(&mut jobs, &w));
-        if let Some(e) = failures.iter().find_map(take_failure) {
-            return Err(e);
-        }
-        let mut dicts = Vec::with_capacity(outs.len());
-        for (i, (out, j)) in outs.into_iter().zip(&jobs).enumerate() {
-            let (run_logs, status, m) = out.map_err(|e| value_error(&format!("runs[{i}].{}", e.field), e.message))?;
-            let d = result_dict(py, run_logs, status, j.controller.params())?;
-            d.set_item("metrics", m.to_vec())?;
-            dicts.push(d);
-        }
-        return Ok(dicts);
-    }
-    if let Some(w) = windows {
-        let w: Vec<Window> = w.into_iter().map(|(steady_from, settling_band)| Window { steady_from, settling_band }).collect();
-        let outs = py.detach(|| sim::simulate_batch_metrics(&mut jobs, &w));
+    let windows: Option<Vec<Window>> =
+        windows.map(|w| w.into_iter().map(|(steady_from, settling_band)| Window { steady_from, settling_band }).collect());
+    let failed = |i: usize, e: adaptfuzz_core::Error| value_error(&format!("runs[{i}].{}", e.field), e.message);
+    if let (Some(w), false) = (&windows, logs) {
+        let outs = py.detach(|| sim::simulate_batch_metrics(&mut jobs, w));
         if let Some(e) = failures.iter().find_map(take_failure) {
             return Err(e);
         }
         let mut dicts = Vec::with_capacity(outs.len());
         for (i, out) in outs.into_iter().enumerate() {
-            let (m, status) = out.map_err(|e| value_error(&format!("runs[{i}].{}", e.field), e.message))?;
+            let (m, status) = out.map_err(|e| failed(i, e))?;
             let d = PyDict::new(py);
             d.set_item("metrics", m.to_vec())?;
             set_status(&d, status)?;
@@ -486,14 +473,21 @@ fn simulate_batch<'py>(py: Python<'py>, runs: Vec<Bound<'py, PyDict>>, windows: 
         }
         return Ok(dicts);
     }
-    let outs = py.detach(|| sim::simulate_batch(&mut jobs));
+    let outs: Vec<_> = py.detach(|| match &windows {
+        Some(w) => sim::simulate_batch_with_metrics(&mut jobs, w).into_iter().map(|r| r.map(|(l, s, m)| (l, s, Some(m)))).collect(),
+        None => sim::simulate_batch(&mut jobs).into_iter().map(|r| r.map(|(l, s)| (l, s, None))).collect(),
+    });
     if let Some(e) = failures.iter().find_map(take_failure) {
         return Err(e);
     }
     let mut dicts = Vec::with_capacity(outs.len());
     for (i, (out, j)) in outs.into_iter().zip(&jobs).enumerate() {
-        let (logs, status) = out.map_err(|e| value_error(&format!("runs[{i}].{}", e.field), e.message))?;
-        dicts.push(result_dict(py, logs, status, j.controller.params())?);
+        let (run_logs, status, m) = out.map_err(|e| failed(i, e))?;
+        let d = result_dict(py, run_logs, status, j.controller.params())?;
+        if let Some(m) = m {
+            d.set_item("metrics", m.to_vec())?;
+        }
+        dicts.push(d);
     }
     Ok(dicts)
 }

@@ -19,15 +19,24 @@ pub struct Job {
     pub actuator: Actuator,
 }
 
+impl Job {
+    /// Run the job as [`simulate`] does (its controller advanced in place).
+    fn run(&mut self) -> crate::Result<(Logs, Status)> {
+        simulate(self.plant.as_ref(), self.controller.as_mut(), &self.reference, &self.disturbance, &self.x0, &self.settings, &self.sensor, &self.actuator)
+    }
+
+    /// Run the job and compute its metrics over `window` right after, in the same thread.
+    fn run_with_metrics(&mut self, window: Window) -> crate::Result<(Logs, Status, [f64; 11])> {
+        let (logs, status) = self.run()?;
+        let m = metrics::compute(&logs.t, &logs.e, logs.n, &logs.u, window);
+        Ok((logs, status, m))
+    }
+}
+
 /// Run every job, in parallel over jobs; results in the order of `jobs`, each as [`simulate`]
 /// returns it. Each job's controller is advanced in place (its final Theta-hat stays in it).
 pub fn simulate_batch(jobs: &mut [Job]) -> Vec<crate::Result<(Logs, Status)>> {
-    jobs.par_iter_mut()
-        .with_max_len(1)
-        .map(|j| {
-            simulate(j.plant.as_ref(), j.controller.as_mut(), &j.reference, &j.disturbance, &j.x0, &j.settings, &j.sensor, &j.actuator)
-        })
-        .collect()
+    jobs.par_iter_mut().with_max_len(1).map(Job::run).collect()
 }
 
 /// Run every job as [`simulate_batch`] does, keeping of each run its status and its metrics
@@ -38,11 +47,7 @@ pub fn simulate_batch_metrics(jobs: &mut [Job], windows: &[Window]) -> Vec<crate
     jobs.par_iter_mut()
         .zip(windows.par_iter())
         .with_max_len(1)
-        .map(|(j, w)| {
-            let (logs, status) =
-                simulate(j.plant.as_ref(), j.controller.as_mut(), &j.reference, &j.disturbance, &j.x0, &j.settings, &j.sensor, &j.actuator)?;
-            Ok((metrics::compute(&logs.t, &logs.e, logs.n, &logs.u, *w), status))
-        })
+        .map(|(j, w)| j.run_with_metrics(*w).map(|(_, status, m)| (m, status)))
         .collect()
 }
 
@@ -50,16 +55,7 @@ pub fn simulate_batch_metrics(jobs: &mut [Job], windows: &[Window]) -> Vec<crate
 /// ([`metrics::compute`] over `windows[k]`) in the thread that ran it, right after the run.
 pub fn simulate_batch_with_metrics(jobs: &mut [Job], windows: &[Window]) -> Vec<crate::Result<(Logs, Status, [f64; 11])>> {
     debug_assert_eq!(jobs.len(), windows.len());
-    jobs.par_iter_mut()
-        .zip(windows.par_iter())
-        .with_max_len(1)
-        .map(|(j, w)| {
-            let (logs, status) =
-                simulate(j.plant.as_ref(), j.controller.as_mut(), &j.reference, &j.disturbance, &j.x0, &j.settings, &j.sensor, &j.actuator)?;
-            let m = metrics::compute(&logs.t, &logs.e, logs.n, &logs.u, *w);
-            Ok((logs, status, m))
-        })
-        .collect()
+    jobs.par_iter_mut().zip(windows.par_iter()).with_max_len(1).map(|(j, w)| j.run_with_metrics(*w)).collect()
 }
 
 #[cfg(test)]
