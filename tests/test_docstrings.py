@@ -28,16 +28,12 @@ import adaptfuzz  # noqa: E402
 CODES = {"GL08": "no docstring", "PR01": "parameters not documented", "PR02": "unknown parameters documented",
          "RT01": "no Returns section"}
 
-#: Modules that replace themselves in sys.modules by the module that now holds their contents
-#: (``adaptfuzz.compare`` is ``adaptfuzz.studies.compare``): checked under their new name.
-ALIASES = {"adaptfuzz.compare", "adaptfuzz.montecarlo", "adaptfuzz.export_c", "adaptfuzz.theory"}
-
 
 def _modules() -> list[str]:
     names = ["adaptfuzz"]
     for info in pkgutil.walk_packages(adaptfuzz.__path__, "adaptfuzz."):
         private = any(part.startswith("_") for part in info.name.split(".")[1:])
-        if not private and info.name not in ALIASES:
+        if not private:
             names.append(info.name)
     return names
 

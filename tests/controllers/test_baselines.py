@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from adaptfuzz import ConfigError, Experiment, _core, simulate
-from adaptfuzz import compare as cmp
+from adaptfuzz.studies import compare as cmp
 from adaptfuzz.cli import main
 
 ALL = ["adaptive-fuzzy", "hybrid", "pid", "lqr", "sliding-mode", "feedback-linearization", "wang"]

@@ -15,7 +15,8 @@ import pytest
 import adaptfuzz
 from adaptfuzz import _core
 from adaptfuzz.cli import main
-from adaptfuzz.export_c import MODIFICATIONS, TNORMS, ExportError, export_c
+from adaptfuzz.errors import ExportError
+from adaptfuzz.export.c import MODIFICATIONS, TNORMS, export_c
 
 CC = os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
 CFLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2"]

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import adaptfuzz
-from adaptfuzz import montecarlo as mcm
+from adaptfuzz.studies import montecarlo as mcm
 from adaptfuzz.cli import main
 from adaptfuzz.config import ConfigError
 
