@@ -8,6 +8,7 @@ import shutil
 import subprocess
 import tomllib
 from importlib import resources
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -23,7 +24,6 @@ CFLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2"]
 pytestmark = pytest.mark.skipif(CC is None, reason="no C compiler found (set CC or install cc/gcc/clang)")
 
 STEPS = 2000
-RTOL = 1e-12
 
 DRIVER = r"""
 #include <stdio.h>
@@ -72,8 +72,8 @@ def compile_c(sources, exe, include):
     return exe
 
 
-def build(controller_or_exp, d, prefix="afz", real="double"):
-    export_c(controller_or_exp, d, prefix=prefix, real=real)
+def build(controller_or_exp, d, prefix="afz", real="double", tunable=False):
+    export_c(controller_or_exp, d, prefix=prefix, real=real, tunable=tunable)
     drv = d / f"driver_{prefix}.c"
     drv.write_text(DRIVER.replace("PFX_N_", prefix.upper() + "_N_").replace("PFX", prefix))
     return compile_c([d / f"{prefix}.c", drv], d / f"driver_{prefix}", d)
@@ -104,9 +104,9 @@ def assert_agree(exe, c, errors, ts):
     u_c, y_c, th_c = run_c(exe, errors, ts)
     u, th = run_core(c, errors, ts)
     assert len(u_c) == len(errors)
-    # elementwise relative to the scale of each quantity, so that entries near 0 do not dominate
-    np.testing.assert_allclose(u_c, u, rtol=RTOL, atol=RTOL * np.max(np.abs(u)))
-    np.testing.assert_allclose(th_c, th, rtol=RTOL, atol=RTOL * np.max(np.abs(th)))
+    # bit for bit: the same operations in the same order, each rounded on its own
+    np.testing.assert_array_equal(u_c, u)
+    np.testing.assert_array_equal(th_c, th)
     np.testing.assert_array_equal(y_c, u_c)  # output() is the u that step() returns
     return rel_err(u_c, u), rel_err(th_c, th)
 
@@ -199,10 +199,12 @@ def test_any_number_of_inputs_from_a_controller_object(tmp_path, n):
     {"type": "e-modification", "nu": 0.3},
     {"type": "dead-zone", "width": 0.4},
 ], ids=lambda m: m["type"])
-def test_modifications_agree(tmp_path, mod):
+@pytest.mark.parametrize("tunable", [False, True], ids=["const", "tunable"])
+def test_modifications_agree(tmp_path, mod, tunable):
+    """Every modification of the law, its settings constant or fields of the state (the FMU's form)."""
     exp = three_input_exp("product", mod)
     c = exp.built.controller.controller
-    exe = build(exp, tmp_path)
+    exe = build(exp, tmp_path, tunable=tunable)
     errors = three_input_errors()
     assert_agree(exe, c, errors, 1e-2)
     _, th = run_core(c, errors, 1e-2)
@@ -211,6 +213,24 @@ def test_modifications_agree(tmp_path, mod):
     assert np.max(np.abs(th - th_plain)) > 1e-6, "the modification never acted: a weak test"
     if mod["type"] == "box":
         assert th.min() >= -0.3 and th.max() <= 0.25
+
+
+@pytest.mark.parametrize("kind", MODIFICATIONS)
+def test_the_theta_update_is_written_once(tmp_path, kind):
+    """One template holds the Theta-hat update: every exported variant has one update statement, and
+    only the adaptive law's template writes it."""
+    settings = {"projection": {"radius": 1.0}, "box": {"lower": -1.0, "upper": 1.0}, "sigma": {"sigma": 0.1},
+                "switching-sigma": {"sigma": 0.1, "threshold": 1.0}, "e-modification": {"nu": 0.1},
+                "dead-zone": {"width": 0.1}, "none": {}}[kind]
+    mod = {"type": kind, **settings} if kind != "none" else None
+    for tunable in (False, True):
+        export_c(three_input_exp("product", mod), tmp_path, tunable=tunable)
+        src = (tmp_path / "afz.c").read_text()
+        assert len(re.findall(r"state->theta\[idx\[c\]\] \+?=", src)) == 1, (kind, tunable)
+    templates = resources.files("adaptfuzz.export").joinpath("templates")
+    writers = sorted(str(p.relative_to(templates)) for p in Path(str(templates)).rglob("*.[ch]")
+                     if re.search(r"theta\[idx\[c\]\] \+?=", p.read_text()))
+    assert writers == ["adaptive_law.c"]
 
 
 STRICT = ["-Wconversion", "-Wsign-conversion", "-Wdouble-promotion", "-Wshadow", "-Wstrict-prototypes", "-Wmissing-prototypes",

@@ -1,0 +1,1 @@
+(a + b - {{ ONE }}) > {{ ZERO }} ? (a + b - {{ ONE }}) : {{ ZERO }}
