@@ -292,6 +292,36 @@ def test_tunable_gamma_and_b_hat_match_a_core_controller_with_those_values(paper
     fmu.close()
 
 
+#: A setting of each exported modification under which it acts on the paper run (Theta-hat leaves the
+#: unmodified run's by more than 1 within 2.5 s, and the run stays finite).
+PAPER_MODIFICATIONS = [
+    {"type": "projection", "radius": 30.0},
+    {"type": "box", "lower": -20.0, "upper": 20.0},
+    {"type": "sigma", "sigma": 0.02},
+    {"type": "switching-sigma", "sigma": 0.5, "threshold": 20.0},
+    {"type": "e-modification", "nu": 0.05},
+    {"type": "dead-zone", "width": 0.02},
+]
+
+
+@pytest.mark.parametrize("fmi", ["2", "3"])
+@pytest.mark.parametrize("mod", PAPER_MODIFICATIONS, ids=lambda m: m["type"])
+def test_every_modification_gives_the_cores_u_and_theta_bit_for_bit(paper, tmp_path, mod, fmi):
+    """The FMU runs the C export's adaptive law with its settings as tunable fields: under each
+    modification, u and Theta-hat equal the core loop's."""
+    exp, plain = paper
+    modified = exp.with_overrides({f"controller.modification.{k}": v for k, v in mod.items()})
+    res = adaptfuzz.simulate(modified)
+    assert res.status == "ok"
+    assert np.max(np.abs(res.theta[:STEPS] - plain.theta[:STEPS])) > 1.0, "the modification never acted: a weak test"
+    inputs = state_inputs(res, range(STEPS))
+    fmu = Fmu(export_fmu(modified, tmp_path / "fmu", inputs="state", fmi=fmi), tmp_path / "x", params=inputs[0])
+    u, theta = fmu.run(inputs, 0.0)
+    fmu.close()
+    np.testing.assert_array_equal(u, res.u_cmd[:STEPS])
+    np.testing.assert_array_equal(theta, res.theta[1:STEPS + 1])
+
+
 def test_modification_parameters_are_tunable(paper, tmp_path):
     exp, _ = paper
     boxed = exp.with_overrides({"controller.modification.type": "projection", "controller.modification.radius": 30.0})

@@ -7,7 +7,9 @@ owns (Theta-hat), and three functions that reproduce the core's sampled-data ste
 without floating-point contraction (the default of ``-std=c99``) gives the core's numbers bit for bit.
 
 Every number comes from the core objects' getters (``controller.fls.partitions[i].breakpoints``,
-``controller.p``, ``b_hat``, ``gamma``, ``theta0``, ``modification``); this module only prints them.
+``controller.p``, ``b_hat``, ``gamma``, ``theta0``, ``modification``); this module gathers them and
+the templates ``templates/controller.h`` and ``templates/controller.c`` (with ``adaptive_law.c``,
+``estimator.c`` and ``tnorms/``) print them.
 """
 
 from __future__ import annotations
