@@ -14,7 +14,8 @@ pytest.importorskip("tomli_w", reason="the app needs the 'app' extra: pip instal
 from bokeh.document import Document  # noqa: E402
 
 from adaptfuzz import Experiment, io, simulate
-from adaptfuzz.app.view import CURRENT, AppView
+from adaptfuzz.app.view import AppView
+from adaptfuzz.app.widgets import CURRENT
 from adaptfuzz.fuzzy import system_from_grid
 
 
@@ -63,7 +64,7 @@ def test_a_newer_change_supersedes_the_waiting_one():
     v = page.view
     page.settle()
     assert page.seq() == 1
-    gamma = v.controls["controller.gamma"]
+    gamma = v.panel.controls["controller.gamma"]
     gamma.field.value = "100"       # runs at once (the worker is free) ...
     gamma.field.value = "200"       # ... these two wait; the second replaces the first
     gamma.field.value = "300"
@@ -72,7 +73,7 @@ def test_a_newer_change_supersedes_the_waiting_one():
     assert page.seq() == 4 and v.superseded == 2
     r = simulate(short().with_overrides(["controller.gamma=300"]))
     assert v.run.result.metrics == r.metrics
-    assert v.controls["controller.gamma"].slider.value == pytest.approx(np.log10(300.0))
+    assert v.panel.controls["controller.gamma"].slider.value == pytest.approx(np.log10(300.0))
 
 
 def test_a_bad_value_is_shown_beside_its_control_and_a_good_one_recovers():
@@ -80,18 +81,18 @@ def test_a_bad_value_is_shown_beside_its_control_and_a_good_one_recovers():
     v = page.view
     page.settle()
     good = v.run
-    v.controls["controller.fuzzy.spans"].field.value = "[0.5]"
+    v.panel.controls["controller.fuzzy.spans"].field.value = "[0.5]"
     page.settle()
-    w = v.controls["controller.fuzzy.spans"]
+    w = v.panel.controls["controller.fuzzy.spans"]
     assert w.message.visible and w.message.text == "paper.toml: controller.fuzzy.spans: expected 2 values, got 1"
     assert v.run is good and v.status.visible
-    v.free.value = "controller.nonsense = 1"  # a bad free line: shown under the free field
+    v.panel.free.value = "controller.nonsense = 1"  # a bad free line: shown under the free field
     page.settle()
-    assert v.free_message.visible and "controller.nonsense: unknown key" in v.free_message.text
-    v.free.value = ""
+    assert v.panel.free_message.visible and "controller.nonsense: unknown key" in v.panel.free_message.text
+    v.panel.free.value = ""
     w.field.value = "[0.6, 2.0]"
     page.settle()
-    assert not w.message.visible and not v.status.visible and not v.free_message.visible
+    assert not w.message.visible and not v.status.visible and not v.panel.free_message.visible
     assert v.run.experiment.config["controller"]["fuzzy"]["spans"] == [0.6, 2.0]
 
 
@@ -106,17 +107,17 @@ def test_a_fis_controller_shows_its_surface_and_rules(tmp_path):
     page = Page(exp)
     page.settle()
     v = page.view
-    assert v.system_row.visible and v.fig_theta_bars.visible and not v.fig_theta.visible
-    assert len(v.rules_src.data["rule"]) == 25
-    img = v.surface_src.data["img"][0]
+    assert v.system.system_row.visible and v.theta.fig_theta_bars.visible and not v.theta.fig_theta.visible
+    assert len(v.system.rules_src.data["rule"]) == 25
+    img = v.system.surface_src.data["img"][0]
     assert img.shape == (41, 41) and np.isfinite(img).all()
     # the surface is Theta-hat(t)^T psi: at the end of the run, its value at e(t) is the fuzzy part of u
     r = v.run.result
     theta = r.theta[-1]
     w = np.asarray(exp.built.controller.meta["system"].firing([float(r.e[-1, 0]), float(r.e[-1, 1])]))
-    psi = np.asarray([float(x) for x in v.rules_src.data["firing"]])
+    psi = np.asarray([float(x) for x in v.system.rules_src.data["firing"]])
     np.testing.assert_allclose(psi, w / w.sum(), atol=5e-4)
-    assert [float(x) for x in v.rules_src.data["theta"]] == pytest.approx(theta, rel=1e-3, abs=1e-6)
+    assert [float(x) for x in v.system.rules_src.data["theta"]] == pytest.approx(theta, rel=1e-3, abs=1e-6)
     # the settings it downloads name the system file absolutely: they run from anywhere
     name, _, body = v.download("experiment.toml")
     assert name == "paper-app.toml" and str((tmp_path / "ctl.fis").resolve()) in body
@@ -130,14 +131,14 @@ def test_baseline_overlay_and_previous_run():
     page = Page(short())
     v = page.view
     page.settle()
-    v.controls["controller.gamma"].field.value = "500"
+    v.panel.controls["controller.gamma"].field.value = "500"
     page.settle()
-    assert np.isfinite(v.slots[1 - v.current].data["e1_y"]).sum() > 0
+    assert np.isfinite(v.plots.slots[1 - v.plots.current].data["e1_y"]).sum() > 0
     v.baseline_box.active = [0, 1]  # pid, lqr
     page.settle()
-    assert np.isfinite(v.src["pid"].data["u_y"]).sum() > 0 and np.isfinite(v.src["lqr"].data["u_y"]).sum() > 0
-    assert v.metrics_src.data["pid"][0] == "ok" and v.metrics_src.data["wang"][0] == ""
-    labels = [item.label.value for item in v.fig_x.legend[0].items]
+    assert np.isfinite(v.plots.src["pid"].data["u_y"]).sum() > 0 and np.isfinite(v.plots.src["lqr"].data["u_y"]).sum() > 0
+    assert v.metrics.metrics_src.data["pid"][0] == "ok" and v.metrics.metrics_src.data["wang"][0] == ""
+    labels = [item.label.value for item in v.plots.fig_x.legend[0].items]
     assert {"pid", "lqr", "previous run", "this run"} <= set(labels) and "wang" not in labels
 
 
@@ -145,24 +146,24 @@ def test_runs_take_turns_in_two_slots_and_a_pinned_run_stays():
     page = Page(short())
     v = page.view
     page.settle()
-    gamma = v.controls["controller.gamma"].field
-    first, m0 = v.slots[v.current].data, v.run.traces.metrics
+    gamma = v.panel.controls["controller.gamma"].field
+    first, m0 = v.plots.slots[v.plots.current].data, v.run.traces.metrics
     gamma.value = "500"
     page.settle()
     # the run before is drawn from the data the page holds already: its slot was not assigned again
-    assert v.slots[1 - v.current].data is first
-    lines = v.slot_lines["e1"]
-    assert (lines[v.current].level, lines[v.current].name, lines[v.current].glyph.line_color) == ("glyph", "this run", CURRENT)
-    assert (lines[1 - v.current].level, lines[1 - v.current].name) == ("underlay", "previous run")
+    assert v.plots.slots[1 - v.plots.current].data is first
+    lines = v.plots.slot_lines["e1"]
+    assert (lines[v.plots.current].level, lines[v.plots.current].name, lines[v.plots.current].glyph.line_color) == ("glyph", "this run", CURRENT)
+    assert (lines[1 - v.plots.current].level, lines[1 - v.plots.current].name) == ("underlay", "previous run")
     r = simulate(short().with_overrides(["controller.gamma=500"]))
-    e1 = v.slots[v.current].data["e1_y"]
+    e1 = v.plots.slots[v.plots.current].data["e1_y"]
     assert e1.dtype == np.float32 and np.nanmax(np.abs(e1)) == np.float32(np.max(np.abs(r.e[:, 0])))
     v.pin_prev.active = True  # the next run replaces this one; the pinned one stays
-    now = v.current
+    now = v.plots.current
     gamma.value = "700"
     page.settle()
-    assert v.current == now and v.slots[1 - now].data is first
-    table = v.metrics_src.data
+    assert v.plots.current == now and v.plots.slots[1 - now].data is first
+    table = v.metrics.metrics_src.data
     assert table["previous"][table["metric"].index("rms_e1_steady")] == f"{m0['rms_e1_steady']:.4g}"
 
 
@@ -184,7 +185,7 @@ class _Event:
 
 
 def test_a_redraw_goes_as_one_message_or_as_bokeh_sends_it():
-    from adaptfuzz.app.view import _send_together
+    from adaptfuzz.app.messages import send_together
 
     class Conn:
         class protocol:  # noqa: N801 - Bokeh's attribute name
@@ -203,13 +204,13 @@ def test_a_redraw_goes_as_one_message_or_as_bokeh_sends_it():
     events = [_Event(), _Event()]
     a, b = Conn(), Conn()
     s = _Session({a, b}, [])
-    _send_together(s, s._subscribed_connections, events)
+    send_together(s, s._subscribed_connections, events)
     assert a.sent == b.sent == [("PATCH-DOC", tuple(events))] and len(s._pending_writes) == 2
     assert s.one_by_one == []
     # a connection without the socket it is written through, or no document lock: Bokeh's own way
     s = _Session({object()}, [])
-    _send_together(s, s._subscribed_connections, events)
+    send_together(s, s._subscribed_connections, events)
     assert s.one_by_one == events and s._pending_writes == []
     s = _Session({a}, None)
-    _send_together(s, s._subscribed_connections, events)
+    send_together(s, s._subscribed_connections, events)
     assert s.one_by_one == events
