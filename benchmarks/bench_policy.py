@@ -2,7 +2,7 @@
 
 Timing: per call, over 200 pairs of blocks of 2000 calls, a block of (a)
 ``AdaptiveFuzzyController.step(e, ts=...)`` from Python with e a list of two floats (as the policy
-passes it) followed by a block of (b) ``adaptfuzz.gym.policy(env)(obs)`` on a fixed observation
+passes it) followed by a block of (b) ``adaptfuzz.interop.gym.policy(env)(obs)`` on a fixed observation
 (error from the observation, the step, the clip into the action space), the controller reset
 before each block; for the preset of MuJoCo's InvertedPendulum-v5 (cart loop on) and of
 Pendulum-v1 (angle from atan2). The environment's own step is not timed. A block is timed by the
@@ -89,7 +89,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     import gymnasium as gym
     import mujoco
-    import adaptfuzz.gym as ag
+    import adaptfuzz.interop.gym as ag
 
     load = os.getloadavg()[0]
     rows = timing(gym, ag)
@@ -113,7 +113,7 @@ def main(argv=None):
         lines.append(f"| {env_id} | {raw.min() * 1e6:.2f} ({np.median(raw) * 1e6:.2f}) us "
                      f"| {full.min() * 1e6:.2f} ({np.median(full) * 1e6:.2f}) us "
                      f"| {(full.min() - raw.min()) * 1e6:.2f} ({np.median(full - raw) * 1e6:.2f}) us |")
-    lines += ["", f"Success over seeds 0..{args.seeds - 1} (one preset per task, `adaptfuzz.gym.PRESETS`):", "",
+    lines += ["", f"Success over seeds 0..{args.seeds - 1} (one preset per task, `adaptfuzz.interop.gym.PRESETS`):", "",
               "| task | successes |", "|---|---|"]
     lines += [f"| {name} | {w} / {args.seeds} |" for name, w in wins]
     lines += ["", "Reproduce:", "", "```", "python3 -m pip install '.[gym]'", f"python3 benchmarks/bench_policy.py --seeds {args.seeds}", "```"]

@@ -7,7 +7,7 @@ import pytest
 gym = pytest.importorskip("gymnasium", reason="gymnasium is not installed (pip install 'adaptfuzz[gym]')")
 
 import adaptfuzz
-import adaptfuzz.gym as ag
+import adaptfuzz.interop.gym as ag
 from adaptfuzz import ConfigError, Experiment
 from adaptfuzz._core import Settings, Signal
 from adaptfuzz.studies.compare import compare

@@ -1,7 +1,7 @@
 """Bring your own plant, take the controller into your loop.
 
 - :mod:`.gym`: adaptfuzz controllers as Gymnasium policies, adaptfuzz's plants as Gymnasium
-  environments (extra ``adaptfuzz[gym]``; the public module is :mod:`adaptfuzz.gym`);
+  environments (extra ``adaptfuzz[gym]``; the module is :mod:`adaptfuzz.interop.gym`);
 - :mod:`.control`: python-control systems from adaptfuzz's plants and controllers, and
   python-control systems as adaptfuzz plants (extra ``adaptfuzz[control]``).
 

@@ -1,4 +1,4 @@
-"""Gymnasium interop (extra ``adaptfuzz[gym]``), public as :mod:`adaptfuzz.gym`.
+"""Gymnasium interop (extra ``adaptfuzz[gym]``): ``import adaptfuzz.interop.gym`` registers the environments.
 
 Both ways:
 
@@ -489,9 +489,12 @@ class AdaptfuzzEnv(gym.Env):
 
 
 def register_envs() -> None:
-    """Register :data:`ENV_IDS` with Gymnasium (done on ``import adaptfuzz.gym``; again is a no-op)."""
+    """Register :data:`ENV_IDS` with Gymnasium (done on ``import adaptfuzz.interop.gym``; again is a no-op)."""
     for env_id, exp in ENV_IDS.items():
         if env_id in gym.registry:
             continue
         kwargs = {} if exp is None else {"experiment": exp}
         gym.register(id=env_id, entry_point="adaptfuzz.interop.gym:AdaptfuzzEnv", kwargs=kwargs, disable_env_checker=False)
+
+
+register_envs()
