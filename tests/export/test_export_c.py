@@ -6,6 +6,7 @@ import re
 import shlex
 import shutil
 import subprocess
+import sys
 import tomllib
 from importlib import resources
 from pathlib import Path
@@ -358,6 +359,13 @@ def test_every_core_tnorm_is_exported():
     names = [n for n in re.findall(r"[a-z_]+", listed) if n not in ("and", "or")]
     assert names and set(names) <= set(TNORMS), names
     assert set(MODIFICATIONS) >= {"none", "projection", "box", "sigma", "e-modification"}
+
+
+def test_the_template_engine_is_imported_by_a_render_only(tmp_path):
+    """Importing the exports (as the command line does) costs no template engine; the first export loads it."""
+    code = ("import sys, adaptfuzz, adaptfuzz.export, adaptfuzz.cli; assert 'jinja2' not in sys.modules, 'imported early'; "
+            f"adaptfuzz.export.export_c(adaptfuzz.Experiment.load('paper'), {str(tmp_path)!r}); assert 'jinja2' in sys.modules")
+    subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
 
 
 def test_cli_export(tmp_path, capsys):
