@@ -8,7 +8,8 @@
 //! 2. `convert`: Python sequences and arrays to and from the core's slices
 //! 3. `pickling`: `__reduce__` and equality by value
 //! 4. `friction`: Stribeck, tanh and LuGre friction
-//! 5. `plant`: the `Plant` base, the models and `PythonPlant`
+//! 5. `plant`: the `Plant` base, the models and `PythonPlant`,
+//!    and `literature_plant`: the adaptive-control literature's benchmark plants
 //! 6. `adaptation`: the robust modifications of the adaptation law
 //!    and `estimator`: the estimators of the error's derivatives (position-only measurement)
 //! 7. `fuzzy`: triangular partitions and the grid fuzzy system
@@ -25,6 +26,7 @@ mod convert;
 mod pickling;
 mod friction;
 mod plant;
+mod literature_plant;
 mod adaptation;
 mod estimator;
 mod fuzzy;
@@ -38,6 +40,7 @@ mod sim;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     friction::register(m)?;
     plant::register(m)?;
+    literature_plant::register(m)?;
     adaptation::register(m)?;
     estimator::register(m)?;
     fuzzy::register(m)?;

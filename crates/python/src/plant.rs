@@ -30,7 +30,7 @@ pub struct PyPlant {
 }
 
 impl PyPlant {
-    fn init(inner: Box<dyn Plant>, args: Bound<'_, PyDict>) -> PyClassInitializer<Self> {
+    pub(crate) fn init(inner: Box<dyn Plant>, args: Bound<'_, PyDict>) -> PyClassInitializer<Self> {
         PyClassInitializer::from(Self { inner, args: args.unbind(), python: None })
     }
 

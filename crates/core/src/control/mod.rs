@@ -1,7 +1,9 @@
 //! Controllers: the [`Controller`] trait the loop drives, the adaptive law shared by every
 //! adaptive controller ([`AdaptiveLaw`]: Theta-hat, Gamma, E1 = B^T P E, the robust
 //! modifications, the monitors; eq. 7 and 16), the adaptive controllers, which compute only their
-//! regressor and output, and the baselines.
+//! regressor and output, the adaptive controllers of the literature (MRAC, L1, the Gaussian RBF
+//! network, Wang's indirect and an observer-based output-feedback fuzzy controller) and the
+//! baselines.
 
 pub mod adaptation;
 pub mod adaptive_fuzzy;
@@ -9,16 +11,31 @@ pub mod adaptive_general;
 pub mod baselines;
 pub mod estimator;
 pub mod filtered_error;
+pub mod gaussian_basis;
+pub mod l1;
 pub mod law;
+pub(crate) mod law_controller;
 pub mod linalg;
+pub mod mrac;
+pub mod observer_fuzzy;
+pub mod rbf_nn;
+pub mod reference_model;
 pub mod regressor_adaptive;
+pub mod wang_indirect;
 
 pub use adaptation::{Adaptation, Modification};
 pub use adaptive_fuzzy::AdaptiveFuzzyController;
 pub use adaptive_general::AdaptiveGeneralController;
 pub use estimator::{ErrorEstimator, Estimator};
 pub use filtered_error::FilteredError;
+pub use gaussian_basis::GaussianGrid;
+pub use l1::L1Controller;
 pub use law::{AdaptiveLaw, Regressor};
+pub use mrac::Mrac;
+pub use observer_fuzzy::ObserverFuzzyController;
+pub use rbf_nn::RbfNetworkController;
+pub use reference_model::ReferenceModel;
+pub use wang_indirect::WangIndirectController;
 pub use regressor_adaptive::RegressorAdaptiveController;
 
 use alloc::{boxed::Box, vec::Vec};

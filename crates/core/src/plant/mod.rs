@@ -4,14 +4,24 @@
 pub mod cartpole;
 pub mod companion;
 pub mod dc_motor;
+pub mod duffing;
+pub mod flexible_joint;
 pub mod friction;
+pub mod maglev;
 pub mod pendulum;
+pub mod rohrs;
+pub mod van_der_pol;
 
 pub use cartpole::CartPole;
 pub use companion::{CompanionPlant, Nonlinearity};
 pub use dc_motor::DcMotor;
+pub use duffing::Duffing;
+pub use flexible_joint::FlexibleJoint;
 pub use friction::{Friction, LuGreFriction, StribeckFriction, TanhFriction};
+pub use maglev::Maglev;
 pub use pendulum::Pendulum;
+pub use rohrs::Rohrs;
+pub use van_der_pol::VanDerPol;
 
 use alloc::{boxed::Box, format, string::String, vec::Vec};
 
@@ -194,13 +204,19 @@ mod tests {
     #[test]
     fn facts_are_consistent_for_every_model() {
         let lugre = || Some(Friction::from(LuGreFriction::new(StribeckFriction::new(0.5, 0.2, 0.3, 0.05).unwrap(), 1e3, 1.0).unwrap()));
-        let plants: [Box<dyn Plant>; 6] = [
+        let plants: [Box<dyn Plant>; 12] = [
             Box::new(Pendulum::default()),
             Box::new(Pendulum { friction: lugre(), ..Pendulum::default() }),
             Box::new(CartPole { wheel_friction: lugre(), ..CartPole::default() }),
             Box::new(DcMotor { friction: lugre(), ..DcMotor::default() }),
             Box::new(DcMotor { la: 0.0, ..DcMotor::default() }),
             Box::new(CompanionPlant::new(alloc::vec![1.0; 4], alloc::vec![Nonlinearity::Identity; 4], 1.0).unwrap()),
+            Box::new(Rohrs::default()),
+            Box::new(Rohrs { unmodelled: false, ..Rohrs::default() }),
+            Box::new(Duffing::default()),
+            Box::new(VanDerPol::default()),
+            Box::new(Maglev::default()),
+            Box::new(FlexibleJoint::default()),
         ];
         for p in &plants {
             let n = p.dim();
