@@ -449,6 +449,207 @@ class CompanionPlant(Plant):
             identity, sin, cos, signed_square, cube, tanh.
         """
 
+class Rohrs(Plant):
+    """Rohrs' example: a first-order nominal plant with unmodelled second-order dynamics.
+
+    y = k/(s + a) * w0_sq/(s^2 + c1 s + w0_sq) u, realised as y' = -a y + k v + d and
+    v'' = w0_sq (u - v) - c1 v'; state [y, v, v'] ([y] without the unmodelled dynamics); the
+    design tracks y only (n = 1). Defaults: Rohrs et al. (1985), poles -1 and -15 +- 2j, DC gain 2.
+
+    Parameters
+    ----------
+    a : float, default 1.0
+        The nominal pole, > 0.
+    k : float, default 2.0
+        The nominal gain, nonzero.
+    c1 : float, default 30.0
+        The unmodelled dynamics' damping coefficient, > 0.
+    w0_sq : float, default 229.0
+        Their squared natural frequency, > 0.
+    unmodelled : bool, default True
+        Whether the unmodelled dynamics are in the plant.
+
+    Raises
+    ------
+    ParameterError
+        When a parameter is out of range.
+    """
+    def __init__(self, *, a: float = 1.0, k: float = 2.0, c1: float = 30.0, w0_sq: float = 229.0,
+                 unmodelled: bool = True) -> None: ...
+    @property
+    def dc_gain(self) -> float:
+        """k / a, the DC gain of the whole plant."""
+    @property
+    def unmodelled(self) -> bool: ...
+    @staticmethod
+    def reference(t: ArrayLike) -> _Vector:
+        """Rohrs' reference r(t) = 0.3 + 1.85 sin(16.1 t).
+
+        Parameters
+        ----------
+        t : array_like
+            Times (s).
+
+        Returns
+        -------
+        numpy.ndarray
+            r at each time.
+        """
+
+class Duffing(Plant):
+    """The forced Duffing oscillator x'' + delta x' + alpha x + beta x^3 = gamma cos(omega t) + b u + d.
+
+    State [position, velocity]; the defaults are the two-well oscillator in its chaotic regime,
+    bounded because it dissipates.
+
+    Parameters
+    ----------
+    delta : float, default 0.3
+        Damping, >= 0.
+    alpha : float, default -1.0
+        Linear stiffness.
+    beta : float, default 1.0
+        Cubic stiffness, >= 0.
+    gamma : float, default 0.5
+        Forcing amplitude.
+    omega : float, default 1.2
+        Forcing angular frequency (rad/s), >= 0.
+    b : float, default 1.0
+        Input gain, nonzero.
+
+    Raises
+    ------
+    ParameterError
+        When a parameter is out of range.
+    """
+    def __init__(self, *, delta: float = 0.3, alpha: float = ..., beta: float = 1.0, gamma: float = 0.5,
+                 omega: float = 1.2, b: float = 1.0) -> None: ...
+
+class VanDerPol(Plant):
+    """The Van der Pol oscillator x'' - mu (1 - x^2) x' + x = b u + d, state [position, velocity].
+
+    Unforced, its origin is unstable and a limit cycle of amplitude about 2 attracts every other
+    trajectory.
+
+    Parameters
+    ----------
+    mu : float, default 1.0
+        The nonlinear damping, >= 0.
+    b : float, default 1.0
+        Input gain, nonzero.
+
+    Raises
+    ------
+    ParameterError
+        When a parameter is out of range.
+    """
+    def __init__(self, *, mu: float = 1.0, b: float = 1.0) -> None: ...
+
+class Maglev(Plant):
+    """Magnetic levitation: x'' = g - c u / (m x^2) + d, open-loop unstable.
+
+    x the gap between magnet and ball (m, positive downwards), u the coil current squared (A^2,
+    >= 0: keep it so with the actuator's saturation); state [gap, velocity]. The equilibrium at
+    gap x0 needs u0 = m g x0^2 / c and is a saddle, eigenvalues +-sqrt(2 g / x0).
+
+    Parameters
+    ----------
+    m : float, default 0.05
+        Ball mass (kg), > 0.
+    c : float, default 2.5e-5
+        Magnet constant (N m^2 / A^2), > 0.
+    g : float, default 9.81
+        Gravitational acceleration (m/s^2), >= 0.
+    gap_max : float, default 0.05
+        The divergence bound on the gap (m), > 0.
+
+    Raises
+    ------
+    ParameterError
+        When a parameter is out of range.
+    """
+    def __init__(self, *, m: float = 0.05, c: float = 2.5e-5, g: float = 9.81, gap_max: float = 0.05) -> None: ...
+    def input_gain(self, x: ArrayLike) -> _Vector:
+        """The input gain -c / (m x^2).
+
+        Parameters
+        ----------
+        x : array_like
+            Gaps (m).
+
+        Returns
+        -------
+        numpy.ndarray
+            The gain at each gap.
+        """
+    def equilibrium_input(self, x0: float) -> float:
+        """The input that holds the ball at a gap.
+
+        Parameters
+        ----------
+        x0 : float
+            The gap (m), > 0.
+
+        Returns
+        -------
+        float
+            u0 = m g x0^2 / c (A^2).
+        """
+
+class FlexibleJoint(Plant):
+    """A single-link flexible-joint arm (Spong) in companion coordinates, fourth order.
+
+    I q1'' + MgL sin q1 + K (q1 - q2) = 0 and J q2'' - K (q1 - q2) = u, written in
+    z = [q1, q1', q1'', q1'''] (eq. 1's class): z4' = f(z) + K / (I J) u + d. u the motor
+    torque (N m).
+
+    Parameters
+    ----------
+    i_link : float, default 1.0
+        Link inertia I (kg m^2), > 0.
+    j_motor : float, default 1.0
+        Motor inertia J (kg m^2), > 0.
+    mgl : float, default 5.0
+        The link's gravity moment MgL (N m), >= 0.
+    k : float, default 40.0
+        Joint stiffness K (N m/rad), > 0.
+
+    Raises
+    ------
+    ParameterError
+        When a parameter is out of range.
+    """
+    def __init__(self, *, i_link: float = 1.0, j_motor: float = 1.0, mgl: float = 5.0, k: float = 40.0) -> None: ...
+    @property
+    def input_gain(self) -> float:
+        """K / (I J), the companion form's input gain."""
+    def to_physical(self, z: ArrayLike) -> _Vector:
+        """The physical state at a companion state.
+
+        Parameters
+        ----------
+        z : array_like
+            [q1, q1', q1'', q1'''].
+
+        Returns
+        -------
+        numpy.ndarray
+            [q1, q1', q2, q2'].
+        """
+    def to_companion(self, q: ArrayLike) -> _Vector:
+        """The companion state at a physical state.
+
+        Parameters
+        ----------
+        q : array_like
+            [q1, q1', q2, q2'].
+
+        Returns
+        -------
+        numpy.ndarray
+            [q1, q1', q1'', q1'''].
+        """
+
 class PythonPlant(Plant):
     """A user plant from a Python callable f(t, x, u, d) -> x', with the facts the core's plants
     know of themselves.
@@ -1391,6 +1592,184 @@ class SwingUp(Controller):
                  kx: float = 3.0, kv: float = 3.0, switch_angle: float = 0.5, release_angle: float = 0.8) -> None: ...
 
 # ------------------------------------------------------------------ simulation
+
+class Mrac(Controller):
+    """Model reference adaptive control: state feedback u = K_x . x + K_r r, the Lyapunov rule.
+
+    The reference model is the loop's reference, x*_n' = -k . x* + r; Theta-hat = [K_x, K_r],
+    Theta-hat' = -Gamma [x, r] E1, E1 = b_sign p_n . e, with sigma-modification and the
+    projection onto ||Theta-hat|| <= radius.
+
+    Parameters
+    ----------
+    gains : array_like
+        k = [k_1 .. k_n] of the reference model.
+    p : array_like
+        (n, n) P solving A^T P + P A = -Q for the gains.
+    gamma : float or array_like
+        The adaptation rate, one or n + 1.
+    theta0 : array_like
+        [K_x(0), K_r(0)], n + 1 values.
+    b_sign : float, default 1.0
+        The sign of the input gain, 1 or -1.
+    sigma : float, default 0.0
+        The leakage, >= 0 (0: none).
+    radius : float, default inf
+        The projection radius, > 0 (inf: none).
+    """
+    def __init__(self, *, gains: ArrayLike, p: ArrayLike, gamma: float | ArrayLike, theta0: ArrayLike,
+                 b_sign: float = 1.0, sigma: float = 0.0, radius: float = ...) -> None: ...
+    @staticmethod
+    def ideal_gains(gains: ArrayLike, a: ArrayLike, b: float) -> list[float]:
+        """The gains that match the reference model for x_n' = a . x + b u.
+
+        Parameters
+        ----------
+        gains : array_like
+            k of the reference model.
+        a : array_like
+            The plant's coefficients a_1 .. a_n.
+        b : float
+            The plant's input gain.
+
+        Returns
+        -------
+        list of float
+            [-(k + a) / b, 1 / b].
+        """
+
+class L1Controller(Controller):
+    """L1 adaptive control (Hovakimyan & Cao): state predictor, projection, low-pass filtered control.
+
+    For x_n' = -k . x + omega u + theta . x + sigma: the predictor x-hat_n' = -k . x-hat + eta-hat,
+    eta-hat = omega-hat u + theta-hat . x + sigma-hat, Theta-hat = [theta, sigma, omega] adapted on
+    the prediction error within its bounds, and u' = -bandwidth (eta-hat - r). Sampled-data mode
+    only.
+
+    Parameters
+    ----------
+    gains : array_like
+        k of the reference model (the predictor's dynamics).
+    p : array_like
+        (n, n) P solving A^T P + P A = -Q for the gains.
+    gamma : float or array_like
+        The adaptation rate, one or n + 2.
+    theta0 : array_like
+        [theta(0), sigma(0), omega(0)], n + 2 values within the bounds.
+    theta_bound : float
+        |theta_i| <= theta_bound, > 0.
+    sigma_bound : float
+        |sigma| <= sigma_bound, > 0.
+    omega_bounds : tuple of float
+        0 < lower <= omega <= upper.
+    bandwidth : float
+        The filter's gain K (1/s), > 0: C(s) = omega K / (s + omega K).
+    """
+    def __init__(self, *, gains: ArrayLike, p: ArrayLike, gamma: float | ArrayLike, theta0: ArrayLike,
+                 theta_bound: float, sigma_bound: float, omega_bounds: tuple[float, float], bandwidth: float) -> None: ...
+
+class RbfNetworkController(Controller):
+    """Gaussian RBF network adaptive control (Sanner & Slotine): u = h-hat v + w-hat . phi(x) - k_d E1.
+
+    phi: unnormalised Gaussians on a lattice over the tracked states, v = x*_n' - k . e;
+    Theta-hat = [h-hat, w-hat], Theta-hat' = -Gamma [v, phi(x)] E1.
+
+    Parameters
+    ----------
+    centres : sequence of sequence of float
+        The lattice's centres on each tracked state.
+    widths : array_like
+        The Gaussians' width on each tracked state.
+    gains : array_like
+        k of the error dynamics.
+    p : array_like
+        (n, n) P solving A^T P + P A = -Q for the gains.
+    gamma : float or array_like
+        The adaptation rate, one or 1 + nodes.
+    theta0 : array_like
+        [h-hat(0), w-hat(0)], 1 + nodes values.
+    b_sign : float, default 1.0
+        The sign of the input gain, 1 or -1.
+    k_d : float, default 0.0
+        The damping gain on E1, >= 0.
+    modification : Modification, optional
+        A robust modification of the law.
+    """
+    def __init__(self, *, centres: Sequence[Sequence[float]], widths: ArrayLike, gains: ArrayLike, p: ArrayLike,
+                 gamma: float | ArrayLike, theta0: ArrayLike, b_sign: float = 1.0, k_d: float = 0.0,
+                 modification: Modification | None = None) -> None: ...
+    @property
+    def nodes(self) -> int:
+        """The number of Gaussian nodes."""
+
+class WangIndirectController(Controller):
+    """Wang's indirect adaptive fuzzy controller: u = (v - f-hat(x)) / g-hat(x).
+
+    f-hat = theta_f . xi(x) and g-hat = theta_g . xi(x) on the tracked states, theta_f' = gamma_f E1
+    xi, theta_g' = gamma_g E1 xi u, E1 = p_n . e, projected onto |theta_f| <= f_bound and theta_g in
+    g_bounds.
+
+    Parameters
+    ----------
+    centres : sequence of sequence of float
+        The fuzzy sets' centres on each tracked state.
+    widths : array_like
+        Their width on each tracked state.
+    gains : array_like
+        k of the error dynamics.
+    p : array_like
+        (n, n) P solving A^T P + P A = -Q for the gains.
+    gamma_f : float
+        The rate of theta_f, > 0.
+    gamma_g : float
+        The rate of theta_g, > 0.
+    f_bound : float
+        |theta_f| <= f_bound, > 0.
+    g_bounds : tuple of float
+        lower <= theta_g <= upper, of one sign.
+    theta0 : array_like
+        [theta_f(0), theta_g(0)], two values per rule.
+    """
+    def __init__(self, *, centres: Sequence[Sequence[float]], widths: ArrayLike, gains: ArrayLike, p: ArrayLike,
+                 gamma_f: float, gamma_g: float, f_bound: float, g_bounds: tuple[float, float],
+                 theta0: ArrayLike) -> None: ...
+    @property
+    def n_rules(self) -> int:
+        """The number of rules of each fuzzy system."""
+
+class ObserverFuzzyController(Controller):
+    """Output-feedback adaptive fuzzy control with an observer of the error (e_1 measured only).
+
+    e-hat' = A_0 e-hat + B (b0 u - x*_n') + L (e_1 - e-hat_1); u = theta . xi(e-hat),
+    Theta-hat' = -Gamma xi E1-hat, E1-hat = b_hat p_n . e-hat. Sampled-data mode only.
+
+    Parameters
+    ----------
+    centres : sequence of sequence of float
+        The fuzzy sets' centres on each estimated error.
+    widths : array_like
+        Their width on each input.
+    p : array_like
+        (n, n) P, symmetric positive definite.
+    gamma : float or array_like
+        The adaptation rate, one or one per rule.
+    theta0 : array_like
+        Theta-hat(0), one value per rule.
+    observer_gains : array_like
+        L, n positive values (s^n + L_1 s^(n-1) + .. + L_n Hurwitz).
+    b_hat : float, default 1.0
+        Nonzero, of the sign of b.
+    b0 : float, default 0.0
+        The observer's nominal input gain.
+    substeps : int, default 10
+        The observer's Euler steps per control period, >= 1.
+    """
+    def __init__(self, *, centres: Sequence[Sequence[float]], widths: ArrayLike, p: ArrayLike,
+                 gamma: float | ArrayLike, theta0: ArrayLike, observer_gains: ArrayLike, b_hat: float = 1.0,
+                 b0: float = 0.0, substeps: int = 10) -> None: ...
+    @property
+    def n_rules(self) -> int:
+        """The number of rules."""
 
 class Signal:
     """A signal of time with analytic derivatives (references and disturbances).

@@ -15,7 +15,8 @@
 //! 7. `fuzzy`: triangular partitions and the grid fuzzy system
 //! 8. `fis`: the general fuzzy system, its variables and rule tables
 //! 9. `controller`: the `Controller` base and the adaptive controllers
-//! 10. `baselines`: the controllers compared with the adaptive law
+//! 10. `baselines`: the controllers compared with the adaptive law,
+//!     and `literature_controller`: the literature's adaptive controllers
 //! 11. `metrics`: the metrics of a run
 //! 12. `sim`: signals, settings, sensor, actuator and the simulation loop
 
@@ -33,6 +34,7 @@ mod fuzzy;
 mod fis;
 mod controller;
 mod baselines;
+mod literature_controller;
 mod metrics;
 mod sim;
 
@@ -47,6 +49,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     fis::register(m)?;
     controller::register(m)?;
     baselines::register(m)?;
+    literature_controller::register(m)?;
     metrics::register(m)?;
     sim::register(m)?;
     Ok(())

@@ -150,8 +150,8 @@ impl PyFlexibleJoint {
         Ok(array1(py, self.inner.to_physical(&four(z, "z")?).to_vec()))
     }
     /// The companion state at the physical state `q` = [q1, q1', q2, q2'].
-    fn from_physical<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        Ok(array1(py, self.inner.from_physical(&four(q, "q")?).to_vec()))
+    fn to_companion<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(array1(py, self.inner.to_companion(&four(q, "q")?).to_vec()))
     }
     fn __repr__(&self) -> String {
         let p = &self.inner;

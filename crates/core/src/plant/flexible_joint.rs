@@ -19,11 +19,11 @@ use num_traits::Float;
 /// z4' = a sin z1 z2^2 - (a cos z1 + k1 + k2) z3 - a k2 sin z1 + K / (I J) u + d
 ///
 /// (z_i' = z_{i+1} below), d an angular snap added to z4'. The state is z; [`to_physical`]
-/// and [`from_physical`] map it to and from [q1, q1', q2, q2']. Defaults: I = J = 1 kg m^2,
+/// and [`to_companion`] map it to and from [q1, q1', q2, q2']. Defaults: I = J = 1 kg m^2,
 /// MgL = 5 N m, K = 40 N m/rad.
 ///
 /// [`to_physical`]: FlexibleJoint::to_physical
-/// [`from_physical`]: FlexibleJoint::from_physical
+/// [`to_companion`]: FlexibleJoint::to_companion
 #[derive(Clone, Debug, PartialEq)]
 pub struct FlexibleJoint {
     /// Link inertia I (kg m^2).
@@ -68,7 +68,7 @@ impl FlexibleJoint {
     }
 
     /// The companion state z at [q1, q1', q2, q2'].
-    pub fn from_physical(&self, q: &[f64; 4]) -> [f64; 4] {
+    pub fn to_companion(&self, q: &[f64; 4]) -> [f64; 4] {
         let (a, k1) = (self.mgl / self.i_link, self.k / self.i_link);
         let (s, c) = q[0].sin_cos();
         [q[0], q[1], -a * s - k1 * (q[0] - q[2]), -a * c * q[1] - k1 * (q[1] - q[3])]
@@ -121,14 +121,14 @@ mod tests {
     use super::*;
 
     /// The companion derivative is the physical one carried through the change of coordinates:
-    /// z' = (dz/dq) q', checked by central differences of `from_physical`.
+    /// z' = (dz/dq) q', checked by central differences of `to_companion`.
     #[test]
     fn companion_form_is_the_physical_model() {
         let p = FlexibleJoint { i_link: 0.8, j_motor: 1.3, mgl: 4.0, k: 30.0 };
         let q: [f64; 4] = [0.4, -0.7, 0.55, 0.2];
         let u = 1.7;
         let qdot = [q[1], -(p.mgl * q[0].sin() + p.k * (q[0] - q[2])) / p.i_link, q[3], (p.k * (q[0] - q[2]) + u) / p.j_motor];
-        let z = p.from_physical(&q);
+        let z = p.to_companion(&q);
         let back = p.to_physical(&z);
         for i in 0..4 {
             assert!((back[i] - q[i]).abs() < 1e-12);
@@ -142,7 +142,7 @@ mod tests {
                 let (mut a, mut b) = (q, q);
                 a[j] += h;
                 b[j] -= h;
-                want += (p.from_physical(&a)[i] - p.from_physical(&b)[i]) / (2.0 * h) * qdot[j];
+                want += (p.to_companion(&a)[i] - p.to_companion(&b)[i]) / (2.0 * h) * qdot[j];
             }
             assert!((dz[i] - want).abs() < 1e-6 * (1.0 + want.abs()), "z{i}': {} vs {want}", dz[i]);
         }
