@@ -5,7 +5,8 @@
 - `adaptfuzz.config.registry`: the builders by kind and ``type``, filled by the ``@register``
   decorators of the builder modules imported below: `adaptfuzz.config.plants`,
   `adaptfuzz.config.frictions`, `adaptfuzz.config.signals`, `adaptfuzz.config.modifications`,
-  `adaptfuzz.config.controllers`, `adaptfuzz.config.fis`, `adaptfuzz.config.fmu` (FMU plants),
+  `adaptfuzz.config.controllers`, `adaptfuzz.config.literature_plants` and
+  `adaptfuzz.config.literature_controllers` (the adaptive-control literature's), `adaptfuzz.config.fis`, `adaptfuzz.config.fmu` (FMU plants),
   `adaptfuzz.config.external` (python-control and Gymnasium plants);
 - `adaptfuzz.config.build`: `build_controller`, a ready controller from keyword arguments named as
   the keys;
@@ -15,7 +16,7 @@
 """
 
 from ..errors import ConfigError
-from . import build, controllers, external, fis, fmu, frictions, modifications, plants, signals
+from . import build, controllers, external, fis, fmu, frictions, literature_controllers, literature_plants, modifications, plants, signals
 from .build import build_controller, build_controller_design
 from .controllers import ControllerBuild
 from .experiment import TOP_LEVEL, Built, Experiment, packaged_experiments, packaged_text
@@ -25,4 +26,5 @@ from .values import number_expression
 
 __all__ = ["ConfigError", "build_controller", "build_controller_design", "Experiment", "Built", "PlantBuild", "ControllerBuild", "TOP_LEVEL", "packaged_experiments",
            "packaged_text", "Registry", "REGISTRY", "register", "PLANTS", "FRICTIONS", "SIGNALS", "CONTROLLERS",
-           "MODIFICATIONS", "number_expression", "controllers", "fis", "fmu", "frictions", "modifications", "plants", "signals", "external", "build"]
+           "MODIFICATIONS", "number_expression", "controllers", "fis", "fmu", "frictions", "modifications", "plants", "signals", "external", "build",
+           "literature_plants", "literature_controllers"]
