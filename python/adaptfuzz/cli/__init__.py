@@ -1,5 +1,5 @@
 """The ``adaptfuzz`` command line: one module per command group (run, config, study, compare,
-fis, export, montecarlo, tune, app), each adding its parser with ``add_parser(sub)``.
+fis, export, montecarlo, benchmark, tune, app), each adding its parser with ``add_parser(sub)``.
 
 The command groups are imported when the parser is built. A command line that will draw a run's
 figures (``run`` without ``--no-figures``) starts the processes that draw them before that, before
@@ -41,9 +41,9 @@ class Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     p = Parser(prog="adaptfuzz", description="Lyapunov-based adaptive fuzzy control: design, simulate, verify.")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    from . import app, compare, config, export, fis, montecarlo, run, study, tune
+    from . import app, benchmark, compare, config, export, fis, montecarlo, run, study, tune
 
-    for group in (run, config, study, compare, fis, export, montecarlo, tune, app):
+    for group in (run, config, study, compare, fis, export, montecarlo, benchmark, tune, app):
         group.add_parser(sub)
     return p
 
