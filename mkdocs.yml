@@ -21,6 +21,7 @@ nav:
   - Test bench: testbench.md
   - Embedded C: export.md
   - Monte Carlo: montecarlo.md
+  - The field's benchmark: benchmark.md
   - Studies at scale: scale.md
   - Interop: interop.md
   - Tuning: tuning.md
@@ -48,6 +49,7 @@ nav:
 # gamma_sweep.json sits beside the page that quotes it and is published as a file.
 not_in_nav: |
   /gamma_sweep.json
+  /benchmark_table.csv
 
 markdown_extensions:
   - toc:

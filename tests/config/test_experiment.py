@@ -20,7 +20,7 @@ def build(**overrides):
     ({"plant.mass": 1.0}, r"plant.mass: unknown key; expected one of g, l, mc, mp$"),
     ({"plant.mpp": 1.0}, r"plant.mpp: unknown key; did you mean 'mp'\?$"),
     ({"plant.mc": "heavy"}, r"plant.mc: wrong type: 'heavy'"),
-    ({"plant.type": "segway"}, r"plant.type: unknown type 'segway'; expected one of cartpole, companion, dc-motor, fmu, gymnasium, pendulum, python, python-control$"),
+    ({"plant.type": "segway"}, r"plant.type: unknown type 'segway'; expected one of cartpole, companion, dc-motor, duffing, flexible-joint, fmu, gymnasium, maglev, pendulum, python, python-control, rohrs, van-der-pol$"),
     ({"plant.friction.vs": 0.0}, r"plant.friction.vs: must be > 0, got 0"),
     ({"plant.friction.colomb": 1.0}, r"plant.friction.colomb: unknown key"),
     ({"controller.gamma": -5.0}, r"controller.gamma: must be > 0, got -5"),

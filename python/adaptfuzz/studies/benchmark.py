@@ -187,10 +187,10 @@ def load(name_or_path: str | Path, *, runs: int | None = None) -> Suite:
         for cname, ct in _table(pt.get("controllers", {}), f"plants.{pname}.controllers", source).items():
             for sname, st in scenarios.items():
                 where = f"plants.{pname}.controllers.{cname} in scenario {sname!r}"
-                cfg = apply_overrides({**base, "name": f"{pname}.{cname}.{sname}", "controller": _table(ct, where, source)},
-                                      _table(st, f"plants.{pname}.scenarios.{sname}", source), source)
-                exp = Experiment.from_dict(cfg, source)
                 try:
+                    cfg = apply_overrides({**base, "name": f"{pname}.{cname}.{sname}", "controller": _table(ct, where, source)},
+                                          _table(st, f"plants.{pname}.scenarios.{sname}", source), source)
+                    exp = Experiment.from_dict(cfg, source)
                     exp.built
                 except ConfigError as exc:
                     raise ConfigError(exc.key, f"{exc.reason} ({where})", source) from None
