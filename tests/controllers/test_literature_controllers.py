@@ -51,6 +51,23 @@ def test_rohrs_pure_gradient_mrac_bursts_and_sigma_modification_holds(gamma):
     assert np.abs(np.asarray(sigma.e)[len(sigma.e) // 2:]).max() < 1.0
 
 
+@pytest.mark.parametrize("gamma", [300.0, 3000.0])
+def test_rohrs_the_papers_pure_law_bursts_and_its_sigma_modification_holds(gamma):
+    """The paper's adaptive fuzzy controller (eq. 14, 16) on Rohrs' plant: the pure gradient law
+    bursts within seconds; with the sigma-modification (sigma = 0.1) it stays bounded for 300 s."""
+    ctrl = {"type": "adaptive-fuzzy", "gamma": gamma, "theta0": "random", "seed": 1, "design": {"poles": [-3.0]},
+            "fuzzy": {"sets": 5, "spans": [1.0]}}
+
+    def run(modification):
+        c = {**ctrl, **({"modification": modification} if modification else {})}
+        return adaptfuzz.simulate(_experiment({"type": "rohrs"}, c, ROHRS_REFERENCE, [0.0, 0.0, 0.0], 300.0))
+
+    pure, sigma = run(None), run({"type": "sigma", "sigma": 0.1})
+    assert pure.status == "diverged" and pure.diverged_at < 20.0
+    assert sigma.ok and np.abs(np.asarray(sigma.theta)).max() < 1.0
+    assert sigma.metrics["rms_e1_steady"] < 0.3
+
+
 def test_rohrs_pure_mrac_is_stable_without_the_unmodelled_dynamics():
     mrac = {"type": "mrac", "gamma": 1.0, "theta0": [-0.65, 1.14], "design": {"poles": [-3.0]}}
     r = adaptfuzz.simulate(_experiment({"type": "rohrs", "unmodelled": False}, mrac, ROHRS_REFERENCE, [0.0], 300.0))
