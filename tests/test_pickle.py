@@ -95,6 +95,23 @@ EXAMPLES = {
                                        mode="continuous", theta_every=5, wrap=[0]),
     "Sensor": lambda: _core.Sensor(noise_std=[0.01, 0.0], quantum=[1e-3, 0.0], seed=7),
     "Actuator": lambda: _core.Actuator(saturation=25.0, rate_limit=1e3, delay=2),
+    "Rohrs": lambda: _core.Rohrs(k=1.5, unmodelled=False),
+    "Duffing": lambda: _core.Duffing(gamma=0.3),
+    "VanDerPol": lambda: _core.VanDerPol(mu=2.0),
+    "Maglev": lambda: _core.Maglev(m=0.08),
+    "FlexibleJoint": lambda: _core.FlexibleJoint(k=30.0),
+    "Mrac": lambda: _core.Mrac(gains=[2.0, 3.0], p=[[1.25, 0.25], [0.25, 0.25]], gamma=2.0, theta0=[0.1, 0.2, 0.3], sigma=0.1,
+                               radius=5.0),
+    "L1Controller": lambda: _core.L1Controller(gains=[2.0, 3.0], p=[[1.25, 0.25], [0.25, 0.25]], gamma=100.0, theta0=[0.0, 0.0, 0.0, 1.0],
+                                               theta_bound=5.0, sigma_bound=5.0, omega_bounds=(0.5, 2.0), bandwidth=10.0),
+    "RbfNetworkController": lambda: _core.RbfNetworkController(centres=[[-1.0, 1.0], [0.0]], widths=[1.0, 1.0], gains=[2.0, 3.0],
+                                                               p=[[1.25, 0.25], [0.25, 0.25]], gamma=2.0, theta0=[0.5, 0.1, 0.2], k_d=1.0,
+                                                               modification=_core.Modification.sigma(sigma=0.1)),
+    "WangIndirectController": lambda: _core.WangIndirectController(centres=[[-1.0, 1.0], [0.0]], widths=[1.0, 1.0], gains=[2.0, 3.0],
+                                                                   p=[[1.25, 0.25], [0.25, 0.25]], gamma_f=10.0, gamma_g=1.0, f_bound=5.0,
+                                                                   g_bounds=(0.5, 2.0), theta0=[0.0, 0.1, 1.0, 1.5]),
+    "ObserverFuzzyController": lambda: _core.ObserverFuzzyController(centres=[[-1.0, 1.0], [0.0]], widths=[1.0, 1.0], p=[[2.0, 0.5], [0.5, 1.0]],
+                                                                     gamma=10.0, theta0=[0.1, -0.1], observer_gains=[20.0, 100.0], b0=1.0),
 }
 BASES = {"Plant", "Controller"}   # abstract: no constructor, reached through their subclasses
 
