@@ -17,7 +17,7 @@ def build(**overrides):
 
 @pytest.mark.parametrize("overrides,msg", [
     ({"plant.mp": -1.0}, r"paper.toml: plant.mp: must be > 0, got -1"),
-    ({"plant.mass": 1.0}, r"plant.mass: unknown key; expected one of g, l, mc, mp$"),
+    ({"plant.mass": 1.0}, r"plant.mass: unknown key; expected one of friction, g, l, mc, mp$"),
     ({"plant.mpp": 1.0}, r"plant.mpp: unknown key; did you mean 'mp'\?$"),
     ({"plant.mc": "heavy"}, r"plant.mc: wrong type: 'heavy'"),
     ({"plant.type": "segway"}, r"plant.type: unknown type 'segway'; expected one of cartpole, companion, dc-motor, fmu, gymnasium, pendulum, python, python-control$"),

@@ -17,9 +17,11 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Annotated, Any, Literal
 
 import numpy as np
+
+from msgspec import field as msgspec_field
 
 from .. import _core, design
 from ..design import linearise, lqr
@@ -28,11 +30,162 @@ from .estimators import estimator
 from .modifications import modification
 from .plants import PlantBuild
 from .registry import REGISTRY, register
-from .tables import Context, call_core, check_keys, construct, table
+from .schema import Table, key, nested
+from .tables import Context, call_core, construct, table
 from . import budgets, values
 from .values import number, numbers
 
-__all__ = ["ControllerBuild", "design_table", "grid_fls", "with_b_hat", "ADAPTIVE_FUZZY_KEYS"]
+__all__ = ["ControllerBuild", "design_table", "grid_fls", "with_b_hat", "ADAPTIVE_FUZZY_KEYS", "DesignTable", "FuzzyTable",
+           "AdaptiveFuzzyTable", "TNORMS"]
+
+#: The t-norms of a grid fuzzy system's rules (the core's names).
+TNORMS = ("minimum", "product", "bounded_difference", "drastic_product", "einstein_product", "hamacher_product",
+          "nilpotent_minimum")
+
+
+class DesignTable(Table):
+    """The error dynamics e_n' + k_n e_n + .. + k_1 e_1 (eq. 5) and P of A^T P + P A = -Q (eq. 8)."""
+
+    method: Annotated[Literal["poles", "lqr"], key("how the gains are chosen (default poles, lqr when only lqr_q is given)")] = "poles"
+    poles: Annotated[list[float], key("the closed-loop poles of the error dynamics, one per tracked state (default all -5)",
+                                      unit="1/s")] = []
+    q: Annotated[list[float], key("Q = diag(q) of the Lyapunov equation, one per tracked state (default all 1)")] = []
+    lqr_q: Annotated[list[float | list[float]], key("the LQR state weight: a diagonal, or a matrix of rows (default all 1)")] = []
+    lqr_r: Annotated[float, key("the LQR input weight", gt=0)] = 1.0
+
+
+class FuzzyTable(Table):
+    """The grid fuzzy system: triangular sets on each error, one rule per cell (Fig. 5, Table 1)."""
+
+    sets: Annotated[int | list[int], key("triangular sets per input: a number, or one per input", ge=2)] = 5
+    spans: Annotated[list[float], key("the half-width of each input's uniform partition, shoulders beyond (default all 1)",
+                                      gt=0)] = []
+    breakpoints: Annotated[list[list[float]], key("explicit partitions, one list of peaks per input (instead of sets and "
+                                                  "spans)")] = []
+    tnorm: Annotated[Literal[TNORMS], key("the t-norm of a rule's premises", noun="t-norm")] = "product"
+
+
+_GAMMA = Annotated[float | list[float], key("the adaptation gain Gamma = gamma I: a number, or one per rule", gt=0)]
+_B_HAT = Annotated[float, key("the estimate of the input gain b (B = [0 .. 0 b_hat]^T)")]
+_MODIFICATION = Annotated[dict, nested("modification", "the robust modification of the adaptation law; absent: none")]
+_ESTIMATOR = Annotated[dict, nested("estimator", "estimates e_2 .. e_n from the measured e_1; absent: e is measured")]
+_THETA0_SCALE = Annotated[float, key("theta0 = \"random\": uniform on [-theta0_scale, theta0_scale]", unit="N", ge=0, le=1e300)]
+_SEED = Annotated[int, key("theta0 = \"random\": the seed of the draw", ge=0)]
+_MODEL = Annotated[dict, nested("plant", "the design model (a plant table); absent: the experiment's plant")]
+
+
+class AdaptiveFuzzyTable(Table):
+    """The paper's adaptive fuzzy controller (eq. 14, 16) on a grid fuzzy system."""
+
+    gamma: _GAMMA = 1000.0
+    b_hat: _B_HAT = 1.0
+    theta0: Annotated[Literal["zeros", "random", "table"] | list[float],
+                      key("Theta-hat(0): \"zeros\", \"random\", \"table\" (Table 1 laid out) or one number per rule",
+                          unit="N")] = "random"
+    theta0_scale: _THETA0_SCALE = 0.01
+    seed: _SEED = 0
+    table: Annotated[list[list[float]], key("theta0 = \"table\": the rule table, rows e2, columns e1 (default Table 1)")] = []
+    table_scale: Annotated[float, key("theta0 = \"table\": the factor on the table's cells")] = 1.0
+    design: Annotated[DesignTable, key("the error dynamics and P")] = {}
+    fuzzy: Annotated[FuzzyTable, key("the fuzzy system")] = {}
+    modification: _MODIFICATION = {}
+    estimator: _ESTIMATOR = {}
+
+
+class RegressorAdaptiveTable(Table):
+    """Theorem 1's controller on a known regressor [1, f_1(x_1), .., f_n(x_n)] (docs/theory.md)."""
+
+    functions: Annotated[list[str], key("the f_i the controller assumes (default the companion plant's)")] = []
+    gamma: Annotated[float | list[float], key("the adaptation gain: a number, or one per parameter", gt=0)] = 10.0
+    b_hat: Annotated[float, key("the estimate of b, nonzero, of its sign")] = 1.0
+    theta0: Annotated[Literal["zeros"] | list[float], key("Theta-hat(0): \"zeros\" or [1/b, a_1/b, .., a_n/b]")] = "zeros"
+    monitor: Annotated[bool, key("hand the plant's true parameters to the Lyapunov monitor when they match")] = True
+    design: Annotated[DesignTable, key("the error dynamics and P")] = {}
+    modification: _MODIFICATION = {}
+
+
+class PidTable(Table):
+    """PID on the tracking error, with saturation and anti-windup."""
+
+    kp: Annotated[float, key("proportional gain")]
+    ki: Annotated[float, key("integral gain")] = 0.0
+    kd: Annotated[float, key("derivative gain (on e_2, the error's rate)")] = 0.0
+    u_max: Annotated[float, key("the saturation of the output", gt=0)] = math.inf
+    tt: Annotated[float, key("anti-windup time constant", unit="s", gt=0)] = 0.1
+
+
+class LqrTable(Table):
+    """LQR on a linearisation of the design model, on the error or on the state."""
+
+    q: Annotated[list[float], key("the state weights, one per tracked state (on = error) or plant state (default all 1)",
+                                  ge=0)] = []
+    r: Annotated[float, key("the input weight", gt=0)] = 1.0
+    on: Annotated[Literal["error", "state"], key("act on the tracking error or on the state minus setpoint")] = "error"
+    setpoint: Annotated[list[float], key("on = state: the operating point, one per plant state (default zeros)")] = []
+    angles: Annotated[list[int], key("on = state: state indices wrapped after the subtraction (default the plant's angles)")] = []
+    feedforward: Annotated[bool, key("on = error: add the model's feedforward on the reference")] = True
+    model: _MODEL = {}
+
+
+class SlidingModeTable(Table):
+    """Sliding mode with a boundary layer."""
+
+    # "lambda" is a Python keyword: the field is renamed on the file's side
+    lambda_: Annotated[float | list[float], key("the surface's coefficients lambda_1 .. lambda_{n-1}")] = msgspec_field(
+        default=5.0, name="lambda")
+    k: Annotated[float, key("switching gain", gt=0)] = 30.0
+    phi: Annotated[float, key("boundary-layer width", gt=0)] = 0.1
+    b_hat: Annotated[float | None, key("estimate of the input gain, of its sign (default the model's linearised gain)")] = None
+    model: _MODEL = {}
+
+
+class FeedbackLinearizationTable(Table):
+    """Feedback linearisation of the design model."""
+
+    design: Annotated[DesignTable, key("the error dynamics")] = {}
+    model: _MODEL = {}
+    b_min: Annotated[float, key("the smallest |b(y)| divided by", gt=0)] = 1e-6
+
+
+class WangTable(Table):
+    """Wang's (1994) stable adaptive fuzzy controller with its supervisory term and projection."""
+
+    centres: Annotated[list[list[float]], key("the Gaussian sets' centres, one list per input (instead of sets, span)")] = []
+    widths: Annotated[list[float], key("with centres: one width per input", gt=0)] = []
+    sets: Annotated[int, key("Gaussian sets per input, uniform on +-span", ge=2)] = 5
+    span: Annotated[list[float], key("the half-width of each input's sets (default all pi/6)", gt=0)] = []
+    design: Annotated[DesignTable, key("the error dynamics and P")] = {}
+    gamma: Annotated[float, key("the adaptation gain", gt=0)] = 1000.0
+    radius: Annotated[float, key("the projection's radius M_theta", unit="N", gt=0)] = 100.0
+    f_upper: Annotated[float, key("the bound f^U on |f| of the supervisory term")] = 16.0
+    b_lower: Annotated[float, key("the bound b_L on b of the supervisory term", gt=0)] = 1.1
+    v_bar: Annotated[float, key("the supervisory term's threshold V-bar")] = 1.0
+    theta0: Annotated[Literal["zeros", "random"] | list[float], key("Theta-hat(0): \"zeros\", \"random\" or one number "
+                                                                  "per rule", unit="N")] = "zeros"
+    theta0_scale: _THETA0_SCALE = 0.01
+    seed: _SEED = 0
+    on_error: Annotated[bool, key("the fuzzy system's inputs are the errors (true) or the state (false)")] = False
+
+
+class HybridTable(AdaptiveFuzzyTable):
+    """The adaptive fuzzy controller plus a linear term (kp, kd or an lqr table)."""
+
+    kp: Annotated[float | None, key("the linear term's gain on e_1 (or give [linear])")] = None
+    kd: Annotated[float, key("the linear term's gain on e_2")] = 0.0
+    linear: Annotated[LqrTable, key("the linear term, an lqr table (instead of kp, kd)")] = {}
+
+
+class SwingUpTable(Table):
+    """Energy swing-up of a cart-pole, handing over to a balancing controller near upright."""
+
+    k_energy: Annotated[float, key("energy gain")] = 30.0
+    a_max: Annotated[float, key("bound on the cart acceleration asked for", unit="m/s^2", gt=0)] = 6.0
+    kx: Annotated[float, key("cart-centring gain on position")] = 3.0
+    kv: Annotated[float, key("cart-centring gain on velocity")] = 3.0
+    switch_angle: Annotated[float, key("hand over below this wrapped angle", unit="rad", gt=0)] = 0.5
+    release_angle: Annotated[float, key("swing again above this one (>= switch_angle)", unit="rad", gt=0)] = 0.8
+    model: Annotated[dict, nested("plant", "the nominal cart-pole (default the experiment's plant)")] = {}
+    balance: Annotated[dict, nested("controller", "the balancing controller")]
 
 
 @dataclass
@@ -81,7 +234,6 @@ def design_table(tbl: dict, path: str, ctx: Context, n: int) -> design.ErrorDyna
         When a key is unknown, the method is neither "poles" nor "lqr", or the design fails
         (poles not in the left half-plane, Q not positive definite).
     """
-    check_keys(tbl, ["method", "poles", "q", "lqr_q", "lqr_r"], path, ctx)
     method = tbl.get("method", "poles" if "poles" in tbl or "lqr_q" not in tbl else "lqr")
     q = numbers(f"{path}.q", tbl["q"], ctx) if "q" in tbl else None
     try:
@@ -142,7 +294,6 @@ def grid_fls(tbl: dict, path: str, ctx: Context, n: int):
     ConfigError
         When a key is unknown or the core refuses a partition.
     """
-    check_keys(tbl, ["sets", "spans", "breakpoints", "tnorm"], path, ctx)
     parts = []
     if "breakpoints" in tbl and ("sets" in tbl or "spans" in tbl):
         both = " and ".join(k for k in ("sets", "spans") if k in tbl)
@@ -189,13 +340,12 @@ def _theta_table(tbl: dict, path: str, ctx: Context, n: int, rules: int):
     return theta
 
 
-ADAPTIVE_FUZZY_KEYS = ["type", "gamma", "b_hat", "theta0", "theta0_scale", "seed", "table", "table_scale", "design", "fuzzy",
-                       "modification", "estimator"]
+#: The keys of an adaptive-fuzzy table (a hybrid's adaptive part).
+ADAPTIVE_FUZZY_KEYS = ["type", *AdaptiveFuzzyTable.__struct_fields__]
 
 
-@register("controller", "adaptive-fuzzy")
+@register("controller", "adaptive-fuzzy", AdaptiveFuzzyTable)
 def adaptive_fuzzy(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
-    check_keys(tbl, ADAPTIVE_FUZZY_KEYS, path, ctx)
     n = len(pb.tracked)
     b_hat = number(f"{path}.b_hat", tbl.get("b_hat", 1.0), ctx)
     dyn = design_table(table(tbl, f"{path}.design", ctx), f"{path}.design", ctx, n)
@@ -212,11 +362,10 @@ def adaptive_fuzzy(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> Contro
     return ControllerBuild(c, {"gains": dyn.gains, "P": dyn.p, "Q": dyn.q, "A": dyn.a, "e1_weights": dyn.e1_weights, "fls": fls})
 
 
-@register("controller", "regressor-adaptive")
+@register("controller", "regressor-adaptive", RegressorAdaptiveTable)
 def regressor_adaptive(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
     """Theorem 1's controller (docs/theory.md), with the plant's true parameters handed to its
     Lyapunov monitor when the plant is a companion-form plant with the same functions."""
-    check_keys(tbl, ["type", "functions", "gamma", "b_hat", "theta0", "monitor", "design", "modification"], path, ctx)
     n = len(pb.tracked)
     plant = pb.plant
     matched = isinstance(plant, _core.CompanionPlant)
@@ -269,14 +418,13 @@ def _tracked_linearisation(mb: PlantBuild, pb: PlantBuild):
     return a[np.ix_(tr, tr)], b[tr]
 
 
-@register("controller", "pid")
+@register("controller", "pid", PidTable)
 def pid(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
     return ControllerBuild(construct(_core.Pid, tbl, path, ctx), {})
 
 
-@register("controller", "lqr")
+@register("controller", "lqr", LqrTable)
 def lqr_controller(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
-    check_keys(tbl, ["type", "q", "r", "on", "setpoint", "angles", "feedforward", "model"], path, ctx)
     on = tbl.get("on", "error")
     mb = model(tbl, path, ctx, pb)
     r = number(f"{path}.r", tbl.get("r", 1.0), ctx)
@@ -317,9 +465,8 @@ def lqr_controller(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> Contro
     return ControllerBuild(c, {"gains": gains, "A": a, "B": b})
 
 
-@register("controller", "sliding-mode")
+@register("controller", "sliding-mode", SlidingModeTable)
 def sliding_mode(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
-    check_keys(tbl, ["type", "lambda", "k", "phi", "b_hat", "model"], path, ctx)
     if "b_hat" in tbl:
         b_hat = number(f"{path}.b_hat", tbl["b_hat"], ctx)
     else:
@@ -339,9 +486,8 @@ def sliding_mode(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> Controll
     return ControllerBuild(c, {"b_hat": b_hat})
 
 
-@register("controller", "feedback-linearization")
+@register("controller", "feedback-linearization", FeedbackLinearizationTable)
 def feedback_linearization(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
-    check_keys(tbl, ["type", "design", "model", "b_min"], path, ctx)
     n = len(pb.tracked)
     dyn = design_table(table(tbl, f"{path}.design", ctx), f"{path}.design", ctx, n)
     mb = model(tbl, path, ctx, pb)
@@ -350,10 +496,8 @@ def feedback_linearization(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -
     return ControllerBuild(c, {"gains": dyn.gains})
 
 
-@register("controller", "wang")
+@register("controller", "wang", WangTable)
 def wang(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
-    check_keys(tbl, ["type", "centres", "widths", "sets", "span", "design", "gamma", "radius", "f_upper", "b_lower",
-                     "v_bar", "theta0", "theta0_scale", "seed", "on_error"], path, ctx)
     n = len(pb.tracked)
     if "centres" in tbl and ("sets" in tbl or "span" in tbl):
         both = " and ".join(k for k in ("sets", "span") if k in tbl)
@@ -388,9 +532,8 @@ def wang(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
     return ControllerBuild(c, {"gains": dyn.gains, "P": dyn.p, "Q": dyn.q})
 
 
-@register("controller", "hybrid")
+@register("controller", "hybrid", HybridTable)
 def hybrid(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
-    check_keys(tbl, ADAPTIVE_FUZZY_KEYS + ["kp", "kd", "linear"], path, ctx)
     if "estimator" in tbl:
         # the linear term reads the measured state: an estimate inside the fuzzy part alone would
         # leave it on the unmeasured velocity
@@ -410,10 +553,9 @@ def hybrid(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuil
     return ControllerBuild(c, inner.meta)
 
 
-@register("controller", "swing-up")
+@register("controller", "swing-up", SwingUpTable)
 def swing_up(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
     keys = ["type", "k_energy", "a_max", "kx", "kv", "switch_angle", "release_angle", "model", "balance"]
-    check_keys(tbl, keys, path, ctx)
     mb = model(tbl, path, ctx, pb)
     if not mb.has_cart:
         raise ctx.error(f"{path}.model" if "model" in tbl else "plant.type", "swing-up needs a cartpole plant")

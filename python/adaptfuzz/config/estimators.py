@@ -10,9 +10,12 @@ tracked state beyond the first that is not measured needs the estimator.
 
 from __future__ import annotations
 
+from typing import Annotated
+
 from .. import _core
 from .registry import REGISTRY, register
-from .tables import Context, check_keys, construct
+from .schema import Table, key
+from .tables import Context, construct
 
 __all__ = ["estimator", "check_measurement"]
 
@@ -44,8 +47,22 @@ def estimator(tbl: dict, path: str, ctx: Context):
     return REGISTRY.build("estimator", tbl, path, ctx)
 
 
-register("estimator", "difference")(lambda tbl, path, ctx: construct(_core.Estimator.difference, tbl, path, ctx))
-register("estimator", "high-gain")(lambda tbl, path, ctx: construct(_core.Estimator.high_gain, tbl, path, ctx))
+class DifferenceTable(Table):
+    """Filtered backward differences of the measured e_1."""
+
+    tau: Annotated[float, key("the low-pass time constant (0: the raw difference)", unit="s", ge=0)]
+
+
+class HighGainTable(Table):
+    """A high-gain observer of e_1's derivatives."""
+
+    epsilon: Annotated[float, key("the observer's parameter (every pole at -1/epsilon); > simulation.ts", unit="s", gt=0)]
+    alpha: Annotated[list[float] | None, key("the coefficients of s^n + alpha_1 s^(n-1) + .. + alpha_n, Hurwitz "
+                                             "(default those of (s + 1)^n)")] = None
+
+
+register("estimator", "difference", DifferenceTable)(lambda tbl, path, ctx: construct(_core.Estimator.difference, tbl, path, ctx))
+register("estimator", "high-gain", HighGainTable)(lambda tbl, path, ctx: construct(_core.Estimator.high_gain, tbl, path, ctx))
 
 
 def check_measurement(cfg: dict, controller, tracked, dim: int, ts: float, continuous: bool, ctx: Context) -> tuple[int, ...]:

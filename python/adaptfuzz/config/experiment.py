@@ -30,7 +30,9 @@ from .estimators import check_measurement
 from .plants import PlantBuild
 from .registry import REGISTRY
 from .signals import signal
-from .tables import Context, check_keys, construct, table
+from .documents import ActuatorTable, InitialTable, MetricsTable, SensorTable, SimulationTable
+from .schema import check
+from .tables import Context, construct, table
 from .values import number, numbers
 
 __all__ = ["Experiment", "Built", "TOP_LEVEL", "CRITERIA", "packaged_experiments", "packaged_text", "criteria",
@@ -43,6 +45,10 @@ __all__ = ["Experiment", "Built", "TOP_LEVEL", "CRITERIA", "packaged_experiments
 TOP_LEVEL = ["name", "description", "montecarlo", "tune", "plant", "reference", "disturbance", "initial", "controller", "simulation",
              "sensor", "actuator", "metrics", "compare"]
 
+
+#: The tables of an experiment that no registered kind builds, and their declarations.
+_TABLES = {"initial": InitialTable, "simulation": SimulationTable, "sensor": SensorTable, "actuator": ActuatorTable,
+           "metrics": MetricsTable}
 
 #: The success criteria a ``[metrics]`` table may set: key -> the metric it bounds from above.
 CRITERIA = {key: metric for metric, key in CRITERION_KEY.items()}
@@ -368,7 +374,7 @@ class Experiment:
         disturbance = signal(dt, "disturbance", ctx) if dt else _core.Signal.constant(0.0)
 
         it = table(cfg, "initial", ctx)
-        check_keys(it, ["x0"], "initial", ctx)
+        check(it, InitialTable, "initial", ctx, values=False)
         x0 = np.asarray(numbers("initial.x0", it.get("x0", [0.0] * pb.plant.dim), ctx, pb.plant.dim))
         if not np.all(np.isfinite(x0)):
             i = int(np.argmin(np.isfinite(x0)))
@@ -378,7 +384,7 @@ class Experiment:
         cb = REGISTRY.build("controller", ct, "controller", ctx, pb)
 
         st = dict(table(cfg, "simulation", ctx))
-        check_keys(st, ["ts", "t_end", "substeps", "mode", "bounds", "theta_every", "log_every", "max_log_bytes"], "simulation", ctx)
+        check(st, SimulationTable, "simulation", ctx, values=False)
         max_log_bytes = st.pop("max_log_bytes", None)
         for k in ("substeps", "theta_every", "log_every"):
             if k in st and (not isinstance(st[k], int) or isinstance(st[k], bool)):
@@ -409,7 +415,9 @@ class Experiment:
                 and isinstance(mod.get("tau_f"), (int, float)) and mod["tau_f"] > 0:
             raise ctx.error("controller.modification.tau_f", f"the filtered dead zone (tau_f = {mod['tau_f']:g} > 0) is sampled-data only; "
                             "use simulation.mode = \"sampled\" or tau_f = 0 in the continuous mode")
-        sensor = construct(_core.Sensor, table(cfg, "sensor", ctx), "sensor", ctx, skip=("type", "measured"))
+        check(table(cfg, "sensor", ctx), SensorTable, "sensor", ctx, values=False)
+        check(table(cfg, "actuator", ctx), ActuatorTable, "actuator", ctx, values=False)
+        sensor = construct(_core.Sensor, table(cfg, "sensor", ctx), "sensor", ctx, skip=("measured",))
         measured = check_measurement(cfg, cb.controller, pb.tracked, pb.plant.dim, settings.ts, st.get("mode") == "continuous", ctx)
         actuator = construct(_core.Actuator, table(cfg, "actuator", ctx), "actuator", ctx)
         for key, obj in (("sensor.noise_std", sensor.noise_std), ("sensor.quantum", sensor.quantum)):
@@ -417,14 +425,17 @@ class Experiment:
                 raise ctx.error(key, f"must have one value per plant state ({pb.plant.dim}), got {len(obj)}")
 
         mt = table(cfg, "metrics", ctx)
-        check_keys(mt, ["steady_from", "settling_band", *CRITERIA], "metrics", ctx)
+        check(mt, MetricsTable, "metrics", ctx, values=False)
         steady_from = number("metrics.steady_from", mt.get("steady_from", 5.0), ctx)
         band = number("metrics.settling_band", mt.get("settling_band", 0.01), ctx)
         if not band > 0:
             raise ctx.error("metrics.settling_band", f"must be > 0, got {band:g}")
         if not 0 <= steady_from < settings.t_end:
             raise ctx.error("metrics.steady_from", f"must lie in [0, t_end = {settings.t_end:g}), got {steady_from:g}")
-        return Built(pb, cb, reference, disturbance, x0, settings, sensor, actuator, steady_from, band, criteria(mt, ctx), log_bytes, measured)
+        crit = criteria(mt, ctx)
+        for name, schema in _TABLES.items():
+            check(table(cfg, name, ctx), schema, name, ctx)
+        return Built(pb, cb, reference, disturbance, x0, settings, sensor, actuator, steady_from, band, crit, log_bytes, measured)
 
     def __repr__(self) -> str:
         return f"Experiment({self.name!r}, source={self.source!r})"

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import importlib
 import math
-from typing import Any
+from typing import Annotated, Any, Literal
 
 import numpy as np
 
@@ -25,7 +25,8 @@ from .. import _core
 from ..errors import ConfigError, ParameterError
 from .plants import PlantBuild
 from .registry import register
-from .tables import Context, call_core, check_keys
+from .schema import Table, key
+from .tables import Context, call_core
 
 __all__ = ["control_plant", "control_callable", "gym_plant", "GymStepper"]
 
@@ -120,10 +121,33 @@ def _external(tbl: dict, path: str, ctx: Context, f, dim: int, names: list[str],
     return PlantBuild(plant, kind, roles)
 
 
-COMMON = ["type", "tracked", "bounds", "state_names", "state_units", "angles"]
+class ExternalPlantTable(Table):
+    """The keys every plant of another library has: the facts the loop reads of its state."""
+
+    tracked: Annotated[list[int], key("the tracked state indices (default [0, 1], or [0] for one state)")] = []
+    bounds: Annotated[list[list[float]], key("divergence bounds: [state index, bound > 0] pairs")] = []
+    state_names: Annotated[list[str], key("one name per state (default the system's labels, or x1 .. xn)")] = []
+    state_units: Annotated[list[str], key("one SI unit per state")] = []
+    angles: Annotated[list[int], key("the states that are angles, wrapped into (-pi, pi]")] = []
 
 
-@register("plant", "python-control")
+class ControlPlantTable(ExternalPlantTable):
+    """A python-control system (a continuous-time NonlinearIOSystem or StateSpace) with inputs u, or u and d."""
+
+    system: Annotated[str, key("the system, as 'module:attribute'")]
+
+
+class GymnasiumPlantTable(ExternalPlantTable):
+    """A Gymnasium environment stepped once per control period (simulation.ts = its dt)."""
+
+    id: Annotated[str, key("the gymnasium.make id, e.g. 'Pendulum-v1'")]
+    state: Annotated[Literal["classic", "mujoco"], key("where the physical state is: env.unwrapped.state, or qpos then qvel")] = "classic"
+    seed: Annotated[int, key("the seed of the environment's reset")] = 0
+    kwargs: Annotated[dict, key("keyword arguments of gymnasium.make")] = {}
+    reset_options: Annotated[dict | None, key("the options of the environment's reset")] = None
+
+
+@register("plant", "python-control", ControlPlantTable)
 def control_plant(tbl: dict, path: str, ctx: Context) -> PlantBuild:
     """The ``[plant] type = "python-control"`` builder: a python-control system as a Python-callback plant.
 
@@ -152,7 +176,6 @@ def control_plant(tbl: dict, path: str, ctx: Context) -> PlantBuild:
         continuous-time python-control system of one or two inputs; a system without states; a
         malformed ``tracked``, ``bounds``, ``state_names``, ``state_units`` or ``angles``.
     """
-    check_keys(tbl, COMMON + ["system"], path, ctx)
     if "system" not in tbl:
         raise ctx.error(f"{path}.system", "missing ('module:attribute' naming a python-control system)")
     system = _attribute(tbl["system"], f"{path}.system", ctx)
@@ -242,7 +265,7 @@ class GymStepper:
         return self._slope
 
 
-@register("plant", "gymnasium")
+@register("plant", "gymnasium", GymnasiumPlantTable)
 def gym_plant(tbl: dict, path: str, ctx: Context) -> PlantBuild:
     """The ``[plant] type = "gymnasium"`` builder: an environment as a Python-callback plant (`GymStepper`).
 
@@ -272,7 +295,6 @@ def gym_plant(tbl: dict, path: str, ctx: Context) -> PlantBuild:
         environment does not have; a malformed ``tracked``, ``bounds``, ``state_names``,
         ``state_units`` or ``angles``.
     """
-    check_keys(tbl, COMMON + ["id", "state", "seed", "kwargs", "reset_options"], path, ctx)
     if not isinstance(tbl.get("id"), str):
         raise ctx.error(f"{path}.id", f"must be a Gymnasium environment id such as 'Pendulum-v1', got {tbl.get('id')!r}")
     try:

@@ -17,15 +17,17 @@ its normalised firing strengths)::
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Annotated, Literal
 
 from .. import _core, io
 from ..errors import FormatError
-from .controllers import ControllerBuild, design_table, with_b_hat
+from .controllers import ControllerBuild, DesignTable, design_table, with_b_hat
 from .estimators import estimator
 from .modifications import modification
 from .plants import PlantBuild
 from .registry import register
-from .tables import Context, call_core, check_keys, table
+from .schema import Table, key, nested
+from .tables import Context, call_core, table
 from . import values
 from .values import number
 
@@ -41,9 +43,23 @@ def _resolve(name: str, ctx: Context) -> Path:
     return p
 
 
-@register("controller", "adaptive-general")
+class AdaptiveGeneralTable(Table):
+    """A fuzzy system of a .fis, .fll or .fcl file made adaptive (its consequents are Theta-hat)."""
+
+    system: Annotated[str, key("the path of the .fis, .fll or .fcl file (relative to the experiment file)", min_length=1)]
+    resolution: Annotated[int | None, key("samples of an integral defuzzifier (unused by weighted systems)", ge=2)] = None
+    semantics: Annotated[Literal["matlab", "fuzzylite"] | None, key("whose reading of the file's operators")] = None
+    gamma: Annotated[float | list[float], key("the adaptation gain: a number, or one per rule", gt=0)] = 1000.0
+    b_hat: Annotated[float, key("the estimate of the input gain b")] = 1.0
+    theta0: Annotated[Literal["system", "zeros"] | list[float], key("Theta-hat(0): the file's consequents, zeros, or one "
+                                                                    "number per rule", unit="N")] = "system"
+    design: Annotated[DesignTable, key("the error dynamics and P")] = {}
+    modification: Annotated[dict, nested("modification", "the robust modification of the adaptation law")] = {}
+    estimator: Annotated[dict, nested("estimator", "estimates e_2 .. e_n from the measured e_1")] = {}
+
+
+@register("controller", "adaptive-general", AdaptiveGeneralTable)
 def adaptive_general(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
-    check_keys(tbl, ["type", "system", "resolution", "semantics", "gamma", "b_hat", "theta0", "design", "modification", "estimator"], path, ctx)
     n = len(pb.tracked)
     name = tbl.get("system")
     if not isinstance(name, str) or not name:

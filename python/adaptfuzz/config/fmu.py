@@ -50,6 +50,7 @@ import tempfile
 import threading
 import weakref
 from pathlib import Path
+from typing import Annotated, Literal
 
 import numpy as np
 
@@ -57,18 +58,40 @@ from .. import _core
 from ..errors import ConfigError
 from .plants import POSITION, VELOCITY, PlantBuild
 from .registry import register
-from .tables import Context, call_core, check_keys, table
+from .schema import Table, key
+from .tables import Context, call_core, table
 from .values import number
 
 __all__ = ["FmuModel", "FmuCoSimulation", "KEYS", "INTERFACES", "ROLES"]
 
-#: The keys of an ``[plant] type = "fmu"`` table.
-KEYS = ["type", "path", "interface", "states", "input", "disturbance", "parameters", "tracked", "angles", "bounds",
-        "state_names", "state_units", "roles", "input_name", "input_unit", "ignore_events"]
 #: The FMI interfaces a plant table may name.
 INTERFACES = ("model-exchange", "co-simulation")
 #: The roles of a state (PlantBuild.roles): a position or angle, its rate, or neither.
 ROLES = (POSITION, VELOCITY, "")
+
+
+class FmuPlantTable(Table):
+    """An FMI 2.0 FMU (model exchange or co-simulation) as the plant."""
+
+    path: Annotated[str, key("the .fmu file (relative to the experiment file)")]
+    interface: Annotated[Literal[INTERFACES] | None, key("the FMI interface (default model exchange when the FMU has it)")] = None
+    states: Annotated[list[str] | None, key("the FMU's variables that are the loop's state, in its order (required)")] = None
+    input: Annotated[str | None, key("the FMU's input that receives u (required)")] = None
+    disturbance: Annotated[str | None, key("the FMU's input that receives d (absent: none)")] = None
+    parameters: Annotated[dict, key("values of the FMU's parameters, by name")] = {}
+    tracked: Annotated[list[int], key("the tracked state indices (default [0, 1], or [0] for one state)")] = []
+    angles: Annotated[list[int], key("the states that are angles, wrapped into (-pi, pi]")] = []
+    bounds: Annotated[list[list[float]], key("divergence bounds: [state index, bound > 0] pairs")] = []
+    state_names: Annotated[list[str], key("one name per state (default the variables' descriptions)")] = []
+    state_units: Annotated[list[str], key("one SI unit per state (default the variables' units)")] = []
+    roles: Annotated[list[Literal[ROLES]], key("each state's role: \"position\", \"velocity\" or \"\"")] = []
+    input_name: Annotated[str | None, key("the input's name (default the variable's description)")] = None
+    input_unit: Annotated[str | None, key("the input's SI unit (default the variable's)")] = None
+    ignore_events: Annotated[bool, key("model exchange: integrate an FMU with event indicators without locating events")] = False
+
+
+#: The keys of an ``[plant] type = "fmu"`` table.
+KEYS = ["type", *FmuPlantTable.__struct_fields__]
 
 _NO_DERIVATIVE = ("a co-simulation FMU advances itself over each control period (fmi2DoStep) and gives no x': it runs "
                   "in the sampled-data mode only (simulation.mode = \"sampled\"); the continuous mode and designs on the "
@@ -484,11 +507,10 @@ def _co_simulation_states(md, tbl: dict, path: str, ctx: Context) -> list:
     return [variables[name] for name in states]
 
 
-@register("plant", "fmu")
+@register("plant", "fmu", FmuPlantTable)
 def fmu_plant(tbl: dict, path: str, ctx: Context) -> PlantBuild:
     """An FMU plant: a PythonPlant whose callback is the FMU's model exchange (:class:`FmuModel`), or whose
     ``advance`` is its co-simulation step (:class:`FmuCoSimulation`)."""
-    check_keys(tbl, KEYS, path, ctx)
     file = _resolve(tbl.get("path"), f"{path}.path", ctx)
     md, _ = _read(file)
     if not md.fmiVersion.startswith("2."):

@@ -4,9 +4,12 @@
 
 from __future__ import annotations
 
+from typing import Annotated
+
 from .. import _core
 from .registry import REGISTRY, register
-from .tables import Context, call_core, check_keys, construct
+from .schema import Table, key
+from .tables import Context, call_core, construct
 from .values import number, numbers
 
 __all__ = ["modification"]
@@ -40,24 +43,64 @@ def modification(tbl: dict, path: str, ctx: Context):
     return REGISTRY.build("modification", tbl, path, ctx)
 
 
-def _simple(name: str, factory):
-    register("modification", name)(lambda tbl, path, ctx: construct(factory, tbl, path, ctx))
+class NoneTable(Table):
+    """The pure gradient law."""
 
 
-_simple("none", _core.Modification.none)
-_simple("projection", _core.Modification.ball_projection)
-_simple("sigma", _core.Modification.sigma)
-_simple("switching-sigma", _core.Modification.switching_sigma)
-_simple("e-modification", _core.Modification.e_modification)
-_simple("dead-zone", _core.Modification.dead_zone)
+class ProjectionTable(Table):
+    """Theta-hat projected on the ball |Theta-hat| <= radius."""
+
+    radius: Annotated[float, key("the radius of the ball", unit="N", gt=0)]
 
 
-@register("modification", "box")
+class SigmaTable(Table):
+    """Leakage -sigma Gamma Theta-hat."""
+
+    sigma: Annotated[float, key("the leakage", gt=0)]
+
+
+class SwitchingSigmaTable(Table):
+    """Leakage that switches on beyond |Theta-hat| = threshold."""
+
+    sigma: Annotated[float, key("the full leakage", gt=0)]
+    threshold: Annotated[float, key("where the leakage starts", unit="N", gt=0)]
+
+
+class EModificationTable(Table):
+    """Leakage -nu |E1| Gamma Theta-hat."""
+
+    nu: Annotated[float, key("the gain", gt=0)]
+
+
+class DeadZoneTable(Table):
+    """No adaptation while |E1| <= width."""
+
+    width: Annotated[float, key("half-width of the dead zone on E1", ge=0)]
+    tau_f: Annotated[float, key("time constant of a low-pass filter of E1 (0: none; sampled-data mode only)", unit="s",
+                                ge=0)] = 0.0
+
+
+class BoxTable(Table):
+    """Theta-hat projected on the box lower <= Theta-hat <= upper."""
+
+    lower: Annotated[float | list[float], key("the lower bounds: a number, or one per parameter", unit="N")]
+    upper: Annotated[float | list[float], key("the upper bounds: a number, or one per parameter", unit="N")]
+
+
+def _simple(name: str, factory, schema: type):
+    register("modification", name, schema)(lambda tbl, path, ctx: construct(factory, tbl, path, ctx))
+
+
+_simple("none", _core.Modification.none, NoneTable)
+_simple("projection", _core.Modification.ball_projection, ProjectionTable)
+_simple("sigma", _core.Modification.sigma, SigmaTable)
+_simple("switching-sigma", _core.Modification.switching_sigma, SwitchingSigmaTable)
+_simple("e-modification", _core.Modification.e_modification, EModificationTable)
+_simple("dead-zone", _core.Modification.dead_zone, DeadZoneTable)
+
+
+@register("modification", "box", BoxTable)
 def box(tbl: dict, path: str, ctx: Context):
-    check_keys(tbl, ["type", "lower", "upper"], path, ctx)
-    for k in ("lower", "upper"):
-        if k not in tbl:
-            raise ctx.error(f"{path}.{k}", "missing")
     kw = {k: (numbers(f"{path}.{k}", tbl[k], ctx) if isinstance(tbl[k], list) else number(f"{path}.{k}", tbl[k], ctx))
           for k in ("lower", "upper")}
     return call_core(_core.Modification.box_projection, kw, path, ctx)

@@ -12,12 +12,13 @@ from __future__ import annotations
 
 import importlib
 from dataclasses import dataclass
-from typing import Any
+from typing import Annotated, Any
 
 from .. import _core
 from .frictions import friction
 from .registry import register
-from .tables import Context, call_core, check_keys, construct, table
+from .schema import Table, key, nested
+from .tables import Context, call_core, construct, table
 from .values import number
 
 __all__ = ["PlantBuild"]
@@ -116,14 +117,74 @@ def _friction_at(tbl: dict, key: str, path: str, ctx: Context):
     return friction(table(tbl, f"{path}.{key}", ctx), f"{path}.{key}", ctx)
 
 
-@register("plant", "pendulum")
+_FRICTION = Annotated[dict, nested("friction", "friction at the hinge (N m against rad/s); absent: none")]
+
+
+class PendulumTable(Table):
+    """The inverted pendulum on a cart, eq. (24): state [angle (rad), angular velocity (rad/s)]."""
+
+    mc: Annotated[float, key("cart mass", unit="kg", gt=0)] = 1.0
+    mp: Annotated[float, key("pole mass", unit="kg", gt=0)] = 0.1
+    l: Annotated[float, key("half-length of the pole", unit="m", gt=0)] = 0.5
+    g: Annotated[float, key("gravity", unit="m/s^2", gt=0)] = 9.8
+    friction: _FRICTION = {}
+
+
+class CartPoleTable(Table):
+    """The cart-pole: state [cart position (m), cart velocity (m/s), pole angle (rad), its rate (rad/s)]."""
+
+    mc: Annotated[float, key("cart mass", unit="kg", gt=0)] = 1.0
+    mp: Annotated[float, key("pole mass", unit="kg", gt=0)] = 0.1
+    l: Annotated[float, key("half-length of the pole", unit="m", gt=0)] = 0.5
+    g: Annotated[float, key("gravity", unit="m/s^2", gt=0)] = 9.8
+    track: Annotated[float, key("half-length of the track (inf for none)", unit="m", gt=0)] = 2.4
+    wheel_friction: Annotated[dict, nested("friction", "friction of the cart on the track (N against m/s)")] = {}
+    hinge_friction: Annotated[dict, nested("friction", "friction at the hinge (N m against rad/s)")] = {}
+
+
+class DcMotorTable(Table):
+    """A DC motor with a load: state [angle (rad), speed (rad/s), current (A)] (no current when la = 0)."""
+
+    j: Annotated[float, key("inertia of rotor and load", unit="kg m^2", gt=0)] = 0.01
+    b: Annotated[float, key("viscous coefficient", unit="N m s", ge=0)] = 0.001
+    kt: Annotated[float, key("torque constant", unit="N m/A")] = 0.05
+    ke: Annotated[float, key("back-EMF constant", unit="V s/rad")] = 0.05
+    r: Annotated[float, key("armature resistance", unit="ohm", gt=0)] = 1.0
+    la: Annotated[float, key("armature inductance; 0 drops the current state", unit="H", ge=0)] = 5e-4
+    mgl: Annotated[float, key("gravity moment of an unbalanced load", unit="N m")] = 0.0
+    load_torque: Annotated[float, key("constant load torque", unit="N m")] = 0.0
+    friction: Annotated[dict, nested("friction", "friction of the shaft (N m against rad/s)")] = {}
+
+
+class CompanionTable(Table):
+    """A companion-form plant x_n' = sum a_i f_i(x_i) + b u (eq. 1), of any order."""
+
+    a: Annotated[list[float], key("the coefficients a_1 .. a_n", min_length=1)]
+    functions: Annotated[list[str], key("the functions f_1 .. f_n: identity, sin, cos, signed_square, cube, tanh",
+                                        min_length=1)]
+    b: Annotated[float, key("the input gain, nonzero")]
+    bound: Annotated[float | None, key("divergence bound on every |x_i| (default the plant's)", gt=0)] = None
+
+
+class PythonPlantTable(Table):
+    """A plant written in Python: x' = f(t, x, u, d) of a callable ``module:function``."""
+
+    callable: Annotated[str, key("the function f(t, x, u, d), as 'module:function'")]
+    dim: Annotated[int, key("the state dimension", gt=0)]
+    tracked: Annotated[list[int], key("the tracked state indices (default [0, 1], or [0] for one state)")] = []
+    bounds: Annotated[list[list[float]], key("divergence bounds: [state index, bound] pairs")] = []
+    state_names: Annotated[list[str], key("one name per state (default x1 .. xn)")] = []
+    state_units: Annotated[list[str], key("one SI unit per state")] = []
+
+
+@register("plant", "pendulum", PendulumTable)
 def pendulum(tbl: dict, path: str, ctx: Context) -> PlantBuild:
     fr = _friction_at(tbl, "friction", path, ctx)
     plant = construct(_core.Pendulum, tbl, path, ctx, skip=("type", "friction"), extra={"friction": fr})
     return PlantBuild(plant, "pendulum", [POSITION, VELOCITY] + [""] * (plant.dim - 2), friction=fr)
 
 
-@register("plant", "cartpole")
+@register("plant", "cartpole", CartPoleTable)
 def cartpole(tbl: dict, path: str, ctx: Context) -> PlantBuild:
     w = _friction_at(tbl, "wheel_friction", path, ctx)
     h = _friction_at(tbl, "hinge_friction", path, ctx)
@@ -132,19 +193,15 @@ def cartpole(tbl: dict, path: str, ctx: Context) -> PlantBuild:
     return PlantBuild(plant, "cartpole", [POSITION, VELOCITY, POSITION, VELOCITY] + [""] * (plant.dim - 4), friction=h)
 
 
-@register("plant", "dc-motor")
+@register("plant", "dc-motor", DcMotorTable)
 def dc_motor(tbl: dict, path: str, ctx: Context) -> PlantBuild:
     f = _friction_at(tbl, "friction", path, ctx)
     plant = construct(_core.DcMotor, tbl, path, ctx, skip=("type", "friction"), extra={"friction": f})
     return PlantBuild(plant, "dc-motor", [POSITION, VELOCITY] + [""] * (plant.dim - 2), friction=f)
 
 
-@register("plant", "companion")
+@register("plant", "companion", CompanionTable)
 def companion(tbl: dict, path: str, ctx: Context) -> PlantBuild:
-    check_keys(tbl, ["type", "a", "functions", "b", "bound"], path, ctx)
-    for k in ("a", "functions", "b"):
-        if k not in tbl:
-            raise ctx.error(f"{path}.{k}", "missing")
     fn = tbl["functions"]
     if not isinstance(fn, list) or not all(isinstance(f, str) for f in fn):
         raise ctx.error(f"{path}.functions", f"must be a list of names ({', '.join(_core.CompanionPlant.function_names())}), got {fn!r}")
@@ -156,9 +213,8 @@ def companion(tbl: dict, path: str, ctx: Context) -> PlantBuild:
     return PlantBuild(plant, "companion", [""] * plant.order, bound_override=override)
 
 
-@register("plant", "python")
+@register("plant", "python", PythonPlantTable)
 def python_plant(tbl: dict, path: str, ctx: Context) -> PlantBuild:
-    check_keys(tbl, ["type", "callable", "dim", "tracked", "bounds", "state_names", "state_units"], path, ctx)
     target = tbl.get("callable")
     if not isinstance(target, str) or ":" not in target:
         raise ctx.error(f"{path}.callable", f"must be 'module:function', got {target!r}")

@@ -14,6 +14,7 @@ from __future__ import annotations
 import difflib
 from typing import Any, Callable
 
+from .schema import check
 from .tables import Context
 
 __all__ = ["Registry", "REGISTRY", "register", "PLANTS", "FRICTIONS", "SIGNALS", "CONTROLLERS", "MODIFICATIONS"]
@@ -40,8 +41,10 @@ class Registry:
     (True, True)
     """
 
-    def __init__(self, kinds=KINDS):
+    def __init__(self, kinds=KINDS, default_types=None):
         self._builders: dict[str, dict[str, Callable]] = {k: {} for k in kinds}
+        self._schemas: dict[str, dict[str, type]] = {k: {} for k in kinds}
+        self._defaults: dict[str, str] = dict(default_types or {})
 
     def __getitem__(self, kind: str) -> dict[str, Callable]:
         """The builders of one kind (type name -> builder).
@@ -58,7 +61,7 @@ class Registry:
         """
         return self._builders[kind]
 
-    def register(self, kind: str, name: str) -> Callable[[Callable], Callable]:
+    def register(self, kind: str, name: str, schema: type | None = None) -> Callable[[Callable], Callable]:
         """Decorator: register the decorated function as the builder of ``[kind] type = name``.
 
         Parameters
@@ -67,6 +70,10 @@ class Registry:
             The kind of table it builds.
         name : str
             The ``type`` value that selects it.
+        schema : type, optional
+            The table's declaration (a `adaptfuzz.config.schema.Table` subclass): `build` checks
+            the table against it before the builder runs; the JSON Schema, the reference and the
+            app's controls are derived from it.
 
         Returns
         -------
@@ -84,8 +91,42 @@ class Registry:
             if name in builders:
                 raise ValueError(f"{kind} type {name!r} is registered twice ({builders[name].__module__} and {fn.__module__})")
             builders[name] = fn
+            if schema is not None:
+                self._schemas[kind][name] = schema
             return fn
         return add
+
+    def schema(self, kind: str, name: str) -> type | None:
+        """The declaration of ``[kind] type = name`` (None when the builder has none).
+
+        Parameters
+        ----------
+        kind : str
+            The kind of table.
+        name : str
+            The type name.
+
+        Returns
+        -------
+        type or None
+            The `adaptfuzz.config.schema.Table` subclass registered with the builder.
+        """
+        return self._schemas[kind].get(name)
+
+    def default_type(self, kind: str) -> str | None:
+        """The type of a ``kind`` table that has no ``type`` key ("stribeck" for a friction), or None.
+
+        Parameters
+        ----------
+        kind : str
+            The kind of table.
+
+        Returns
+        -------
+        str or None
+            The default type, None when ``type`` is required.
+        """
+        return self._defaults.get(kind)
 
     def type_of(self, kind: str, table: dict, path: str, ctx: Context, default: str | None = None) -> str:
         """The table's ``type`` (or ``default``), checked against the registered types.
@@ -152,10 +193,17 @@ class Registry:
         ConfigError
             When the type is missing or unknown, or the builder refuses the table.
         """
-        return self._builders[kind][self.type_of(kind, table, path, ctx, default)](table, path, ctx, *args)
+        t = self.type_of(kind, table, path, ctx, default if default is not None else self.default_type(kind))
+        declared = self._schemas[kind].get(t)
+        if declared is not None:
+            check(table, declared, path, ctx, typed=True, values=False)
+        built = self._builders[kind][t](table, path, ctx, *args)
+        if declared is not None:
+            check(table, declared, path, ctx, typed=True)
+        return built
 
 
-REGISTRY = Registry()
+REGISTRY = Registry(default_types={"friction": "stribeck"})
 register = REGISTRY.register
 PLANTS = REGISTRY["plant"]
 FRICTIONS = REGISTRY["friction"]

@@ -3,9 +3,12 @@
 
 from __future__ import annotations
 
+from typing import Annotated
+
 from .. import _core
 from .registry import REGISTRY, register
-from .tables import Context, call_core, check_keys, construct
+from .schema import Table, key, nested
+from .tables import Context, call_core, construct
 from .values import number
 
 __all__ = ["signal"]
@@ -36,25 +39,52 @@ def signal(tbl: dict, path: str, ctx: Context):
     return REGISTRY.build("signal", tbl, path, ctx)
 
 
-@register("signal", "sine")
+class SineTable(Table):
+    """offset + amplitude sin(omega t + phase), in the units of the signal."""
+
+    amplitude: Annotated[float, key("amplitude")]
+    omega: Annotated[float, key("angular frequency", unit="rad/s")] = 1.0
+    phase: Annotated[float, key("phase", unit="rad")] = 0.0
+    offset: Annotated[float, key("offset")] = 0.0
+
+
+class StepTable(Table):
+    """before until ``time``, then after."""
+
+    time: Annotated[float, key("the time of the step", unit="s")]
+    after: Annotated[float, key("the value from the step on")]
+    before: Annotated[float, key("the value before the step")] = 0.0
+
+
+class ConstantTable(Table):
+    """A constant value."""
+
+    value: Annotated[float, key("the value")] = 0.0
+
+
+class SumTable(Table):
+    """The sum of the signals of its parts."""
+
+    parts: Annotated[list[Annotated[dict, nested("signal", "a part")]], key("the signals summed ([[...parts]] tables)")] = []
+
+
+@register("signal", "sine", SineTable)
 def sine(tbl: dict, path: str, ctx: Context):
     return construct(_core.Signal.sine, tbl, path, ctx)
 
 
-@register("signal", "step")
+@register("signal", "step", StepTable)
 def step(tbl: dict, path: str, ctx: Context):
     return construct(_core.Signal.step, tbl, path, ctx)
 
 
-@register("signal", "constant")
+@register("signal", "constant", ConstantTable)
 def constant(tbl: dict, path: str, ctx: Context):
-    check_keys(tbl, ["type", "value"], path, ctx)
     return call_core(_core.Signal.constant, {"value": number(f"{path}.value", tbl.get("value", 0.0), ctx)}, path, ctx)
 
 
-@register("signal", "sum")
+@register("signal", "sum", SumTable)
 def sum_(tbl: dict, path: str, ctx: Context):
-    check_keys(tbl, ["type", "parts"], path, ctx)
     parts = tbl.get("parts", [])
     if not isinstance(parts, list) or not all(isinstance(p, dict) for p in parts):
         raise ctx.error(f"{path}.parts", "must be an array of tables ([[...parts]])")

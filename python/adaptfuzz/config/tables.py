@@ -3,7 +3,6 @@ core constructor it maps onto, with every error turned into a ConfigError naming
 
 from __future__ import annotations
 
-import difflib
 import inspect
 from dataclasses import dataclass
 from functools import lru_cache
@@ -13,6 +12,7 @@ from numpy.linalg import LinAlgError
 
 from ..design import DesignError
 from ..errors import ConfigError, ParameterError
+from .schema import check_keys
 from .values import coerce
 
 __all__ = ["Context", "table", "check_keys", "construct", "call_core"]
@@ -80,33 +80,6 @@ def table(cfg: dict, key: str, ctx: Context, required: bool = False) -> dict:
     if not isinstance(v, dict):
         raise ctx.error(key, f"must be a table, got {v!r}")
     return v
-
-
-def check_keys(tbl: dict, allowed, path: str, ctx: Context) -> None:
-    """Refuse a key of ``tbl`` that is not in ``allowed``, suggesting the closest one.
-
-    Parameters
-    ----------
-    tbl : dict
-        The table.
-    allowed : iterable of str
-        The keys it may have.
-    path : str
-        Its dotted path, for messages.
-    ctx : Context
-        The file being read.
-
-    Raises
-    ------
-    ConfigError
-        At the first unknown key ("did you mean ...?" when one is close).
-    """
-    allowed = list(allowed)
-    for k in tbl:
-        if k not in allowed:
-            hint = difflib.get_close_matches(k, allowed, n=1)
-            extra = f"; did you mean {hint[0]!r}?" if hint else f"; expected one of {', '.join(sorted(allowed))}"
-            raise ctx.error(f"{path}.{k}", "unknown key" + extra)
 
 
 @lru_cache(maxsize=None)

@@ -44,6 +44,7 @@ from ..config import ConfigError, Experiment, packaged_experiments
 from ..config.experiment import CRITERIA, check_name
 from ..config.overrides import MISSING, get, parse_key
 from ..config.paths import folder
+from ..config.documents import DISTRIBUTIONS
 from ..config.values import as_number
 from ..errors import ParameterError
 from ..metrics import KEYS
@@ -51,18 +52,6 @@ from ..metrics import KEYS
 __all__ = ["DISTRIBUTIONS", "MonteCarlo", "Distribution", "Progress", "load", "packaged_studies", "read_document", "connect", "run",
            "read_rows", "summarize", "write_figures", "SEED_KEYS", "StudyInterrupted", "saved_runs", "summarize_db"]
 
-#: The distributions of ``[montecarlo.vary]``: name -> its parameters.
-DISTRIBUTIONS = {
-    "uniform": "[low, high]: uniform on [low, high)",
-    "loguniform": "[low, high]: log-uniform, 0 < low < high",
-    "normal": "[mean, std]",
-    "lognormal": "[mu, sigma]: exp of a normal (mu, sigma)",
-    "integers": "[low, high]: integers low <= k < high",
-    "choice": "[v1, v2, ...]: one of the values, equally likely",
-    "scale_uniform": "[low, high]: the base value times a uniform factor",
-    "scale_normal": "[mean, std]: the base value times a normal factor",
-    "scale_lognormal": "[mu, sigma]: the base value times a log-normal factor",
-}
 
 #: The keys that ``vary_noise_seed`` and ``vary_theta0_seed`` draw per run (integers in [0, 2^32)).
 SEED_KEYS = {"vary_noise_seed": "sensor.seed", "vary_theta0_seed": "controller.seed"}

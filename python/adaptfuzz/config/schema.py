@@ -1,0 +1,638 @@
+"""The declaration of every table of an experiment or study file, and what is derived from it.
+
+A table is declared once, as a `msgspec.Struct` subclass of `Table` whose fields are its keys::
+
+    class PendulumTable(Table):
+        mc: Annotated[float, key("cart mass", unit="kg", gt=0)] = 1.0
+
+Each key's type, unit, default, range and one-line description are written there. From that
+declaration this module derives
+
+- `check`: a table of a file checked against its declaration, every error a `ConfigError` naming
+  the file and the exact dotted key ("paper.toml: plant.mp: must be > 0, got -1"); the loader runs
+  it on every table of TOML files, ``--set`` overrides and dicts;
+- `json_schema`: the JSON Schema (draft 2020-12) of the experiment file or the study file
+  (``adaptfuzz config schema [--study]``);
+- `reference`: the Markdown reference of the files (docs/reference/*.md);
+- `rows`: the keys of a table with their facts, for the app's controls.
+
+A float key also takes a number expression in a string ("pi/6"); a key whose value is a table
+built by a registered kind (a plant, a friction model, a signal, ...) is declared with `nested`,
+and the kind's types are looked up in the registry (`adaptfuzz.config.registry`).
+"""
+
+from __future__ import annotations
+
+import difflib
+import functools
+import json
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import msgspec
+import msgspec.inspect as mi
+
+from .values import as_number
+
+if TYPE_CHECKING:
+    from .tables import Context
+
+__all__ = ["Table", "key", "nested", "check", "check_keys", "fields", "Field", "json_schema", "reference", "defaults",
+           "EXPRESSION_PATTERN"]
+
+#: A number expression as the files write it ("pi/6", "-2*pi", "1e-3", "inf").
+EXPRESSION_PATTERN = r"^[-+*/()., 0-9eEpinf]+$"
+
+
+class _TableMeta(type(msgspec.Struct)):
+    """Every declared table is keyword-only (a required key may follow an optional one) and
+    refuses unknown keys."""
+
+    def __new__(mcls, name, bases, ns, **kw):
+        kw.setdefault("kw_only", True)
+        kw.setdefault("forbid_unknown_fields", True)
+        return super().__new__(mcls, name, bases, ns, **kw)
+
+
+class Table(msgspec.Struct, metaclass=_TableMeta):
+    """Base of the declared tables: the fields are the keys, in the order the reference lists them."""
+
+
+def key(doc: str, *, unit: str = "", noun: str = "", **constraints) -> msgspec.Meta:
+    """The facts of one key, for ``Annotated[type, key(...)]``.
+
+    Parameters
+    ----------
+    doc : str
+        Its one-line description.
+    unit : str, default ""
+        Its SI unit ("kg", "rad/s"), "" for a pure number.
+    noun : str, default ""
+        What a value of a choice is ("t-norm"), for the message of an unknown one.
+    **constraints
+        ``gt``, ``ge``, ``lt``, ``le``, ``min_length``, ``max_length`` (msgspec's `Meta`).
+
+    Returns
+    -------
+    msgspec.Meta
+        The metadata.
+    """
+    unknown = set(constraints) - set(_BOUNDS) - {"min_length", "max_length"}
+    if unknown:
+        raise TypeError(f"unknown constraints {sorted(unknown)}")
+    extra = {k: v for k, v in (("unit", unit), ("noun", noun)) if v}
+    if constraints:
+        extra["range"] = dict(constraints)
+    return msgspec.Meta(description=doc, extra=extra or None)
+
+
+#: The bounds a key may declare on its numbers: name -> (operator, JSON Schema keyword).
+_BOUNDS = {"gt": (">", "exclusiveMinimum"), "ge": (">=", "minimum"), "lt": ("<", "exclusiveMaximum"), "le": ("<=", "maximum")}
+
+
+def nested(kind: str, doc: str) -> msgspec.Meta:
+    """The facts of a key whose value is a table of a registered kind (``Annotated[dict, nested(...)]``).
+
+    Parameters
+    ----------
+    kind : str
+        The registry's kind ("friction", "signal", "plant", ...): the table's ``type`` selects
+        the declaration.
+    doc : str
+        Its one-line description.
+
+    Returns
+    -------
+    msgspec.Meta
+        The metadata.
+    """
+    return msgspec.Meta(description=doc, extra={"kind": kind})
+
+
+@dataclass(frozen=True)
+class Field:
+    """One declared key: what the reference and the app show of it."""
+
+    name: str
+    type: Any
+    doc: str
+    unit: str
+    default: Any
+    required: bool
+    noun: str = ""
+    kind: str = ""
+    range: dict | None = None
+    raw: Any = None
+
+
+def _unwrap(t):
+    doc, extra = "", {}
+    while isinstance(t, mi.Metadata):
+        doc = (t.extra_json_schema or {}).get("description", doc)
+        extra = {**extra, **(t.extra or {})}
+        t = t.type
+    return t, doc, extra
+
+
+@functools.lru_cache(maxsize=None)
+def fields(schema: type) -> tuple[Field, ...]:
+    """The declared keys of a table.
+
+    Parameters
+    ----------
+    schema : type
+        A `Table` subclass.
+
+    Returns
+    -------
+    tuple of Field
+        Its keys in declaration order.
+    """
+    out = []
+    for f in mi.type_info(schema).fields:
+        t, doc, extra = _unwrap(f.type)
+        if f.default is not msgspec.NODEFAULT:
+            default = f.default
+        elif f.default_factory is not msgspec.NODEFAULT:
+            default = f.default_factory()
+        else:
+            default = None
+        out.append(Field(f.encode_name, t, doc, extra.get("unit", ""), default, f.required, extra.get("noun", ""),
+                         extra.get("kind", ""), extra.get("range"), f.type))
+    return tuple(out)
+
+
+def defaults(schema: type) -> dict[str, Any]:
+    """The declared defaults of a table's keys (keys without one, or whose default is "absent", left out).
+
+    Parameters
+    ----------
+    schema : type
+        A `Table` subclass.
+
+    Returns
+    -------
+    dict
+        Key -> default.
+    """
+    return {f.name: f.default for f in fields(schema) if not f.required and f.default is not None
+            and f.default != {} and not f.kind}
+
+
+# ---------------------------------------------------------------- checking a file's table
+
+def _q(v: Any) -> str:
+    return json.dumps(v) if isinstance(v, str) else repr(v)
+
+
+def _g(x: float) -> str:
+    return f"{x:g}"
+
+
+def check_keys(tbl: dict, allowed, path: str, ctx: "Context") -> None:
+    """Refuse a key of ``tbl`` that is not in ``allowed``, suggesting the closest one.
+
+    Parameters
+    ----------
+    tbl : dict
+        The table.
+    allowed : iterable of str
+        The keys it may have.
+    path : str
+        Its dotted path, for messages.
+    ctx : Context
+        The file being read.
+
+    Raises
+    ------
+    ConfigError
+        At the first unknown key ("did you mean ...?" when one is close).
+    """
+    allowed = list(allowed)
+    for k in tbl:
+        if k not in allowed:
+            hint = difflib.get_close_matches(k, allowed, n=1)
+            extra = f"; did you mean {hint[0]!r}?" if hint else f"; expected one of {', '.join(sorted(allowed))}"
+            raise ctx.error(f"{path}.{k}" if path else k, "unknown key" + extra)
+
+
+def check(tbl: Any, schema: type, path: str, ctx: "Context", *, typed: bool = False, skip=(), values: bool = True) -> None:
+    """Check a table of a file against its declaration.
+
+    Parameters
+    ----------
+    tbl : object
+        The value read at ``path`` (a table when it is valid).
+    schema : type
+        The `Table` subclass that declares it.
+    path : str
+        Its dotted path ("plant", "controller.fuzzy"; "" for the document).
+    ctx : Context
+        The file being read.
+    typed : bool, default False
+        Whether the table has a ``type`` key (the registry's tables): it is allowed besides the
+        declared keys.
+    skip : iterable of str, default ()
+        Keys checked elsewhere (allowed, not checked here).
+    values : bool, default True
+        Check every value; False checks the keys, the required keys and the choices that have a
+        noun ("t-norm") only: the loader runs that before a builder (whose messages give the
+        context a value is wrong in, "must have 2 values (one per tracked state)") and the
+        whole check after it.
+
+    Raises
+    ------
+    ConfigError
+        At the first unknown key, missing required key, or value of the wrong type or out of its
+        range, naming the dotted key.
+    """
+    if not isinstance(tbl, dict):
+        raise ctx.error(path, f"must be a table, got {tbl!r}")
+    fs = fields(schema)
+    check_keys({k: v for k, v in tbl.items() if not (typed and k == "type")}, [*(f.name for f in fs), *skip], path, ctx)
+    for f in fs:
+        k = f"{path}.{f.name}" if path else f.name
+        if f.name in skip:
+            continue
+        if f.name not in tbl:
+            if f.required:
+                raise ctx.error(k, "missing")
+            continue
+        if values or f.noun:
+            _value(tbl[f.name], f.raw, k, ctx, f)
+
+
+def _kind(v: Any, kind: str, key: str, ctx: "Context") -> None:
+    from .registry import REGISTRY
+
+    if not isinstance(v, dict):
+        raise ctx.error(key, f"must be a table, got {v!r}")
+    if not v:
+        return
+    t = REGISTRY.type_of(kind, v, key, ctx, REGISTRY.default_type(kind))
+    s = REGISTRY.schema(kind, t)
+    if s is not None:
+        check(v, s, key, ctx, typed=True)
+
+
+_OK = {"gt": lambda x, b: x > b, "ge": lambda x, b: x >= b, "lt": lambda x, b: x < b, "le": lambda x, b: x <= b}
+
+
+def _range(x: float, rng: dict, key: str, ctx: "Context", integer: bool = False) -> None:
+    show = str(int(x)) if integer else _g(x)
+    for name, (op, _) in _BOUNDS.items():
+        if name in rng and not _OK[name](x, rng[name]):
+            raise ctx.error(key, f"must be {op} {_g(rng[name])}, got {show}")
+
+
+def _describe(t) -> str:
+    t, _, extra = _unwrap(t)
+    if isinstance(t, mi.FloatType):
+        return "a number"
+    if isinstance(t, mi.IntType):
+        return "an integer"
+    if isinstance(t, mi.BoolType):
+        return "true or false"
+    if isinstance(t, mi.StrType):
+        return "a string"
+    if isinstance(t, mi.LiteralType):
+        return " or ".join(_q(x) for x in t.values)
+    if isinstance(t, mi.ListType):
+        return f"a list of {_plural(t.item_type)}"
+    if isinstance(t, (mi.DictType, mi.StructType)):
+        return "a table"
+    return "a value"
+
+
+def _plural(t) -> str:
+    d = _describe(t)
+    return {"a number": "numbers", "an integer": "integers", "a string": "strings", "a table": "tables"}.get(d, "values")
+
+
+def _shape(v: Any, t) -> bool:
+    """Whether ``v`` is of the kind of value ``t`` declares (the branch of a union to report)."""
+    t, _, extra = _unwrap(t)
+    if extra.get("kind") or isinstance(t, (mi.DictType, mi.StructType)):
+        return isinstance(v, dict)
+    if isinstance(t, mi.ListType):
+        return isinstance(v, list)
+    if isinstance(t, mi.BoolType):
+        return isinstance(v, bool)
+    if isinstance(t, (mi.StrType, mi.LiteralType)):
+        return isinstance(v, str) and (not isinstance(t, mi.LiteralType) or as_number(v) is None)
+    if isinstance(t, mi.FloatType):
+        return not isinstance(v, bool) and (isinstance(v, (int, float)) or (isinstance(v, str) and as_number(v) is not None))
+    if isinstance(t, mi.IntType):
+        return isinstance(v, (int, float)) and not isinstance(v, bool)
+    return True
+
+
+def _value(v: Any, t, key: str, ctx: "Context", f: Field | None = None, rng: dict | None = None) -> None:
+    t, _, extra = _unwrap(t)
+    rng = {**(rng or {}), **extra.get("range", {})}
+    noun = (f.noun if f else "") or extra.get("noun", "")
+    if extra.get("kind"):
+        _kind(v, extra["kind"], key, ctx)
+    elif isinstance(t, mi.AnyType):
+        return
+    elif isinstance(t, mi.UnionType):
+        branches = [b for b in t.types if not isinstance(b, mi.NoneType)]
+        for b in branches:
+            if _shape(v, b):
+                _value(v, b, key, ctx, f, rng)
+                return
+        raise ctx.error(key, f"must be {' or '.join(_describe(b) for b in branches)}, got {v!r}")
+    elif isinstance(t, mi.FloatType):
+        if isinstance(v, bool):
+            raise ctx.error(key, f"expected a number, got {v!r} (true and false are not numbers)")
+        x = as_number(v)
+        if x is None:
+            raise ctx.error(key, f"expected a number, got {v!r}")
+        if not math.isnan(x):
+            _range(x, rng, key, ctx)
+    elif isinstance(t, mi.IntType):
+        if not isinstance(v, int) or isinstance(v, bool):
+            raise ctx.error(key, f"must be an integer, got {v!r}")
+        _range(v, rng, key, ctx, integer=True)
+    elif isinstance(t, mi.BoolType):
+        if not isinstance(v, bool):
+            raise ctx.error(key, f"must be true or false, got {v!r}")
+    elif isinstance(t, mi.StrType):
+        if not isinstance(v, str):
+            raise ctx.error(key, f"must be a string, got {v!r}")
+        if rng.get("min_length") and len(v) < rng["min_length"]:
+            raise ctx.error(key, f"must be a non-empty string, got {v!r}")
+    elif isinstance(t, mi.LiteralType):
+        if v not in t.values or not isinstance(v, str):
+            if noun:
+                raise ctx.error(key, f"unknown {noun} {_q(v)}; expected one of {', '.join(map(str, t.values))}")
+            raise ctx.error(key, f"must be {' or '.join(_q(x) for x in t.values)}, got {_q(v)}")
+    elif isinstance(t, mi.ListType):
+        if not isinstance(v, list):
+            raise ctx.error(key, f"expected {_describe(t)}, got {v!r}")
+        lo, hi = rng.pop("min_length", None), rng.pop("max_length", None)
+        if lo is not None and lo == hi and len(v) != lo:
+            raise ctx.error(key, f"expected {lo} values, got {len(v)}")
+        if lo is not None and len(v) < lo:
+            raise ctx.error(key, f"must have at least {lo} values, got {len(v)}")
+        if hi is not None and len(v) > hi:
+            raise ctx.error(key, f"must have at most {hi} values, got {len(v)}")
+        for i, x in enumerate(v):
+            _value(x, t.item_type, f"{key}[{i}]", ctx, None, rng)
+    elif isinstance(t, mi.StructType):
+        check(v, t.cls, key, ctx)
+    elif isinstance(t, mi.DictType):
+        if not isinstance(v, dict):
+            raise ctx.error(key, f"must be a table, got {v!r}")
+        for k, x in v.items():
+            _value(x, t.value_type, f"{key}.{json.dumps(k) if '.' in k else k}", ctx)
+
+
+# ---------------------------------------------------------------- JSON Schema
+
+def _js_type(t, defs: dict, rng: dict | None = None) -> dict:
+    t, doc, extra = _unwrap(t)
+    rng = {**(rng or {}), **extra.get("range", {})}
+    out: dict
+    if extra.get("kind"):
+        _kind_def(extra["kind"], defs)
+        out = {"$ref": f"#/$defs/{extra['kind']}"}
+    elif isinstance(t, mi.UnionType):
+        branches = [_js_type(b, defs, rng) for b in t.types if not isinstance(b, mi.NoneType)]
+        out = branches[0] if len(branches) == 1 else {"anyOf": branches}
+    elif isinstance(t, (mi.FloatType, mi.IntType)):
+        num = {"type": "number" if isinstance(t, mi.FloatType) else "integer"}
+        for name, (_, js) in _BOUNDS.items():
+            if name in rng:
+                num[js] = rng[name]
+        out = {"anyOf": [num, {"type": "string", "pattern": EXPRESSION_PATTERN}]} if isinstance(t, mi.FloatType) else num
+    elif isinstance(t, mi.BoolType):
+        out = {"type": "boolean"}
+    elif isinstance(t, mi.StrType):
+        out = {"type": "string", **({"minLength": rng["min_length"]} if rng.get("min_length") else {})}
+    elif isinstance(t, mi.LiteralType):
+        out = {"enum": list(t.values)}
+    elif isinstance(t, mi.ListType):
+        lo, hi = rng.pop("min_length", None), rng.pop("max_length", None)
+        out = {"type": "array", "items": _js_type(t.item_type, defs, rng)}
+        if lo is not None:
+            out["minItems"] = lo
+        if hi is not None:
+            out["maxItems"] = hi
+    elif isinstance(t, mi.StructType):
+        out = {"$ref": f"#/$defs/{_struct_def(t.cls, defs)}"}
+    elif isinstance(t, mi.DictType):
+        out = {"type": "object"}
+        if not isinstance(_unwrap(t.value_type)[0], mi.AnyType):
+            out["additionalProperties"] = _js_type(t.value_type, defs)
+    else:
+        out = {}
+    return out
+
+
+def _object(schema: type, defs: dict, type_name: str | None = None) -> dict:
+    props: dict = {}
+    if type_name is not None:
+        props["type"] = {"const": type_name, "description": "selects this table's declaration"}
+    required = []
+    for f in fields(schema):
+        p = dict(_js_type(f.raw, defs))
+        desc = f.doc + (f" ({f.unit})" if f.unit else "")
+        if "$ref" in p:
+            p = {"allOf": [p]}
+        p["description"] = desc
+        if f.default is not None and not f.required and f.default != {} and f.default != []:
+            p["default"] = f.default
+        props[f.name] = p
+        if f.required:
+            required.append(f.name)
+    out = {"type": "object", "properties": props, "additionalProperties": False}
+    if required:
+        out["required"] = required
+    if schema.__doc__:
+        out["description"] = " ".join(schema.__doc__.split())
+    return out
+
+
+def _struct_def(schema: type, defs: dict) -> str:
+    name = schema.__name__
+    if name not in defs:
+        defs[name] = {}
+        defs[name] = _object(schema, defs)
+    return name
+
+
+def _kind_def(kind: str, defs: dict) -> None:
+    from .registry import REGISTRY
+
+    if kind in defs:
+        return
+    defs[kind] = {}
+    default = REGISTRY.default_type(kind)
+    names = sorted(REGISTRY[kind])
+    branches = []
+    for name in names:
+        s = REGISTRY.schema(kind, name)
+        ref = f"{kind}.{name}"
+        defs[ref] = _object(s, defs, name) if s is not None else {"type": "object"}
+        cond: dict = {"properties": {"type": {"const": name}}}
+        if name != default:
+            cond["required"] = ["type"]
+        branches.append({"if": cond, "then": {"$ref": f"#/$defs/{ref}"}})
+    defs[kind] = {"type": "object", "description": f"a {kind} table: its type selects the keys",
+                  "properties": {"type": {"enum": names}}, "allOf": branches,
+                  **({} if default else {"required": ["type"]})}
+
+
+def json_schema(study: bool = False) -> dict:
+    """The JSON Schema (draft 2020-12) of the experiment file, or of the study file.
+
+    Parameters
+    ----------
+    study : bool, default False
+        The study file's (``[montecarlo]``, ``[tune]``, ``[sweep]``, ``[compare]``) instead of
+        the experiment file's.
+
+    Returns
+    -------
+    dict
+        The schema, ready for ``json.dumps``.
+    """
+    from .documents import EXPERIMENT_FILE, STUDY_FILE
+
+    defs: dict = {}
+    doc = STUDY_FILE if study else EXPERIMENT_FILE
+    root = _object(doc, defs)
+    title = "adaptfuzz study file" if study else "adaptfuzz experiment file"
+    return {"$schema": "https://json-schema.org/draft/2020-12/schema", "$id": f"https://adaptfuzz/{'study' if study else 'experiment'}.schema.json",
+            "title": title, **root, "$defs": dict(sorted(defs.items()))}
+
+
+# ---------------------------------------------------------------- the Markdown reference
+
+def _md_type(t) -> str:
+    t, _, extra = _unwrap(t)
+    if extra.get("kind"):
+        return f"{extra['kind']} table"
+    if isinstance(t, mi.UnionType):
+        return " or ".join(_md_type(b) for b in t.types if not isinstance(b, mi.NoneType))
+    if isinstance(t, mi.FloatType):
+        return "number"
+    if isinstance(t, mi.IntType):
+        return "integer"
+    if isinstance(t, mi.BoolType):
+        return "boolean"
+    if isinstance(t, mi.StrType):
+        return "string"
+    if isinstance(t, mi.LiteralType):
+        return " \\| ".join(f'`"{x}"`' for x in t.values)
+    if isinstance(t, mi.ListType):
+        n = f"{t.min_length} " if t.min_length is not None and t.min_length == t.max_length else ""
+        return f"list of {n}{_md_type(t.item_type)}"
+    if isinstance(t, mi.StructType):
+        return "table"
+    if isinstance(t, mi.DictType):
+        return "table"
+    return "any"
+
+
+def _md_range(f: Field) -> str:
+    rng = f.range or {}
+    parts = [f"{op} {_g(rng[n])}" for n, (op, _) in _BOUNDS.items() if n in rng]
+    if "min_length" in rng and rng.get("min_length") == rng.get("max_length"):
+        parts.append(f"{rng['min_length']} values")
+    else:
+        parts += [f"{w} {rng[n]} values" for n, w in (("min_length", "at least"), ("max_length", "at most")) if n in rng]
+    if isinstance(f.type, mi.UnionType) or isinstance(f.type, mi.StrType):
+        parts = [("non-empty" if p == "at least 1 values" and not isinstance(f.type, mi.ListType) else p) for p in parts]
+    return ", ".join(parts)
+
+
+def _md_default(f: Field) -> str:
+    if f.required:
+        return "required"
+    if f.default is None or f.default == {} or f.kind:
+        return "—"
+    d = f.default
+    if isinstance(d, bool):
+        return f"`{str(d).lower()}`"
+    if isinstance(d, float) and math.isinf(d):
+        return '`"inf"`'
+    return f"`{json.dumps(d)}`"
+
+
+def _md_table(schema: type, path: str, typed: str | None = None) -> list[str]:
+    lines = []
+    doc = " ".join((schema.__doc__ or "").split())
+    lines.append(f"### `[{path}]`" + (f" type = \"{typed}\"" if typed else ""))
+    lines.append("")
+    if doc:
+        lines += [doc, ""]
+    lines += ["| key | type | unit | default | range | description |", "|---|---|---|---|---|---|"]
+    if typed:
+        lines.append(f"| `type` | string | | required | `\"{typed}\"` | selects this table |")
+    for f in fields(schema):
+        lines.append(f"| `{f.name}` | {_md_type(f.raw)} | {f.unit} | {_md_default(f)} | {_md_range(f)} | {f.doc} |")
+    lines.append("")
+    return lines
+
+
+def _walk(schema: type, path: str, out: list[str], seen: set, typed: str | None = None) -> None:
+    """Sections for ``schema`` at ``path`` and, after it, for its sub-tables and kinds."""
+    from .registry import REGISTRY
+
+    out += _md_table(schema, path, typed)
+    for f in fields(schema):
+        t, _, extra = _unwrap(f.raw)
+        while isinstance(t, (mi.UnionType, mi.ListType)):
+            inner = [b for b in t.types if not isinstance(b, mi.NoneType)] if isinstance(t, mi.UnionType) else [t.item_type]
+            t, _, e2 = _unwrap(next((b for b in inner if isinstance(_unwrap(b)[0], (mi.StructType, mi.DictType, mi.ListType))), inner[0]))
+            extra = {**extra, **e2}
+        sub = f"{path}.{f.name}" if path else f.name
+        if extra.get("kind"):
+            kind = extra["kind"]
+            if kind in seen:
+                out += [f"`[{sub}]` is a {kind} table: see the {kind} tables above.", ""]
+                continue
+            seen.add(kind)
+            out += [f"## {kind.capitalize()} tables (`[{sub}]`)", "",
+                    f"`type` selects one of: {', '.join(f'`{n}`' for n in sorted(REGISTRY[kind]))}"
+                    + (f" (default `{REGISTRY.default_type(kind)}`)." if REGISTRY.default_type(kind) else "."), ""]
+            for name in sorted(REGISTRY[kind]):
+                s = REGISTRY.schema(kind, name)
+                if s is not None:
+                    _walk(s, sub, out, seen, typed=name)
+        elif isinstance(t, mi.StructType) and t.cls is not schema:
+            _walk(t.cls, sub, out, seen)
+
+
+def reference(study: bool = False) -> str:
+    """The Markdown reference of the experiment file (or of the study file), every key with its
+    type, unit, default, range and description.
+
+    Parameters
+    ----------
+    study : bool, default False
+        The study file's instead of the experiment file's.
+
+    Returns
+    -------
+    str
+        The page (docs/reference/experiment-file.md, docs/reference/study-file.md).
+    """
+    from .documents import EXPERIMENT_FILE, STUDY_FILE
+
+    title = "Study file reference" if study else "Experiment file reference"
+    cmd = "adaptfuzz config reference" + (" --study" if study else "")
+    out = [f"# {title}", "",
+           f"<!-- generated from the declaration of the tables (adaptfuzz.config.schema): `{cmd}` -->", "",
+           "Numbers may be written as expressions in a string (`\"pi/6\"`, `\"2*pi\"`). Ranges are checked on "
+           "loading; the error names the file and the dotted key. `adaptfuzz config schema"
+           + (" --study" if study else "") + "` prints the same declaration as a JSON Schema (see "
+           "[editor support](editor.md)).", ""]
+    seen: set = set()
+    _walk(STUDY_FILE if study else EXPERIMENT_FILE, "", out, seen)
+    out[len(out):] = []
+    text = "\n".join(out).replace("### `[]`", "## The file (top level)")
+    return text.rstrip("\n") + "\n"
