@@ -26,6 +26,10 @@ nav:
   - Tuning: tuning.md
   - Live app: app.md
   - Errors and limits: errors-and-limits.md
+  - File reference:
+      - Experiment file: reference/experiment-file.md
+      - Study file: reference/study-file.md
+      - Editor support: reference/editor.md
   - Architecture: architecture.md
   - API reference:
       - adaptfuzz: reference/adaptfuzz.md

@@ -1,4 +1,4 @@
-"""``adaptfuzz config show | list | check``: experiment files."""
+"""``adaptfuzz config show | list | check | schema | reference``: experiment and study files."""
 
 from __future__ import annotations
 
@@ -45,6 +45,22 @@ def cmd_check(args) -> int:
     return 0
 
 
+def cmd_schema(args) -> int:
+    import json
+
+    from ..config.schema import json_schema
+
+    sys.stdout.write(json.dumps(json_schema(study=args.study), indent=2) + "\n")
+    return 0
+
+
+def cmd_reference(args) -> int:
+    from ..config.schema import reference
+
+    sys.stdout.write(reference(study=args.study))
+    return 0
+
+
 def add_parser(sub) -> None:
     c = sub.add_parser("config", help="show, list or check experiment files", description="Experiment files.")
     csub = c.add_subparsers(dest="config_command", required=True, metavar="ACTION")
@@ -57,3 +73,11 @@ def add_parser(sub) -> None:
     cc.add_argument("experiment")
     add_set(cc)
     cc.set_defaults(func=cmd_check)
+    cj = csub.add_parser("schema", help="print the JSON Schema of the experiment file (or of the study file)",
+                         description="Print the JSON Schema (draft 2020-12) of the experiment file, for editors and checkers.")
+    cj.add_argument("--study", action="store_true", help="the study file's schema")
+    cj.set_defaults(func=cmd_schema)
+    cr = csub.add_parser("reference", help="print the Markdown reference of the experiment file (or of the study file)",
+                         description="Print the reference of every key: type, unit, default, range, description.")
+    cr.add_argument("--study", action="store_true", help="the study file's reference")
+    cr.set_defaults(func=cmd_reference)

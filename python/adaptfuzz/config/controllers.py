@@ -25,7 +25,7 @@ from msgspec import field as msgspec_field
 
 from .. import _core, design
 from ..design import linearise, lqr
-from ..errors import ParameterError
+from ..errors import ConfigError, ParameterError
 from .estimators import estimator
 from .modifications import modification
 from .plants import PlantBuild
@@ -246,6 +246,8 @@ def design_table(tbl: dict, path: str, ctx: Context, n: int) -> design.ErrorDyna
             return design.error_dynamics(n, lqr_q=lq, lqr_r=number(f"{path}.lqr_r", tbl.get("lqr_r", 1.0), ctx), q=q)
     except design.DesignError as exc:
         raise ctx.error(f"{path}.{exc.field}", exc.reason) from None
+    except ConfigError:
+        raise
     except (np.linalg.LinAlgError, ValueError) as exc:
         raise ctx.error(path, f"no design from these values: {' '.join(str(exc).split())}") from None
     raise ctx.error(f"{path}.method", f"unknown method {method!r}; expected 'poles' or 'lqr'")

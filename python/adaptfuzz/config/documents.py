@@ -75,7 +75,7 @@ class ActuatorTable(Table):
 
     saturation: Annotated[float, key("bound on |u|, in the input's unit", gt=0)] = float("inf")
     rate_limit: Annotated[float, key("bound on |u'|, input units per second", gt=0)] = float("inf")
-    delay: Annotated[int, key("transport delay, in control periods", ge=0)] = 0
+    delay: Annotated[int, key("transport delay, in control periods", ge=0, lt=2 ** 64)] = 0
 
 
 _CRITERION = {"max_rms_e1_steady": "rms of e1 in the steady window", "max_abs_e1_steady": "max |e1| in the steady window",

@@ -384,7 +384,8 @@ class Experiment:
         cb = REGISTRY.build("controller", ct, "controller", ctx, pb)
 
         st = dict(table(cfg, "simulation", ctx))
-        check(st, SimulationTable, "simulation", ctx, values=False)
+        # the core's type errors of Settings name no argument: the kinds of value are checked first
+        check(st, SimulationTable, "simulation", ctx, values="types")
         max_log_bytes = st.pop("max_log_bytes", None)
         for k in ("substeps", "theta_every", "log_every"):
             if k in st and (not isinstance(st[k], int) or isinstance(st[k], bool)):
@@ -415,8 +416,9 @@ class Experiment:
                 and isinstance(mod.get("tau_f"), (int, float)) and mod["tau_f"] > 0:
             raise ctx.error("controller.modification.tau_f", f"the filtered dead zone (tau_f = {mod['tau_f']:g} > 0) is sampled-data only; "
                             "use simulation.mode = \"sampled\" or tau_f = 0 in the continuous mode")
-        check(table(cfg, "sensor", ctx), SensorTable, "sensor", ctx, values=False)
-        check(table(cfg, "actuator", ctx), ActuatorTable, "actuator", ctx, values=False)
+        # the core's type errors of Sensor and Actuator name no argument: the kinds of value are checked first
+        check(table(cfg, "sensor", ctx), SensorTable, "sensor", ctx, values="types", skip=("measured",))
+        check(table(cfg, "actuator", ctx), ActuatorTable, "actuator", ctx, values="types")
         sensor = construct(_core.Sensor, table(cfg, "sensor", ctx), "sensor", ctx, skip=("measured",))
         measured = check_measurement(cfg, cb.controller, pb.tracked, pb.plant.dim, settings.ts, st.get("mode") == "continuous", ctx)
         actuator = construct(_core.Actuator, table(cfg, "actuator", ctx), "actuator", ctx)

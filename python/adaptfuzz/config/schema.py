@@ -27,6 +27,7 @@ import difflib
 import functools
 import json
 import math
+import typing
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -135,6 +136,22 @@ def _unwrap(t):
     return t, doc, extra
 
 
+#: The values of each choice in the order its declaration writes them (msgspec sorts them).
+_ORDER: dict[frozenset, tuple] = {}
+
+
+def _note_literals(tp) -> None:
+    if typing.get_origin(tp) is typing.Literal:
+        _ORDER[frozenset(typing.get_args(tp))] = typing.get_args(tp)
+    for a in typing.get_args(tp):
+        if not isinstance(a, (str, int, float, msgspec.Meta)) and a is not None:
+            _note_literals(a)
+
+
+def _choices(t) -> tuple:
+    return _ORDER.get(frozenset(t.values), t.values)
+
+
 @functools.lru_cache(maxsize=None)
 def fields(schema: type) -> tuple[Field, ...]:
     """The declared keys of a table.
@@ -150,6 +167,8 @@ def fields(schema: type) -> tuple[Field, ...]:
         Its keys in declaration order.
     """
     out = []
+    for hint in typing.get_type_hints(schema, include_extras=True).values():
+        _note_literals(hint)
     for f in mi.type_info(schema).fields:
         t, doc, extra = _unwrap(f.type)
         if f.default is not msgspec.NODEFAULT:
@@ -217,7 +236,7 @@ def check_keys(tbl: dict, allowed, path: str, ctx: "Context") -> None:
             raise ctx.error(f"{path}.{k}" if path else k, "unknown key" + extra)
 
 
-def check(tbl: Any, schema: type, path: str, ctx: "Context", *, typed: bool = False, skip=(), values: bool = True) -> None:
+def check(tbl: Any, schema: type, path: str, ctx: "Context", *, typed: bool = False, skip=(), values: bool | str = True) -> None:
     """Check a table of a file against its declaration.
 
     Parameters
@@ -235,11 +254,13 @@ def check(tbl: Any, schema: type, path: str, ctx: "Context", *, typed: bool = Fa
         declared keys.
     skip : iterable of str, default ()
         Keys checked elsewhere (allowed, not checked here).
-    values : bool, default True
+    values : bool or "types", default True
         Check every value; False checks the keys, the required keys and the choices that have a
         noun ("t-norm") only: the loader runs that before a builder (whose messages give the
         context a value is wrong in, "must have 2 values (one per tracked state)") and the
-        whole check after it.
+        whole check after it; "types" checks the kinds of value and the ranges of integers (a
+        negative integer is a conversion error to the core, which names no argument) but not
+        the ranges of numbers.
 
     Raises
     ------
@@ -260,7 +281,9 @@ def check(tbl: Any, schema: type, path: str, ctx: "Context", *, typed: bool = Fa
                 raise ctx.error(k, "missing")
             continue
         if values or f.noun:
-            _value(tbl[f.name], f.raw, k, ctx, f)
+            _value(tbl[f.name], f.raw, k, ctx, f, ranges=values is True or bool(f.noun))
+        elif isinstance(f.type, mi.StructType) and isinstance(tbl[f.name], dict):
+            check(tbl[f.name], f.type.cls, k, ctx, values=values)
 
 
 def _kind(v: Any, kind: str, key: str, ctx: "Context") -> None:
@@ -281,23 +304,25 @@ _OK = {"gt": lambda x, b: x > b, "ge": lambda x, b: x >= b, "lt": lambda x, b: x
 
 def _range(x: float, rng: dict, key: str, ctx: "Context", integer: bool = False) -> None:
     show = str(int(x)) if integer else _g(x)
+    if integer and rng.get("ge") == 0 and rng.get("lt") == 2 ** 64 and not 0 <= x < 2 ** 64:
+        # a seed or a count the core holds in 64 bits
+        raise ctx.error(key, f"must be a non-negative integer below 2^64, got {show}")
     for name, (op, _) in _BOUNDS.items():
         if name in rng and not _OK[name](x, rng[name]):
             raise ctx.error(key, f"must be {op} {_g(rng[name])}, got {show}")
 
 
+#: How messages and the reference name a scalar type: (in a message, in the reference).
+_SCALARS = {mi.FloatType: ("a number", "number"), mi.IntType: ("an integer", "integer"),
+            mi.BoolType: ("true or false", "boolean"), mi.StrType: ("a string", "string")}
+
+
 def _describe(t) -> str:
     t, _, extra = _unwrap(t)
-    if isinstance(t, mi.FloatType):
-        return "a number"
-    if isinstance(t, mi.IntType):
-        return "an integer"
-    if isinstance(t, mi.BoolType):
-        return "true or false"
-    if isinstance(t, mi.StrType):
-        return "a string"
+    if type(t) in _SCALARS:
+        return _SCALARS[type(t)][0]
     if isinstance(t, mi.LiteralType):
-        return " or ".join(_q(x) for x in t.values)
+        return " or ".join(_q(x) for x in _choices(t))
     if isinstance(t, mi.ListType):
         return f"a list of {_plural(t.item_type)}"
     if isinstance(t, (mi.DictType, mi.StructType)):
@@ -328,9 +353,11 @@ def _shape(v: Any, t) -> bool:
     return True
 
 
-def _value(v: Any, t, key: str, ctx: "Context", f: Field | None = None, rng: dict | None = None) -> None:
+def _value(v: Any, t, key: str, ctx: "Context", f: Field | None = None, rng: dict | None = None, ranges: bool = True) -> None:
     t, _, extra = _unwrap(t)
     rng = {**(rng or {}), **extra.get("range", {})}
+    if not ranges and not isinstance(t, mi.IntType):
+        rng = {}
     noun = (f.noun if f else "") or extra.get("noun", "")
     if extra.get("kind"):
         _kind(v, extra["kind"], key, ctx)
@@ -340,7 +367,7 @@ def _value(v: Any, t, key: str, ctx: "Context", f: Field | None = None, rng: dic
         branches = [b for b in t.types if not isinstance(b, mi.NoneType)]
         for b in branches:
             if _shape(v, b):
-                _value(v, b, key, ctx, f, rng)
+                _value(v, b, key, ctx, f, rng, ranges)
                 return
         raise ctx.error(key, f"must be {' or '.join(_describe(b) for b in branches)}, got {v!r}")
     elif isinstance(t, mi.FloatType):
@@ -366,8 +393,8 @@ def _value(v: Any, t, key: str, ctx: "Context", f: Field | None = None, rng: dic
     elif isinstance(t, mi.LiteralType):
         if v not in t.values or not isinstance(v, str):
             if noun:
-                raise ctx.error(key, f"unknown {noun} {_q(v)}; expected one of {', '.join(map(str, t.values))}")
-            raise ctx.error(key, f"must be {' or '.join(_q(x) for x in t.values)}, got {_q(v)}")
+                raise ctx.error(key, f"unknown {noun} {_q(v)}; expected one of {', '.join(map(str, _choices(t)))}")
+            raise ctx.error(key, f"must be {' or '.join(_q(x) for x in _choices(t))}, got {_q(v)}")
     elif isinstance(t, mi.ListType):
         if not isinstance(v, list):
             raise ctx.error(key, f"expected {_describe(t)}, got {v!r}")
@@ -379,7 +406,7 @@ def _value(v: Any, t, key: str, ctx: "Context", f: Field | None = None, rng: dic
         if hi is not None and len(v) > hi:
             raise ctx.error(key, f"must have at most {hi} values, got {len(v)}")
         for i, x in enumerate(v):
-            _value(x, t.item_type, f"{key}[{i}]", ctx, None, rng)
+            _value(x, t.item_type, f"{key}[{i}]", ctx, None, rng, ranges)
     elif isinstance(t, mi.StructType):
         check(v, t.cls, key, ctx)
     elif isinstance(t, mi.DictType):
@@ -412,7 +439,7 @@ def _js_type(t, defs: dict, rng: dict | None = None) -> dict:
     elif isinstance(t, mi.StrType):
         out = {"type": "string", **({"minLength": rng["min_length"]} if rng.get("min_length") else {})}
     elif isinstance(t, mi.LiteralType):
-        out = {"enum": list(t.values)}
+        out = {"enum": list(_choices(t))}
     elif isinstance(t, mi.ListType):
         lo, hi = rng.pop("min_length", None), rng.pop("max_length", None)
         out = {"type": "array", "items": _js_type(t.item_type, defs, rng)}
@@ -517,19 +544,13 @@ def _md_type(t) -> str:
         return f"{extra['kind']} table"
     if isinstance(t, mi.UnionType):
         return " or ".join(_md_type(b) for b in t.types if not isinstance(b, mi.NoneType))
-    if isinstance(t, mi.FloatType):
-        return "number"
-    if isinstance(t, mi.IntType):
-        return "integer"
-    if isinstance(t, mi.BoolType):
-        return "boolean"
-    if isinstance(t, mi.StrType):
-        return "string"
+    if type(t) in _SCALARS:
+        return _SCALARS[type(t)][1]
     if isinstance(t, mi.LiteralType):
-        return " \\| ".join(f'`"{x}"`' for x in t.values)
+        return " \\| ".join(f'`"{x}"`' for x in _choices(t))
     if isinstance(t, mi.ListType):
-        n = f"{t.min_length} " if t.min_length is not None and t.min_length == t.max_length else ""
-        return f"list of {n}{_md_type(t.item_type)}"
+        item = _md_type(t.item_type)
+        return f"list of ({item})" if " or " in item else f"list of {item}"
     if isinstance(t, mi.StructType):
         return "table"
     if isinstance(t, mi.DictType):
@@ -552,7 +573,7 @@ def _md_range(f: Field) -> str:
 def _md_default(f: Field) -> str:
     if f.required:
         return "required"
-    if f.default is None or f.default == {} or f.kind:
+    if f.default is None or f.default == {} or f.default == [] or f.kind:
         return "—"
     d = f.default
     if isinstance(d, bool):
@@ -562,10 +583,10 @@ def _md_default(f: Field) -> str:
     return f"`{json.dumps(d)}`"
 
 
-def _md_table(schema: type, path: str, typed: str | None = None) -> list[str]:
+def _md_table(schema: type, path: str, typed: str | None = None, kind: str = "") -> list[str]:
     lines = []
     doc = " ".join((schema.__doc__ or "").split())
-    lines.append(f"### `[{path}]`" + (f" type = \"{typed}\"" if typed else ""))
+    lines.append(f"### {kind.capitalize()} `type = \"{typed}\"`" if typed else f"### `[{path}]`")
     lines.append("")
     if doc:
         lines += [doc, ""]
@@ -578,11 +599,12 @@ def _md_table(schema: type, path: str, typed: str | None = None) -> list[str]:
     return lines
 
 
-def _walk(schema: type, path: str, out: list[str], seen: set, typed: str | None = None) -> None:
-    """Sections for ``schema`` at ``path`` and, after it, for its sub-tables and kinds."""
-    from .registry import REGISTRY
-
-    out += _md_table(schema, path, typed)
+def _walk(schema: type, path: str, out: list[str], seen: set, typed: str | None = None, kind: str = "",
+          pending: list | None = None) -> None:
+    """Sections for ``schema`` at ``path`` and, after it, for its sub-tables and kinds (each once);
+    the kinds met inside a kind's tables go to ``pending``, after that kind's section."""
+    seen.add(schema)
+    out += _md_table(schema, path, typed, kind)
     for f in fields(schema):
         t, _, extra = _unwrap(f.raw)
         while isinstance(t, (mi.UnionType, mi.ListType)):
@@ -591,20 +613,31 @@ def _walk(schema: type, path: str, out: list[str], seen: set, typed: str | None 
             extra = {**extra, **e2}
         sub = f"{path}.{f.name}" if path else f.name
         if extra.get("kind"):
-            kind = extra["kind"]
-            if kind in seen:
-                out += [f"`[{sub}]` is a {kind} table: see the {kind} tables above.", ""]
+            if extra["kind"] in seen:
                 continue
-            seen.add(kind)
-            out += [f"## {kind.capitalize()} tables (`[{sub}]`)", "",
-                    f"`type` selects one of: {', '.join(f'`{n}`' for n in sorted(REGISTRY[kind]))}"
-                    + (f" (default `{REGISTRY.default_type(kind)}`)." if REGISTRY.default_type(kind) else "."), ""]
-            for name in sorted(REGISTRY[kind]):
-                s = REGISTRY.schema(kind, name)
-                if s is not None:
-                    _walk(s, sub, out, seen, typed=name)
-        elif isinstance(t, mi.StructType) and t.cls is not schema:
-            _walk(t.cls, sub, out, seen)
+            seen.add(extra["kind"])
+            if pending is None:
+                _kind_section(extra["kind"], sub, out, seen)
+            else:
+                pending.append((extra["kind"], sub))
+        elif isinstance(t, mi.StructType) and t.cls not in seen:
+            _walk(t.cls, sub, out, seen, pending=pending)
+
+
+def _kind_section(kind: str, path: str, out: list[str], seen: set) -> None:
+    from .registry import REGISTRY
+
+    default = REGISTRY.default_type(kind)
+    out += [f"## {kind.capitalize()} tables", "",
+            f"A {kind} table (`[{path}]` and every other key that takes one): `type` selects one of "
+            f"{', '.join(f'`{n}`' for n in sorted(REGISTRY[kind]))}" + (f" (default `{default}`)." if default else "."), ""]
+    pending: list = []
+    for name in sorted(REGISTRY[kind]):
+        s = REGISTRY.schema(kind, name)
+        if s is not None:
+            _walk(s, path, out, seen, typed=name, kind=kind, pending=pending)
+    for k, sub in pending:
+        _kind_section(k, sub, out, seen)
 
 
 def reference(study: bool = False) -> str:
