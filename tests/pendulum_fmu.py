@@ -12,7 +12,7 @@ that fmpy ships. One binary offers both interfaces the description declares:
 
 The right-hand side is written in the core's order of operations (crates/core/src/plant/pendulum.rs
 and friction.rs), so that x' agrees with the native pendulum's to the last bit or so. The FMU is
-test data for the FMU plant (adaptfuzz.config.fmu); it is not shipped with the package.
+test data for the FMU plant (adaptfuzz.interop.fmu); it is not shipped with the package.
 """
 
 from __future__ import annotations

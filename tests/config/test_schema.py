@@ -19,7 +19,8 @@ jsonschema = pytest.importorskip("jsonschema")
 
 from adaptfuzz.config import REGISTRY, ConfigError, Experiment, packaged_experiments  # noqa: E402
 from adaptfuzz.config.documents import EXPERIMENT_FILE  # noqa: E402
-from adaptfuzz.config.schema import fields, json_schema, reference  # noqa: E402
+from adaptfuzz.config.documents import json_schema, reference  # noqa: E402
+from adaptfuzz.config.schema import fields  # noqa: E402
 from adaptfuzz.studies.montecarlo import packaged_studies  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]

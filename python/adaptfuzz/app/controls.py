@@ -3,12 +3,22 @@
 A control edits one dotted key of the experiment. Its text is read exactly as ``adaptfuzz run
 --set KEY=TEXT`` reads it (a TOML value; a bare word is a string), so a value means and fails the
 same way in the app and on the command line. An empty text leaves the experiment's own value.
+
+Which keys a table takes, and the entries of a choice, come from the tables' declaration
+(`adaptfuzz.config.schema`); this module adds only how the page presents a key (its label and a
+slider's range).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+
+import msgspec.inspect as mi
+
+from ..config.documents import SimulationTable
+from ..config.registry import REGISTRY
+from ..config.schema import Field, choices, fields
 
 __all__ = ["Control", "controls_for", "value_text", "lookup"]
 
@@ -28,8 +38,19 @@ SIGNAL_TEMPLATES: dict[str, str] = {
     "constant": '{type = "constant", value = 0.0}',
     "sine + step": '{type = "sum", parts = [{type = "sine", amplitude = 0.5, omega = 2.0}, {type = "step", time = 10.0, after = 0.5}]}',
 }
-TNORMS = ("product", "minimum", "einstein_product", "hamacher_product", "bounded_difference", "drastic_product",
-          "nilpotent_minimum")
+
+
+def _declared(table: dict, kind: str) -> dict[str, Field]:
+    """The declared keys of a table of a registered kind (by its ``type``), or {}."""
+    schema = REGISTRY.schema(kind, table.get("type", REGISTRY.default_type(kind))) if isinstance(table.get("type", ""), str) else None
+    return {f.name: f for f in fields(schema)} if schema is not None else {}
+
+
+def _sub(f: Field | None) -> dict[str, Field]:
+    """The declared keys of a sub-table key (``design``, ``fuzzy``)."""
+    if f is None or not isinstance(f.type, mi.StructType):
+        return {}
+    return {g.name: g for g in fields(f.type.cls)}
 
 
 @dataclass
@@ -165,6 +186,9 @@ def _inline(value) -> str:
     return value_text(value)
 
 
+_MODE = next(f for f in fields(SimulationTable) if f.name == "mode")
+
+
 def _units(config: dict, plant_units: list[str], input_unit: str) -> dict[str, str]:
     u1 = plant_units[0] if plant_units else ""
     return {"x1": u1, "lists": ", ".join(plant_units), "u": input_unit}
@@ -196,51 +220,55 @@ def controls_for(config: dict, state_units: list[str], input_unit: str) -> list[
     u = _units(config, state_units, input_unit)
     out: list[Control] = []
     ctl = config.get("controller", {}) if isinstance(config.get("controller"), dict) else {}
-    ctype = ctl.get("type", "")
-    adaptive = ctype in ("adaptive-fuzzy", "hybrid", "adaptive-general", "wang")
+    cf = _declared(ctl, "controller")
+    # an adaptive law's table: its consequents and the filtered error's gain (Wang's has its own bounds instead)
+    fuzzy_law = "theta0" in cf and "b_hat" in cf and "design" in cf and "functions" not in cf
 
     g = "controller"
-    if adaptive:
+    if "gamma" in cf and "functions" not in cf:
         out.append(Control("controller.gamma", "adaptation gain gamma (Gamma = gamma I)", "", "number", 1.0, 1e5, True, group=g))
-    if ctype in ("adaptive-fuzzy", "hybrid", "adaptive-general"):
+    if fuzzy_law:
         out.append(Control("controller.b_hat", "input gain estimate b_hat", "", "number", 0.05, 20.0, True, group=g))
-    if ctype in ("adaptive-fuzzy", "hybrid"):
-        out.append(Control("controller.theta0", "Theta-hat(0)", "", "choice", options=("random", "zeros", "table"), group=g))
+    if "theta0_scale" in cf and "table" in cf:
+        out.append(Control("controller.theta0", "Theta-hat(0)", "", "choice", options=choices(cf["theta0"]), group=g))
         out.append(Control("controller.theta0_scale", "Theta-hat(0) random scale", u["u"], "number", 0.0, 1.0, group=g))
         out.append(Control("controller.seed", "Theta-hat(0) seed", "", "integer", group=g))
-    if ctype in ("adaptive-fuzzy", "hybrid", "adaptive-general", "wang"):
+    df = _sub(cf.get("design"))
+    if df and "functions" not in cf and "model" not in cf:
         design = ctl.get("design", {}) if isinstance(ctl.get("design"), dict) else {}
         if "lqr_q" in design or design.get("method") == "lqr":
             out.append(Control("controller.design.lqr_q", "LQR state weights", "", "list", group=g,
                                hint="one weight per error state, or a matrix"))
             out.append(Control("controller.design.lqr_r", "LQR input weight", "", "number", 1e-4, 1e2, True, group=g))
         else:
-            out.append(Control("controller.design.poles", "error-dynamics poles (eq. 5)", "1/s", "list", group=g,
+            out.append(Control("controller.design.poles", "error-dynamics poles (eq. 5)", df["poles"].unit, "list", group=g,
                                hint="negative reals, one per error state, e.g. [-5, -5]"))
         out.append(Control("controller.design.q", "Q = diag(q) of A^T P + P A = -Q (eq. 8)", "", "list", group=g))
-    if ctype in ("adaptive-fuzzy", "hybrid"):
+    ff = _sub(cf.get("fuzzy"))
+    if ff:
         out.append(Control("controller.fuzzy.sets", "fuzzy sets per input", "", "integer", 2, 15, group=g))
         out.append(Control("controller.fuzzy.spans", "input spans (e1, e2, ..)", u["lists"], "list", group=g,
                            hint="half-width of each input's partition; shoulders beyond"))
-        out.append(Control("controller.fuzzy.tnorm", "t-norm", "", "choice", options=TNORMS, group=g))
-    if ctype == "hybrid":
-        out.append(Control("controller.kp", "linear term kp", "", "number", 0.0, 200.0, group=g))
-        out.append(Control("controller.kd", "linear term kd", "", "number", 0.0, 50.0, group=g))
-    if ctype == "wang":
+        out.append(Control("controller.fuzzy.tnorm", "t-norm", "", "choice", options=choices(ff["tnorm"]), group=g))
+    for k, label, hi in (("kp", "linear term kp", 200.0), ("kd", "linear term kd", 50.0)):
+        if k in cf and "linear" in cf:
+            out.append(Control(f"controller.{k}", label, cf[k].unit, "number", 0.0, hi, group=g))
+    if "radius" in cf:
         out.append(Control("controller.radius", "projection radius |Theta-hat|", "", "number", 1.0, 1e4, True, group=g))
-    if adaptive and ctype != "wang":
+    if "modification" in cf and "gamma" in cf and "functions" not in cf:
         out.append(Control("controller.modification", "robust modification (table)", "", "table", group=g,
                            hint="pick a kind to fill in its parameters, then edit them",
                            extra={"templates": MODIFICATION_TEMPLATES, "placeholder": "none: the pure gradient law"}))
 
     g = "plant"
     plant = config.get("plant", {}) if isinstance(config.get("plant"), dict) else {}
-    masses = {"mc": ("cart mass mc", "kg", 0.1, 10.0), "mp": ("pole mass mp", "kg", 0.01, 2.0),
-              "l": ("pole half-length l", "m", 0.05, 2.0), "g": ("gravity g", "m/s^2", 0.0, 20.0)}
-    if plant.get("type") in ("pendulum", "cartpole"):
-        for k, (label, unit, lo, hi) in masses.items():
-            out.append(Control(f"plant.{k}", label, unit, "number", lo, hi, group=g))
-    for fk in ("friction", "wheel_friction", "hinge_friction"):
+    pf = _declared(plant, "plant")
+    masses = {"mc": ("cart mass mc", 0.1, 10.0), "mp": ("pole mass mp", 0.01, 2.0),
+              "l": ("pole half-length l", 0.05, 2.0), "g": ("gravity g", 0.0, 20.0)}
+    for k, (label, lo, hi) in masses.items():
+        if k in pf:
+            out.append(Control(f"plant.{k}", label, pf[k].unit, "number", lo, hi, group=g))
+    for fk in (f.name for f in pf.values() if f.kind == "friction"):
         if isinstance(plant.get(fk), dict) or (fk == "friction" and plant.get("type") == "pendulum"):
             linear = fk == "wheel_friction"
             fu, vu = ("N", "m/s") if linear else ("N m", "rad/s")
@@ -278,7 +306,7 @@ def controls_for(config: dict, state_units: list[str], input_unit: str) -> list[
             Control("simulation.ts", "control period Ts", "s", "number", 1e-4, 0.05, True, group=g),
             Control("simulation.substeps", "RK4 steps per period", "", "integer", 1, 20, group=g),
             Control("simulation.t_end", "duration", "s", "number", 1.0, 60.0, group=g),
-            Control("simulation.mode", "time mode", "", "choice", options=("sampled", "continuous"), group=g),
+            Control("simulation.mode", "time mode", "", "choice", options=choices(_MODE), group=g),
             Control("metrics.steady_from", "steady window from", "s", "number", 0.0, 30.0, group=g),
             Control("metrics.settling_band", "settling band |e1| <=", u["x1"], "number", 1e-4, 0.1, True, group=g)]
     for c in out:  # a slider's range holds the experiment's own value

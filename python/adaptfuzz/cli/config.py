@@ -48,14 +48,14 @@ def cmd_check(args) -> int:
 def cmd_schema(args) -> int:
     import json
 
-    from ..config.schema import json_schema
+    from ..config.documents import json_schema
 
     sys.stdout.write(json.dumps(json_schema(study=args.study), indent=2) + "\n")
     return 0
 
 
 def cmd_reference(args) -> int:
-    from ..config.schema import reference
+    from ..config.documents import reference
 
     sys.stdout.write(reference(study=args.study))
     return 0

@@ -5,8 +5,11 @@
 - `adaptfuzz.config.registry`: the builders by kind and ``type``, filled by the ``@register``
   decorators of the builder modules imported below: `adaptfuzz.config.plants`,
   `adaptfuzz.config.frictions`, `adaptfuzz.config.signals`, `adaptfuzz.config.modifications`,
-  `adaptfuzz.config.controllers`, `adaptfuzz.config.fis`, `adaptfuzz.config.fmu` (FMU plants),
-  `adaptfuzz.config.external` (python-control and Gymnasium plants);
+  `adaptfuzz.config.controllers`, `adaptfuzz.config.fis`; the bridges to other tools (Python-callable,
+  python-control, Gymnasium and FMU plants) are builders of `adaptfuzz.interop`, found through the
+  registry's `BRIDGES`;
+- `adaptfuzz.config.schema` and `adaptfuzz.config.documents`: the declaration of every table and what is
+  derived from it (the checks, the JSON Schema, the reference pages);
 - `adaptfuzz.config.build`: `build_controller`, a ready controller from keyword arguments named as
   the keys;
 - `adaptfuzz.config.values`: numbers ("pi/6"), lists, gains, seeds and Theta-hat(0), read once for all;
@@ -15,7 +18,7 @@
 """
 
 from ..errors import ConfigError
-from . import build, controllers, external, fis, fmu, frictions, modifications, plants, signals
+from . import build, controllers, fis, frictions, modifications, plants, signals
 from .build import build_controller, build_controller_design
 from .controllers import ControllerBuild
 from .experiment import TOP_LEVEL, Built, Experiment, packaged_experiments, packaged_text
@@ -25,4 +28,4 @@ from .values import number_expression
 
 __all__ = ["ConfigError", "build_controller", "build_controller_design", "Experiment", "Built", "PlantBuild", "ControllerBuild", "TOP_LEVEL", "packaged_experiments",
            "packaged_text", "Registry", "REGISTRY", "register", "PLANTS", "FRICTIONS", "SIGNALS", "CONTROLLERS",
-           "MODIFICATIONS", "number_expression", "controllers", "fis", "fmu", "frictions", "modifications", "plants", "signals", "external", "build"]
+           "MODIFICATIONS", "number_expression", "controllers", "fis", "frictions", "modifications", "plants", "signals", "build"]

@@ -12,10 +12,10 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 from ..metrics import CRITERION_KEY, KEYS
-from .schema import Table, key, nested
+from .schema import Table, json_schema_of, key, nested, reference_of
 
 __all__ = ["InitialTable", "SimulationTable", "SensorTable", "ActuatorTable", "MetricsTable", "MonteCarloTable",
-           "TuneTable", "CompareEntry", "EXPERIMENT_FILE", "STUDY_FILE", "DISTRIBUTIONS", "AGGREGATES", "SCALES",
+           "TuneTable", "json_schema", "reference", "ParameterSpec", "ScenariosTable", "ObjectiveTable", "ConstraintSpec", "CompareEntry", "EXPERIMENT_FILE", "STUDY_FILE", "DISTRIBUTIONS", "SEED_KEYS", "AGGREGATES", "SCALES",
            "METRICS"]
 
 #: The distributions of ``[montecarlo.vary]``: name -> what its parameters are.
@@ -30,6 +30,8 @@ DISTRIBUTIONS = {
     "scale_normal": "[mean, std]: the base value times a normal factor",
     "scale_lognormal": "[mu, sigma]: the base value times a log-normal factor",
 }
+#: The keys that ``vary_noise_seed`` and ``vary_theta0_seed`` draw per run (integers in [0, 2^32)).
+SEED_KEYS = {"vary_noise_seed": "sensor.seed", "vary_theta0_seed": "controller.seed"}
 #: How a tuning parameter is searched.
 SCALES = ("linear", "log", "integer")
 #: How a metric is aggregated over the scenarios of a tuning study.
@@ -141,6 +143,15 @@ class ObjectiveTable(Table):
     weight: Annotated[float, key("the term's weight in the sum", gt=0)] = 1.0
 
 
+class ConstraintSpec(Table):
+    """A bound on a metric aggregated over the training scenarios."""
+
+    aggregate: Annotated[Literal[AGGREGATES], key("how the metric is aggregated over the scenarios")] = "worst"
+    q: Annotated[float | None, key("aggregate = \"quantile\": the quantile", ge=0, le=1)] = None
+    max: Annotated[float | str | None, key("the upper bound, or \"reference\" (the reference configuration's value)")] = None
+    min: Annotated[float | str | None, key("the lower bound, or \"reference\"")] = None
+
+
 class TuneTable(Table):
     """A tuning study: CMA-ES over dotted keys of an experiment, robust over scenarios."""
 
@@ -156,7 +167,8 @@ class TuneTable(Table):
     parameters: Annotated[dict[str, ParameterSpec], key("dotted key -> its search box")]
     scenarios: Annotated[ScenariosTable, key("the scenarios")] = {}
     objective: Annotated[ObjectiveTable | list[ObjectiveTable], key("the objective: a term, or a sum of terms")] = {}
-    constraints: Annotated[dict, key("stable, success (true/false) and metric = { aggregate, q, max, min } bounds")] = {}
+    constraints: Annotated[dict[str, bool | ConstraintSpec], key("stable and success (true or false: every training scenario "
+                                                                 "holds, succeeds) and metric = { aggregate, q, max, min }")] = {}
     success: Annotated[dict[str, float], key("metric = upper bound: a scenario succeeds when each holds")] = {}
 
 
@@ -201,3 +213,39 @@ class StudyFile(Table):
 
 EXPERIMENT_FILE = ExperimentFile
 STUDY_FILE = StudyFile
+
+
+def json_schema(study: bool = False) -> dict:
+    """The JSON Schema (draft 2020-12) of the experiment file, or of the study file.
+
+    Parameters
+    ----------
+    study : bool, default False
+        The study file's (``[montecarlo]``, ``[tune]``) instead of the experiment file's.
+
+    Returns
+    -------
+    dict
+        The schema (``adaptfuzz config schema [--study]`` prints it).
+    """
+    if study:
+        return json_schema_of(STUDY_FILE, "study", "adaptfuzz study file")
+    return json_schema_of(EXPERIMENT_FILE, "experiment", "adaptfuzz experiment file")
+
+
+def reference(study: bool = False) -> str:
+    """The Markdown reference of the experiment file (or of the study file).
+
+    Parameters
+    ----------
+    study : bool, default False
+        The study file's instead of the experiment file's.
+
+    Returns
+    -------
+    str
+        The page (docs/reference/experiment-file.md, docs/reference/study-file.md).
+    """
+    if study:
+        return reference_of(STUDY_FILE, "Study file reference", "adaptfuzz config reference --study")
+    return reference_of(EXPERIMENT_FILE, "Experiment file reference", "adaptfuzz config reference")

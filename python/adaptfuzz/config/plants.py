@@ -4,13 +4,12 @@ units, angles, the input's name and unit, the frictionless copy) are the core pl
 (`adaptfuzz.plants.Plant`); `PlantBuild` adds what only the file says: each state's role for the
 noise scenario, the friction model for the figures, and a bound that replaces the plant's.
 
-``type`` = ``pendulum`` (eq. 24), ``cartpole``, ``dc-motor``, ``companion`` (eq. 1, any order)
-or ``python`` (a callable ``module:function``).
+``type`` = ``pendulum`` (eq. 24), ``cartpole``, ``dc-motor`` or ``companion`` (eq. 1, any order);
+the plants of other libraries and of a Python callable are bridges, in `adaptfuzz.interop`.
 """
 
 from __future__ import annotations
 
-import importlib
 from dataclasses import dataclass
 from typing import Annotated, Any
 
@@ -18,7 +17,7 @@ from .. import _core
 from .frictions import friction
 from .registry import register
 from .schema import Table, key, nested
-from .tables import Context, call_core, construct, table
+from .tables import Context, construct, table
 from .values import number
 
 __all__ = ["PlantBuild"]
@@ -166,17 +165,6 @@ class CompanionTable(Table):
     bound: Annotated[float | None, key("divergence bound on every |x_i| (default the plant's)", gt=0)] = None
 
 
-class PythonPlantTable(Table):
-    """A plant written in Python: x' = f(t, x, u, d) of a callable ``module:function``."""
-
-    callable: Annotated[str, key("the function f(t, x, u, d), as 'module:function'")]
-    dim: Annotated[int, key("the state dimension", gt=0)]
-    tracked: Annotated[list[int], key("the tracked state indices (default [0, 1], or [0] for one state)")] = []
-    bounds: Annotated[list[list[float]], key("divergence bounds: [state index, bound] pairs")] = []
-    state_names: Annotated[list[str], key("one name per state (default x1 .. xn)")] = []
-    state_units: Annotated[list[str], key("one SI unit per state")] = []
-
-
 @register("plant", "pendulum", PendulumTable)
 def pendulum(tbl: dict, path: str, ctx: Context) -> PlantBuild:
     fr = _friction_at(tbl, "friction", path, ctx)
@@ -211,27 +199,3 @@ def companion(tbl: dict, path: str, ctx: Context) -> PlantBuild:
     plant = construct(_core.CompanionPlant, tbl, path, ctx, skip=("type", "bound"))
     override = None if bound is None else [(i, bound) for i in range(plant.order)]
     return PlantBuild(plant, "companion", [""] * plant.order, bound_override=override)
-
-
-@register("plant", "python", PythonPlantTable)
-def python_plant(tbl: dict, path: str, ctx: Context) -> PlantBuild:
-    target = tbl.get("callable")
-    if not isinstance(target, str) or ":" not in target:
-        raise ctx.error(f"{path}.callable", f"must be 'module:function', got {target!r}")
-    mod, _, fn = target.partition(":")
-    try:
-        f = getattr(importlib.import_module(mod), fn)
-    except (ImportError, AttributeError) as exc:
-        raise ctx.error(f"{path}.callable", f"cannot import {target!r}: {exc}") from None
-    dim = tbl.get("dim")
-    if not isinstance(dim, int) or isinstance(dim, bool):
-        raise ctx.error(f"{path}.dim", f"must be an integer, got {dim!r}")
-    tracked = tbl.get("tracked", [0, 1] if dim >= 2 else [0])
-    if not isinstance(tracked, list) or not all(isinstance(i, int) and 0 <= i < dim for i in tracked):
-        raise ctx.error(f"{path}.tracked", f"must be a list of state indices below {dim}, got {tracked!r}")
-    bounds = [(int(b[0]), float(b[1])) for b in tbl.get("bounds", [])]
-    facts = {k: tbl[k] for k in ("state_names", "state_units") if k in tbl}
-    # the file has no key for the input: it is labelled a force (N)
-    plant = call_core(_core.PythonPlant, {"f": f, "dim": dim, "tracked": tracked, "bounds": bounds, "input_unit": "N", **facts},
-                      path, ctx)
-    return PlantBuild(plant, "python", [""] * dim)

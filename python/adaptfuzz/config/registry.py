@@ -12,14 +12,20 @@ An unknown or missing type is a ConfigError that names the key and the known typ
 from __future__ import annotations
 
 import difflib
+import importlib
 from typing import Any, Callable
 
-from .schema import check
+from .schema import check, use_registry
 from .tables import Context
 
 __all__ = ["Registry", "REGISTRY", "register", "PLANTS", "FRICTIONS", "SIGNALS", "CONTROLLERS", "MODIFICATIONS"]
 
 KINDS = ("plant", "friction", "signal", "controller", "modification", "estimator")
+
+#: The types whose builders are bridges to other tools (`adaptfuzz.interop`): (kind, type) -> the
+#: module that registers it, imported the first time the type is named or the kind is listed.
+BRIDGES = {("plant", "python"): "adaptfuzz.interop.plants", ("plant", "python-control"): "adaptfuzz.interop.plants",
+           ("plant", "gymnasium"): "adaptfuzz.interop.plants", ("plant", "fmu"): "adaptfuzz.interop.fmu"}
 
 
 class Registry:
@@ -32,7 +38,11 @@ class Registry:
     Parameters
     ----------
     kinds : sequence of str, optional
-        The kinds it holds; by default plant, friction, signal, controller and modification.
+        The kinds it holds; by default plant, friction, signal, controller, modification and estimator.
+    default_types : dict of str to str, optional
+        Kind -> the type of a table without ``type`` ({"friction": "stribeck"}).
+    bridges : dict, optional
+        (kind, type) -> the module whose import registers that type (`BRIDGES`).
 
     Examples
     --------
@@ -41,8 +51,9 @@ class Registry:
     (True, True)
     """
 
-    def __init__(self, kinds=KINDS, default_types=None):
+    def __init__(self, kinds=KINDS, default_types=None, bridges=None):
         self._builders: dict[str, dict[str, Callable]] = {k: {} for k in kinds}
+        self._bridges: dict[tuple[str, str], str] = dict(bridges or {})
         self._schemas: dict[str, dict[str, type]] = {k: {} for k in kinds}
         self._defaults: dict[str, str] = dict(default_types or {})
 
@@ -57,9 +68,16 @@ class Registry:
         Returns
         -------
         dict of str to callable
-            The registered builders by type name (the registry's own dict).
+            The registered builders by type name (the registry's own dict), the bridges' among them.
         """
+        self._load(kind)
         return self._builders[kind]
+
+    def _load(self, kind: str, name: str | None = None) -> None:
+        """Import the bridges of ``kind`` not yet registered (only that of ``name`` when given)."""
+        for (k, n), module in list(self._bridges.items()):
+            if k == kind and (name is None or n == name) and n not in self._builders[kind]:
+                importlib.import_module(module)
 
     def register(self, kind: str, name: str, schema: type | None = None) -> Callable[[Callable], Callable]:
         """Decorator: register the decorated function as the builder of ``[kind] type = name``.
@@ -111,6 +129,7 @@ class Registry:
         type or None
             The `adaptfuzz.config.schema.Table` subclass registered with the builder.
         """
+        self._load(kind, name)
         return self._schemas[kind].get(name)
 
     def default_type(self, kind: str) -> str | None:
@@ -155,8 +174,10 @@ class Registry:
             When the type is missing or unknown (the message lists the known types and suggests
             the closest one).
         """
-        builders = self._builders[kind]
         t = table.get("type", default)
+        if isinstance(t, str) and (kind, t) in self._bridges:
+            self._load(kind, t)
+        builders = self._builders[kind] if isinstance(t, str) and t in self._builders[kind] else self[kind]
         if t is None:
             raise ctx.error(f"{path}.type", f"missing; expected one of {', '.join(sorted(builders))}")
         if not isinstance(t, str) or t not in builders:
@@ -203,10 +224,12 @@ class Registry:
         return built
 
 
-REGISTRY = Registry(default_types={"friction": "stribeck"})
+REGISTRY = Registry(default_types={"friction": "stribeck"}, bridges=BRIDGES)
+use_registry(REGISTRY)
 register = REGISTRY.register
-PLANTS = REGISTRY["plant"]
-FRICTIONS = REGISTRY["friction"]
-SIGNALS = REGISTRY["signal"]
-CONTROLLERS = REGISTRY["controller"]
-MODIFICATIONS = REGISTRY["modification"]
+# the registry's own dicts (a bridge's type joins PLANTS when its module is imported)
+PLANTS = REGISTRY._builders["plant"]
+FRICTIONS = REGISTRY._builders["friction"]
+SIGNALS = REGISTRY._builders["signal"]
+CONTROLLERS = REGISTRY._builders["controller"]
+MODIFICATIONS = REGISTRY._builders["modification"]

@@ -11,9 +11,10 @@ declaration this module derives
 - `check`: a table of a file checked against its declaration, every error a `ConfigError` naming
   the file and the exact dotted key ("paper.toml: plant.mp: must be > 0, got -1"); the loader runs
   it on every table of TOML files, ``--set`` overrides and dicts;
-- `json_schema`: the JSON Schema (draft 2020-12) of the experiment file or the study file
-  (``adaptfuzz config schema [--study]``);
-- `reference`: the Markdown reference of the files (docs/reference/*.md);
+- `json_schema_of`: the JSON Schema (draft 2020-12) of a file (``adaptfuzz config schema [--study]``,
+  `adaptfuzz.config.documents.json_schema`);
+- `reference_of`: the Markdown reference of a file (docs/reference/*.md,
+  `adaptfuzz.config.documents.reference`);
 - `rows`: the keys of a table with their facts, for the app's controls.
 
 A float key also takes a number expression in a string ("pi/6"); a key whose value is a table
@@ -27,6 +28,7 @@ import difflib
 import functools
 import json
 import math
+import re
 import typing
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -39,8 +41,24 @@ from .values import as_number
 if TYPE_CHECKING:
     from .tables import Context
 
-__all__ = ["Table", "key", "nested", "check", "check_keys", "fields", "Field", "json_schema", "reference", "defaults",
+__all__ = ["Table", "key", "nested", "check", "check_keys", "fields", "keys", "choices", "Field", "json_schema_of", "reference_of", "use_registry", "summary", "defaults",
            "EXPRESSION_PATTERN"]
+
+#: The registry whose kinds `nested` keys name (set by `adaptfuzz.config.registry` with `use_registry`).
+_REGISTRY: Any = None
+
+
+def use_registry(registry) -> None:
+    """Look the kinds of `nested` keys up in ``registry`` (the registry module calls it once).
+
+    Parameters
+    ----------
+    registry : adaptfuzz.config.registry.Registry
+        The registry of builders and their declarations.
+    """
+    global _REGISTRY
+    _REGISTRY = registry
+
 
 #: A number expression as the files write it ("pi/6", "-2*pi", "1e-3", "inf").
 EXPRESSION_PATTERN = r"^[-+*/()., 0-9eEpinf]+$"
@@ -48,12 +66,46 @@ EXPRESSION_PATTERN = r"^[-+*/()., 0-9eEpinf]+$"
 
 class _TableMeta(type(msgspec.Struct)):
     """Every declared table is keyword-only (a required key may follow an optional one) and
-    refuses unknown keys."""
+    refuses unknown keys; its docstring's Parameters section is written from its keys."""
 
     def __new__(mcls, name, bases, ns, **kw):
         kw.setdefault("kw_only", True)
         kw.setdefault("forbid_unknown_fields", True)
         return super().__new__(mcls, name, bases, ns, **kw)
+
+    @property
+    def __doc__(cls):
+        text = summary(cls)
+        fs = fields(cls) if cls.__struct_fields__ else ()
+        if not fs:
+            return text
+        lines = [text, "", "Parameters", "----------"]
+        for attr, f in zip(cls.__struct_fields__, fs):
+            kind = re.sub(r"\b(number|integer|string|boolean)\b", lambda m: _PY[m.group(1)], _md_type(f.raw).replace("`", "").replace("\\", ""))
+            shown = not f.required and f.default not in (None, [], {})
+            lines += [f"{attr} : {kind}" + (", optional" if not f.required else ""),
+                      f"    {f.doc[0].upper()}{f.doc[1:]}" + (f", {f.unit}" if f.unit else "") + (f"; default {f.default!r}." if shown else ".")]
+        return "\n".join(lines) + "\n"
+
+
+#: The Python names of the reference's scalar types, for the generated docstrings.
+_PY = {"number": "float", "integer": "int", "string": "str", "boolean": "bool"}
+
+
+def summary(schema: type) -> str:
+    """The first lines of a table's own docstring (what the table is), without the generated keys.
+
+    Parameters
+    ----------
+    schema : type
+        A `Table` subclass.
+
+    Returns
+    -------
+    str
+        The text ("" when the class has none).
+    """
+    return (schema.__dict__.get("__doc__") or "").strip()
 
 
 class Table(msgspec.Struct, metaclass=_TableMeta):
@@ -113,7 +165,31 @@ def nested(kind: str, doc: str) -> msgspec.Meta:
 
 @dataclass(frozen=True)
 class Field:
-    """One declared key: what the reference and the app show of it."""
+    """One declared key: what the checks, the reference and the app read of it.
+
+    Parameters
+    ----------
+    name : str
+        The key as the file writes it.
+    type : msgspec.inspect.Type
+        Its type, without its metadata.
+    doc : str
+        Its one-line description.
+    unit : str
+        Its SI unit, "" for none.
+    default : object
+        Its default (None: absent, or computed from other keys).
+    required : bool
+        Whether the table must have it.
+    noun : str, optional
+        What a value of a choice is ("t-norm").
+    kind : str, optional
+        The registry's kind of a table-valued key ("friction").
+    range : dict, optional
+        Its bounds (``gt``, ``ge``, ``lt``, ``le``, ``min_length``, ``max_length``).
+    raw : msgspec.inspect.Type, optional
+        Its type with the metadata, as declared.
+    """
 
     name: str
     type: Any
@@ -180,6 +256,41 @@ def fields(schema: type) -> tuple[Field, ...]:
         out.append(Field(f.encode_name, t, doc, extra.get("unit", ""), default, f.required, extra.get("noun", ""),
                          extra.get("kind", ""), extra.get("range"), f.type))
     return tuple(out)
+
+
+def keys(schema: type) -> list[str]:
+    """The keys a table may have, in declaration order.
+
+    Parameters
+    ----------
+    schema : type
+        A `Table` subclass.
+
+    Returns
+    -------
+    list of str
+        Its keys.
+    """
+    return [f.name for f in fields(schema)]
+
+
+def choices(f: Field) -> tuple:
+    """The values a choice key may take, in the order its declaration writes them (() for a key that is no choice).
+
+    Parameters
+    ----------
+    f : Field
+        A declared key (of `fields`).
+
+    Returns
+    -------
+    tuple
+        The choices (a key that also takes a list, as ``theta0``, gives its named values).
+    """
+    for t in (f.type.types if isinstance(f.type, mi.UnionType) else (f.type,)):
+        if isinstance(t, mi.LiteralType):
+            return _choices(t)
+    return ()
 
 
 def defaults(schema: type) -> dict[str, Any]:
@@ -287,8 +398,7 @@ def check(tbl: Any, schema: type, path: str, ctx: "Context", *, typed: bool = Fa
 
 
 def _kind(v: Any, kind: str, key: str, ctx: "Context") -> None:
-    from .registry import REGISTRY
-
+    REGISTRY = _REGISTRY
     if not isinstance(v, dict):
         raise ctx.error(key, f"must be a table, got {v!r}")
     if not v:
@@ -477,8 +587,8 @@ def _object(schema: type, defs: dict, type_name: str | None = None) -> dict:
     out = {"type": "object", "properties": props, "additionalProperties": False}
     if required:
         out["required"] = required
-    if schema.__doc__:
-        out["description"] = " ".join(schema.__doc__.split())
+    if summary(schema):
+        out["description"] = " ".join(summary(schema).split())
     return out
 
 
@@ -491,8 +601,7 @@ def _struct_def(schema: type, defs: dict) -> str:
 
 
 def _kind_def(kind: str, defs: dict) -> None:
-    from .registry import REGISTRY
-
+    REGISTRY = _REGISTRY
     if kind in defs:
         return
     defs[kind] = {}
@@ -512,27 +621,26 @@ def _kind_def(kind: str, defs: dict) -> None:
                   **({} if default else {"required": ["type"]})}
 
 
-def json_schema(study: bool = False) -> dict:
-    """The JSON Schema (draft 2020-12) of the experiment file, or of the study file.
+def json_schema_of(doc: type, name: str, title: str) -> dict:
+    """The JSON Schema (draft 2020-12) of a document declared by ``doc``.
 
     Parameters
     ----------
-    study : bool, default False
-        The study file's (``[montecarlo]``, ``[tune]``, ``[sweep]``, ``[compare]``) instead of
-        the experiment file's.
+    doc : type
+        The `Table` subclass of the whole file.
+    name : str
+        A short name for the schema's ``$id`` ("experiment").
+    title : str
+        Its title.
 
     Returns
     -------
     dict
         The schema, ready for ``json.dumps``.
     """
-    from .documents import EXPERIMENT_FILE, STUDY_FILE
-
     defs: dict = {}
-    doc = STUDY_FILE if study else EXPERIMENT_FILE
     root = _object(doc, defs)
-    title = "adaptfuzz study file" if study else "adaptfuzz experiment file"
-    return {"$schema": "https://json-schema.org/draft/2020-12/schema", "$id": f"https://adaptfuzz/{'study' if study else 'experiment'}.schema.json",
+    return {"$schema": "https://json-schema.org/draft/2020-12/schema", "$id": f"https://adaptfuzz/{name}.schema.json",
             "title": title, **root, "$defs": dict(sorted(defs.items()))}
 
 
@@ -585,7 +693,7 @@ def _md_default(f: Field) -> str:
 
 def _md_table(schema: type, path: str, typed: str | None = None, kind: str = "") -> list[str]:
     lines = []
-    doc = " ".join((schema.__doc__ or "").split())
+    doc = " ".join(summary(schema).split())
     lines.append(f"### {kind.capitalize()} `type = \"{typed}\"`" if typed else f"### `[{path}]`")
     lines.append("")
     if doc:
@@ -625,8 +733,7 @@ def _walk(schema: type, path: str, out: list[str], seen: set, typed: str | None 
 
 
 def _kind_section(kind: str, path: str, out: list[str], seen: set) -> None:
-    from .registry import REGISTRY
-
+    REGISTRY = _REGISTRY
     default = REGISTRY.default_type(kind)
     out += [f"## {kind.capitalize()} tables", "",
             f"A {kind} table (`[{path}]` and every other key that takes one): `type` selects one of "
@@ -640,32 +747,31 @@ def _kind_section(kind: str, path: str, out: list[str], seen: set) -> None:
         _kind_section(k, sub, out, seen)
 
 
-def reference(study: bool = False) -> str:
-    """The Markdown reference of the experiment file (or of the study file), every key with its
-    type, unit, default, range and description.
+def reference_of(doc: type, title: str, command: str) -> str:
+    """The Markdown reference of a document declared by ``doc``, every key with its type, unit,
+    default, range and description.
 
     Parameters
     ----------
-    study : bool, default False
-        The study file's instead of the experiment file's.
+    doc : type
+        The `Table` subclass of the whole file.
+    title : str
+        The page's title.
+    command : str
+        The command that prints the page and, without its last word, the JSON Schema
+        ("adaptfuzz config reference --study").
 
     Returns
     -------
     str
-        The page (docs/reference/experiment-file.md, docs/reference/study-file.md).
+        The page.
     """
-    from .documents import EXPERIMENT_FILE, STUDY_FILE
-
-    title = "Study file reference" if study else "Experiment file reference"
-    cmd = "adaptfuzz config reference" + (" --study" if study else "")
+    schema_cmd = command.replace("config reference", "config schema")
     out = [f"# {title}", "",
-           f"<!-- generated from the declaration of the tables (adaptfuzz.config.schema): `{cmd}` -->", "",
+           f"<!-- generated from the declaration of the tables (adaptfuzz.config.schema): `{command}` -->", "",
            "Numbers may be written as expressions in a string (`\"pi/6\"`, `\"2*pi\"`). Ranges are checked on "
-           "loading; the error names the file and the dotted key. `adaptfuzz config schema"
-           + (" --study" if study else "") + "` prints the same declaration as a JSON Schema (see "
-           "[editor support](editor.md)).", ""]
-    seen: set = set()
-    _walk(STUDY_FILE if study else EXPERIMENT_FILE, "", out, seen)
-    out[len(out):] = []
+           f"loading; the error names the file and the dotted key. `{schema_cmd}` prints the same declaration as a "
+           "JSON Schema (see [editor support](editor.md)).", ""]
+    _walk(doc, "", out, set())
     text = "\n".join(out).replace("### `[]`", "## The file (top level)")
     return text.rstrip("\n") + "\n"

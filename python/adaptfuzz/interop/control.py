@@ -28,7 +28,7 @@ import numpy as np
 
 from .. import _core
 from ..config import Experiment
-from ..config.external import control_callable
+from .plants import control_callable
 from .. import design
 from ..errors import ConfigError
 from . import require

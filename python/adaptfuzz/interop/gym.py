@@ -35,7 +35,7 @@ import numpy as np
 
 from .. import _core
 from ..config import Experiment, build_controller
-from ..config.external import GymStepper
+from .plants import GymStepper
 from ..errors import ConfigError
 from . import require
 
@@ -306,7 +306,7 @@ def plant(env, *, state: str = "classic", seed: int | None = 0, options: dict | 
     The environment's physical state is the plant's state, set from the loop's x0 at the start;
     the environment is stepped once per control period with the held input, so the run's
     settings must be ``Settings(ts=env.unwrapped.dt, substeps=1)`` in the sampled-data mode (see
-    `GymStepper` and `adaptfuzz.config.external`).
+    `GymStepper` and `adaptfuzz.interop.plants`).
 
     Parameters
     ----------

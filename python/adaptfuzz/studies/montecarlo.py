@@ -44,7 +44,9 @@ from ..config import ConfigError, Experiment, packaged_experiments
 from ..config.experiment import CRITERIA, check_name
 from ..config.overrides import MISSING, get, parse_key
 from ..config.paths import folder
-from ..config.documents import DISTRIBUTIONS
+from ..config.documents import DISTRIBUTIONS, SEED_KEYS, MonteCarloTable
+from ..config.schema import check_keys, keys
+from ..config.tables import Context
 from ..config.values import as_number
 from ..errors import ParameterError
 from ..metrics import KEYS
@@ -53,10 +55,7 @@ __all__ = ["DISTRIBUTIONS", "MonteCarlo", "Distribution", "Progress", "load", "p
            "read_rows", "summarize", "write_figures", "SEED_KEYS", "StudyInterrupted", "saved_runs", "summarize_db"]
 
 
-#: The keys that ``vary_noise_seed`` and ``vary_theta0_seed`` draw per run (integers in [0, 2^32)).
-SEED_KEYS = {"vary_noise_seed": "sensor.seed", "vary_theta0_seed": "controller.seed"}
 
-_TABLE_KEYS = ["experiment", "runs", "seed", "vary", *SEED_KEYS]
 # ---------------------------------------------------------------- distributions
 
 @dataclass(frozen=True)
@@ -246,10 +245,7 @@ class MonteCarlo:
 
         if not isinstance(table, dict):
             raise err("montecarlo", f"must be a table, got {table!r}")
-        for k in table:
-            if k not in _TABLE_KEYS:
-                hint = difflib.get_close_matches(k, _TABLE_KEYS, n=1)
-                raise err(f"montecarlo.{k}", "unknown key" + (f"; did you mean {hint[0]!r}?" if hint else f"; expected one of {', '.join(_TABLE_KEYS)}"))
+        check_keys(table, keys(MonteCarloTable), "montecarlo", Context(source))
         runs = table.get("runs", 100) if runs is None else runs
         if not isinstance(runs, int) or isinstance(runs, bool) or runs <= 0:
             raise err("montecarlo.runs", f"must be an integer > 0, got {runs!r}")

@@ -63,7 +63,10 @@ from typing import Any, Callable
 import numpy as np
 
 from ..config import ConfigError, Experiment, packaged_experiments
+from ..config.documents import AGGREGATES, SCALES, ConstraintSpec, ObjectiveTable, ParameterSpec, ScenariosTable, TuneTable
 from ..config.overrides import MISSING, get, parse_key
+from ..config.schema import check_keys, keys
+from ..config.tables import Context
 from ..config.values import as_number
 from ..errors import AdaptfuzzError
 from ..metrics import KEYS
@@ -74,16 +77,11 @@ __all__ = ["Parameter", "Term", "Constraint", "Tune", "TuneResult", "load", "fro
            "tune", "dumps_toml", "write_outputs", "aggregate", "evaluate_configs", "AGGREGATES", "SCALES", "PENALTY"]
 
 #: Scales of a parameter: how a coordinate in [0, 1] maps onto [low, high].
-SCALES = ("linear", "log", "integer")
 #: Aggregates of a metric over scenarios.
-AGGREGATES = ("mean", "median", "worst", "best", "quantile")
 #: The value of an infeasible candidate is PENALTY x (1 + its total violation): above any feasible
 #: objective, and ordered by the violation (a sum would lose it to rounding).
 PENALTY = 1e30
 
-_TUNE_KEYS = ["experiment", "reference", "seed", "budget", "sigma", "population", "restarts", "patience", "set",
-              "parameters", "scenarios", "objective", "constraints", "success"]
-_SCENARIO_KEYS = ["study", "vary", "seed", "vary_theta0_seed", "vary_noise_seed", "nominal", "training", "held_out"]
 
 
 # ---------------------------------------------------------------- the study's parts
@@ -486,11 +484,8 @@ def _err(key: str, reason: str, source: str | None) -> ConfigError:
     return ConfigError(key, reason, source)
 
 
-def _check_keys(tbl: dict, allowed: list[str], where: str, source: str | None) -> None:
-    for k in tbl:
-        if k not in allowed:
-            hint = difflib.get_close_matches(k, allowed, n=1)
-            raise _err(f"{where}.{k}", "unknown key" + (f"; did you mean {hint[0]!r}?" if hint else f"; expected one of {', '.join(allowed)}"), source)
+def _check_keys(tbl: dict, schema: type, where: str, source: str | None) -> None:
+    check_keys(tbl, keys(schema), where, Context(source))
 
 
 def _int(tbl: dict, key: str, default: int, minimum: int, where: str, source: str | None) -> int:
@@ -539,7 +534,7 @@ def _metric(name: Any, where: str, source: str | None) -> str:
 def _parameter(key: str, spec: Any, start_cfg: dict, where: str, source: str | None) -> Parameter:
     if not isinstance(spec, dict):
         raise _err(where, f"must be a table like {{ bounds = [low, high], scale = \"log\" }}, got {spec!r}", source)
-    _check_keys(spec, ["bounds", "scale", "start"], where, source)
+    _check_keys(spec, ParameterSpec, where, source)
     try:
         parse_key(key)
     except ConfigError as exc:
@@ -572,7 +567,7 @@ def _parameter(key: str, spec: Any, start_cfg: dict, where: str, source: str | N
 def _constraint(metric: str, spec: Any, where: str, source: str | None) -> Constraint:
     if not isinstance(spec, dict):
         raise _err(where, f"must be a table like {{ aggregate = \"worst\", max = 25.0 }}, got {spec!r}", source)
-    _check_keys(spec, ["aggregate", "q", "max", "min"], where, source)
+    _check_keys(spec, ConstraintSpec, where, source)
     how, q = _aggregate_of(spec, where, source, "worst")
     bounds = {}
     for side in ("max", "min"):
@@ -614,7 +609,7 @@ def from_table(start: Experiment, table: dict, *, source: str | None = None, fol
     """
     if not isinstance(table, dict):
         raise _err("tune", f"must be a table, got {table!r}", source)
-    _check_keys(table, _TUNE_KEYS, "tune", source)
+    _check_keys(table, TuneTable, "tune", source)
     sets = table.get("set", {})
     if not isinstance(sets, dict):
         raise _err("tune.set", f"must be a table of dotted keys, got {sets!r}", source)
@@ -635,7 +630,7 @@ def from_table(start: Experiment, table: dict, *, source: str | None = None, fol
     sc = table.get("scenarios", {})
     if not isinstance(sc, dict):
         raise _err("tune.scenarios", f"must be a table, got {sc!r}", source)
-    _check_keys(sc, _SCENARIO_KEYS, "tune.scenarios", source)
+    _check_keys(sc, ScenariosTable, "tune.scenarios", source)
     nominal = sc.get("nominal", True)
     if not isinstance(nominal, bool):
         raise _err("tune.scenarios.nominal", f"must be true or false, got {nominal!r}", source)
@@ -674,7 +669,7 @@ def from_table(start: Experiment, table: dict, *, source: str | None = None, fol
     terms = []
     for i, t in enumerate(obj):
         where = "tune.objective" if len(obj) == 1 else f"tune.objective[{i}]"
-        _check_keys(t, ["metric", "aggregate", "q", "weight"], where, source)
+        _check_keys(t, ObjectiveTable, where, source)
         metric = _metric(t.get("metric"), f"{where}.metric", source)
         how, q = _aggregate_of(t, where, source, "mean")
         w = as_number(t.get("weight", 1.0))

@@ -56,11 +56,11 @@ import numpy as np
 
 from .. import _core
 from ..errors import ConfigError
-from .plants import POSITION, VELOCITY, PlantBuild
-from .registry import register
-from .schema import Table, key
-from .tables import Context, call_core, table
-from .values import number
+from ..config.plants import POSITION, VELOCITY, PlantBuild
+from ..config.registry import register
+from ..config.schema import Table, key
+from ..config.tables import Context, call_core, table
+from ..config.values import number
 
 __all__ = ["FmuModel", "FmuCoSimulation", "KEYS", "INTERFACES", "ROLES"]
 

@@ -1,6 +1,7 @@
-"""Plants that live in another library, run through the Python-callback plant (slower than a
-core plant, the same loop and Result):
+"""Plants that live in another library or in a Python function, run through the Python-callback
+plant (slower than a core plant, the same loop and Result):
 
+- ``type = "python"``: a callable ``module:function`` giving x' = f(t, x, u, d);
 - ``type = "python-control"``: a python-control system (a continuous-time ``NonlinearIOSystem``
   or ``StateSpace``) named ``system = "module:attribute"``, with inputs u, or u and d;
 - ``type = "gymnasium"``: a Gymnasium environment ``id`` whose physical state (``state =
@@ -23,10 +24,10 @@ import numpy as np
 
 from .. import _core
 from ..errors import ConfigError, ParameterError
-from .plants import PlantBuild
-from .registry import register
-from .schema import Table, key
-from .tables import Context, call_core
+from ..config.plants import PlantBuild
+from ..config.registry import register
+from ..config.schema import Table, key
+from ..config.tables import Context, call_core
 
 __all__ = ["control_plant", "control_callable", "gym_plant", "GymStepper"]
 
@@ -318,3 +319,40 @@ def gym_plant(tbl: dict, path: str, ctx: Context) -> PlantBuild:
         raise ctx.error(f"{path}.state", str(exc)) from None
     names = [f"x{i + 1}" for i in range(stepper.dim)]
     return _external(tbl, path, ctx, stepper, stepper.dim, names, "gymnasium")
+
+
+# ---------------------------------------------------------------- a Python callable
+
+class PythonPlantTable(Table):
+    """A plant written in Python: x' = f(t, x, u, d) of a callable ``module:function``."""
+
+    callable: Annotated[str, key("the function f(t, x, u, d), as 'module:function'")]
+    dim: Annotated[int, key("the state dimension", gt=0)]
+    tracked: Annotated[list[int], key("the tracked state indices (default [0, 1], or [0] for one state)")] = []
+    bounds: Annotated[list[list[float]], key("divergence bounds: [state index, bound] pairs")] = []
+    state_names: Annotated[list[str], key("one name per state (default x1 .. xn)")] = []
+    state_units: Annotated[list[str], key("one SI unit per state")] = []
+
+
+@register("plant", "python", PythonPlantTable)
+def python_plant(tbl: dict, path: str, ctx: Context) -> PlantBuild:
+    target = tbl.get("callable")
+    if not isinstance(target, str) or ":" not in target:
+        raise ctx.error(f"{path}.callable", f"must be 'module:function', got {target!r}")
+    mod, _, fn = target.partition(":")
+    try:
+        f = getattr(importlib.import_module(mod), fn)
+    except (ImportError, AttributeError) as exc:
+        raise ctx.error(f"{path}.callable", f"cannot import {target!r}: {exc}") from None
+    dim = tbl.get("dim")
+    if not isinstance(dim, int) or isinstance(dim, bool):
+        raise ctx.error(f"{path}.dim", f"must be an integer, got {dim!r}")
+    tracked = tbl.get("tracked", [0, 1] if dim >= 2 else [0])
+    if not isinstance(tracked, list) or not all(isinstance(i, int) and 0 <= i < dim for i in tracked):
+        raise ctx.error(f"{path}.tracked", f"must be a list of state indices below {dim}, got {tracked!r}")
+    bounds = [(int(b[0]), float(b[1])) for b in tbl.get("bounds", [])]
+    facts = {k: tbl[k] for k in ("state_names", "state_units") if k in tbl}
+    # the file has no key for the input: it is labelled a force (N)
+    plant = call_core(_core.PythonPlant, {"f": f, "dim": dim, "tracked": tracked, "bounds": bounds, "input_unit": "N", **facts},
+                      path, ctx)
+    return PlantBuild(plant, "python", [""] * dim)
