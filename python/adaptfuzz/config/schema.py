@@ -203,7 +203,20 @@ class Field:
     raw: Any = None
 
 
+_UNWRAPPED: dict[int, tuple] = {}
+
+
 def _unwrap(t):
+    """(the type without its metadata, its description, its metadata's extra), once per declared type."""
+    got = _UNWRAPPED.get(id(t))
+    if got is not None and got[0] is t:
+        return got[1]
+    out = _unwrap_now(t)
+    _UNWRAPPED[id(t)] = (t, out)
+    return out
+
+
+def _unwrap_now(t):
     doc, extra = "", {}
     while isinstance(t, mi.Metadata):
         doc = (t.extra_json_schema or {}).get("description", doc)
@@ -381,20 +394,36 @@ def check(tbl: Any, schema: type, path: str, ctx: "Context", *, typed: bool = Fa
     """
     if not isinstance(tbl, dict):
         raise ctx.error(path, f"must be a table, got {tbl!r}")
-    fs = fields(schema)
-    check_keys({k: v for k, v in tbl.items() if not (typed and k == "type")}, [*(f.name for f in fs), *skip], path, ctx)
+    done = getattr(ctx, "checked", None)
+    if values is True and done is not None and (id(tbl), schema) in done:
+        return
+    fs, names = _plan(schema)
+    extra = tbl.keys() - names - set(skip) - ({"type"} if typed else set())
+    if extra:
+        check_keys({k: v for k, v in tbl.items() if not (typed and k == "type")}, [*(f.name for f in fs), *skip], path, ctx)
+    full = values is True
     for f in fs:
-        k = f"{path}.{f.name}" if path else f.name
-        if f.name in skip:
+        name = f.name
+        if name not in tbl:
+            if f.required and name not in skip:
+                raise ctx.error(f"{path}.{name}" if path else name, "missing")
             continue
-        if f.name not in tbl:
-            if f.required:
-                raise ctx.error(k, "missing")
+        if name in skip:
             continue
         if values or f.noun:
-            _value(tbl[f.name], f.raw, k, ctx, f, ranges=values is True or bool(f.noun))
-        elif isinstance(f.type, mi.StructType) and isinstance(tbl[f.name], dict):
-            check(tbl[f.name], f.type.cls, k, ctx, values=values)
+            fn = _checker(f.raw, f.noun, full or bool(f.noun))
+            if fn is not None:
+                fn(tbl[name], f"{path}.{name}" if path else name, ctx)
+        elif isinstance(f.type, mi.StructType) and isinstance(tbl[name], dict):
+            check(tbl[name], f.type.cls, f"{path}.{name}" if path else name, ctx, values=values)
+    if full and done is not None and not skip:
+        done.add((id(tbl), schema))
+
+
+@functools.lru_cache(maxsize=None)
+def _plan(schema: type) -> tuple[tuple[Field, ...], frozenset]:
+    fs = fields(schema)
+    return fs, frozenset(f.name for f in fs)
 
 
 def _kind(v: Any, kind: str, key: str, ctx: "Context") -> None:
@@ -413,13 +442,12 @@ _OK = {"gt": lambda x, b: x > b, "ge": lambda x, b: x >= b, "lt": lambda x, b: x
 
 
 def _range(x: float, rng: dict, key: str, ctx: "Context", integer: bool = False) -> None:
-    show = str(int(x)) if integer else _g(x)
     if integer and rng.get("ge") == 0 and rng.get("lt") == 2 ** 64 and not 0 <= x < 2 ** 64:
         # a seed or a count the core holds in 64 bits
-        raise ctx.error(key, f"must be a non-negative integer below 2^64, got {show}")
+        raise ctx.error(key, f"must be a non-negative integer below 2^64, got {int(x)}")
     for name, (op, _) in _BOUNDS.items():
         if name in rng and not _OK[name](x, rng[name]):
-            raise ctx.error(key, f"must be {op} {_g(rng[name])}, got {show}")
+            raise ctx.error(key, f"must be {op} {_g(rng[name])}, got {int(x) if integer else _g(x)}")
 
 
 #: How messages and the reference name a scalar type: (in a message, in the reference).
@@ -464,66 +492,129 @@ def _shape(v: Any, t) -> bool:
 
 
 def _value(v: Any, t, key: str, ctx: "Context", f: Field | None = None, rng: dict | None = None, ranges: bool = True) -> None:
+    """Check value ``v`` read at ``key`` against declared type ``t`` (with the bounds ``rng``)."""
+    fn = _checker(t, (f.noun if f else ""), ranges, tuple(sorted((rng or {}).items())))
+    if fn is not None:
+        fn(v, key, ctx)
+
+
+#: The compiled checkers: (id of the declared type, noun, ranges, bounds) -> (the type, its checker).
+_CHECKERS: dict[tuple, tuple] = {}
+
+
+def _checker(t, noun: str = "", ranges: bool = True, bounds: tuple = ()):
+    """The function ``fn(value, key, ctx)`` that checks a value against declared type ``t``, made once
+    per type (a study reads the same tables for every run); None for a type that takes anything."""
+    k = (id(t), noun, ranges, bounds)
+    got = _CHECKERS.get(k)
+    if got is not None and got[0] is t:
+        return got[1]
+    fn = _compile(t, noun, ranges, dict(bounds))
+    _CHECKERS[k] = (t, fn)
+    return fn
+
+
+def _compile(t, noun: str, ranges: bool, rng: dict):
     t, _, extra = _unwrap(t)
-    rng = {**(rng or {}), **extra.get("range", {})}
+    rng = {**rng, **extra.get("range", {})}
     if not ranges and not isinstance(t, mi.IntType):
         rng = {}
-    noun = (f.noun if f else "") or extra.get("noun", "")
+    noun = noun or extra.get("noun", "")
+    bounds = tuple(sorted((n, v) for n, v in rng.items() if n in _BOUNDS))
     if extra.get("kind"):
-        _kind(v, extra["kind"], key, ctx)
-    elif isinstance(t, mi.AnyType):
-        return
-    elif isinstance(t, mi.UnionType):
-        branches = [b for b in t.types if not isinstance(b, mi.NoneType)]
-        for b in branches:
-            if _shape(v, b):
-                _value(v, b, key, ctx, f, rng, ranges)
-                return
-        raise ctx.error(key, f"must be {' or '.join(_describe(b) for b in branches)}, got {v!r}")
-    elif isinstance(t, mi.FloatType):
-        if isinstance(v, bool):
-            raise ctx.error(key, f"expected a number, got {v!r} (true and false are not numbers)")
-        x = as_number(v)
-        if x is None:
-            raise ctx.error(key, f"expected a number, got {v!r}")
-        if not math.isnan(x):
-            _range(x, rng, key, ctx)
-    elif isinstance(t, mi.IntType):
-        if not isinstance(v, int) or isinstance(v, bool):
-            raise ctx.error(key, f"must be an integer, got {v!r}")
-        _range(v, rng, key, ctx, integer=True)
-    elif isinstance(t, mi.BoolType):
-        if not isinstance(v, bool):
-            raise ctx.error(key, f"must be true or false, got {v!r}")
-    elif isinstance(t, mi.StrType):
-        if not isinstance(v, str):
-            raise ctx.error(key, f"must be a string, got {v!r}")
-        if rng.get("min_length") and len(v) < rng["min_length"]:
-            raise ctx.error(key, f"must be a non-empty string, got {v!r}")
-    elif isinstance(t, mi.LiteralType):
-        if v not in t.values or not isinstance(v, str):
-            if noun:
-                raise ctx.error(key, f"unknown {noun} {_q(v)}; expected one of {', '.join(map(str, _choices(t)))}")
-            raise ctx.error(key, f"must be {' or '.join(_q(x) for x in _choices(t))}, got {_q(v)}")
-    elif isinstance(t, mi.ListType):
-        if not isinstance(v, list):
-            raise ctx.error(key, f"expected {_describe(t)}, got {v!r}")
+        kind = extra["kind"]
+        return lambda v, key, ctx: _kind(v, kind, key, ctx)
+    if isinstance(t, mi.AnyType):
+        return None
+    if isinstance(t, mi.UnionType):
+        branches = [(b, _checker(b, noun, ranges, bounds)) for b in t.types if not isinstance(b, mi.NoneType)]
+        what = " or ".join(_describe(b) for b, _ in branches)
+
+        def union(v, key, ctx):
+            for b, fn in branches:
+                if _shape(v, b):
+                    if fn is not None:
+                        fn(v, key, ctx)
+                    return
+            raise ctx.error(key, f"must be {what}, got {v!r}")
+        return union
+    if isinstance(t, mi.FloatType):
+        def number(v, key, ctx):
+            if type(v) is float or type(v) is int:
+                x = float(v)
+            elif isinstance(v, bool):
+                raise ctx.error(key, f"expected a number, got {v!r} (true and false are not numbers)")
+            else:
+                x = as_number(v)
+                if x is None:
+                    raise ctx.error(key, f"expected a number, got {v!r}")
+            if bounds and x == x:
+                _range(x, rng, key, ctx)
+        return number
+    if isinstance(t, mi.IntType):
+        def integer(v, key, ctx):
+            if type(v) is not int:
+                raise ctx.error(key, f"must be an integer, got {v!r}")
+            if bounds:
+                _range(v, rng, key, ctx, integer=True)
+        return integer
+    if isinstance(t, mi.BoolType):
+        def boolean(v, key, ctx):
+            if not isinstance(v, bool):
+                raise ctx.error(key, f"must be true or false, got {v!r}")
+        return boolean
+    if isinstance(t, mi.StrType):
+        least = rng.get("min_length")
+
+        def string(v, key, ctx):
+            if not isinstance(v, str):
+                raise ctx.error(key, f"must be a string, got {v!r}")
+            if least and len(v) < least:
+                raise ctx.error(key, f"must be a non-empty string, got {v!r}")
+        return string
+    if isinstance(t, mi.LiteralType):
+        allowed = frozenset(t.values)
+        if noun:
+            refusal = lambda v: f"unknown {noun} {_q(v)}; expected one of {', '.join(map(str, _choices(t)))}"  # noqa: E731
+        else:
+            refusal = lambda v: f"must be {' or '.join(_q(x) for x in _choices(t))}, got {_q(v)}"  # noqa: E731
+
+        def choice(v, key, ctx):
+            if not isinstance(v, str) or v not in allowed:
+                raise ctx.error(key, refusal(v))
+        return choice
+    if isinstance(t, mi.ListType):
         lo, hi = rng.pop("min_length", None), rng.pop("max_length", None)
-        if lo is not None and lo == hi and len(v) != lo:
-            raise ctx.error(key, f"expected {lo} values, got {len(v)}")
-        if lo is not None and len(v) < lo:
-            raise ctx.error(key, f"must have at least {lo} values, got {len(v)}")
-        if hi is not None and len(v) > hi:
-            raise ctx.error(key, f"must have at most {hi} values, got {len(v)}")
-        for i, x in enumerate(v):
-            _value(x, t.item_type, f"{key}[{i}]", ctx, None, rng, ranges)
-    elif isinstance(t, mi.StructType):
-        check(v, t.cls, key, ctx)
-    elif isinstance(t, mi.DictType):
-        if not isinstance(v, dict):
-            raise ctx.error(key, f"must be a table, got {v!r}")
-        for k, x in v.items():
-            _value(x, t.value_type, f"{key}.{json.dumps(k) if '.' in k else k}", ctx)
+        item = _checker(t.item_type, "", ranges, tuple(sorted(rng.items())))
+        what = _describe(t)
+
+        def listed(v, key, ctx):
+            if not isinstance(v, list):
+                raise ctx.error(key, f"expected {what}, got {v!r}")
+            if lo is not None and lo == hi and len(v) != lo:
+                raise ctx.error(key, f"expected {lo} values, got {len(v)}")
+            if lo is not None and len(v) < lo:
+                raise ctx.error(key, f"must have at least {lo} values, got {len(v)}")
+            if hi is not None and len(v) > hi:
+                raise ctx.error(key, f"must have at most {hi} values, got {len(v)}")
+            if item is not None:
+                for i, x in enumerate(v):
+                    item(x, f"{key}[{i}]", ctx)
+        return listed
+    if isinstance(t, mi.StructType):
+        cls = t.cls
+        return lambda v, key, ctx: check(v, cls, key, ctx)
+    if isinstance(t, mi.DictType):
+        value = _checker(t.value_type)
+
+        def table(v, key, ctx):
+            if not isinstance(v, dict):
+                raise ctx.error(key, f"must be a table, got {v!r}")
+            if value is not None:
+                for k, x in v.items():
+                    value(x, f"{key}.{json.dumps(k) if '.' in k else k}", ctx)
+        return table
+    return None
 
 
 # ---------------------------------------------------------------- JSON Schema

@@ -4,7 +4,7 @@ core constructor it maps onto, with every error turned into a ConfigError naming
 from __future__ import annotations
 
 import inspect
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
 
@@ -26,9 +26,14 @@ class Context:
     ----------
     source : str or None
         The file or packaged experiment, or None for a configuration built in Python.
+    checked : set, optional
+        The tables already checked whole against a declaration, as (id of the table, declaration):
+        a table met again while the file is read (a part of a sum, a controller's modification)
+        is not checked twice.
     """
 
     source: str | None
+    checked: set = field(default_factory=set, repr=False, compare=False)
 
     def error(self, key: str, reason: str) -> ConfigError:
         """The error to raise for ``key``.
