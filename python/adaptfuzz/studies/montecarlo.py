@@ -43,13 +43,13 @@ import numpy as np
 from ..config import ConfigError, Experiment, packaged_experiments
 from ..config.experiment import CRITERIA, check_name
 from ..config.overrides import MISSING, get, parse_key
-from ..config.paths import folder
 from ..config.documents import DISTRIBUTIONS, SEED_KEYS, MonteCarloTable
 from ..config.schema import check_keys, keys
 from ..config.tables import Context
 from ..config.values import as_number
 from ..errors import ParameterError
 from ..metrics import KEYS
+from .store import connect, quote, read_only
 
 __all__ = ["DISTRIBUTIONS", "MonteCarlo", "Distribution", "Progress", "load", "packaged_studies", "read_document", "connect", "run",
            "read_rows", "summarize", "write_figures", "SEED_KEYS", "StudyInterrupted", "saved_runs", "summarize_db"]
@@ -528,43 +528,9 @@ def load(experiment: str | Path | Experiment, *, study: str | Path | dict | None
 
 # ---------------------------------------------------------------- the database
 
-def _q(name: str) -> str:
-    return '"' + name.replace('"', '""') + '"'
-
-
 def _version() -> str:
     from ..version import __version__
     return __version__
-
-
-def connect(db: str | Path) -> tuple[sqlite3.Connection, set[str]]:
-    """Open a study's SQLite database (its folder created).
-
-    Parameters
-    ----------
-    db : str or Path
-        The database file.
-
-    Returns
-    -------
-    tuple
-        (the connection, the names of its tables); a file that is no SQLite database is a
-        ConfigError naming it.
-    """
-    db = Path(db)
-    if db.is_dir():
-        raise ConfigError("--db", f"{db} is a folder; give a database file, e.g. {db / 'montecarlo.db'}")
-    folder(db.parent, "--db")
-    try:
-        conn = sqlite3.connect(db)
-    except sqlite3.Error as exc:
-        raise ConfigError("--db", f"cannot open {db}: {exc}") from None
-    try:
-        tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
-    except sqlite3.DatabaseError as exc:
-        conn.close()
-        raise ConfigError("", f"not a SQLite database ({exc})", str(db)) from None
-    return conn, tables
 
 
 def _open(db: str | Path, mc: MonteCarlo) -> sqlite3.Connection:
@@ -598,8 +564,8 @@ def _open(db: str | Path, mc: MonteCarlo) -> sqlite3.Connection:
             conn.close()
             raise StudyInterrupted(db, saved, mc.runs, f"cannot write to the database ({exc})") from None
         return conn
-    cols = ", ".join([f"{_q(k)}" for k in mc.keys] + ["status TEXT NOT NULL", "diverged_at REAL", "reason TEXT"]
-                     + [f"{_q(k)} REAL" for k in KEYS])
+    cols = ", ".join([f"{quote(k)}" for k in mc.keys] + ["status TEXT NOT NULL", "diverged_at REAL", "reason TEXT"]
+                     + [f"{quote(k)} REAL" for k in KEYS])
     try:
         _create(conn, mc, spec, cols)
     except sqlite3.Error as exc:
@@ -700,7 +666,7 @@ def saved_runs(db: str | Path, runs: int | None = None) -> int:
         The number of runs saved; 0 when the database is absent or cannot be read.
     """
     try:
-        conn = sqlite3.connect(f"file:{Path(db)}?mode=ro", uri=True)
+        conn = read_only(db)
     except sqlite3.Error:
         return 0
     try:
@@ -985,7 +951,7 @@ def read_rows(db: str | Path, *, runs: int | None = None, max_rows: int | None =
         if max_rows is not None:
             n = _count(conn, limit)
             step = max(1, -(-n // max(1, max_rows)))
-        cur = conn.execute(f"SELECT run, params, status, diverged_at, reason, {', '.join(_q(k) for k in KEYS)} FROM runs "
+        cur = conn.execute(f"SELECT run, params, status, diverged_at, reason, {', '.join(quote(k) for k in KEYS)} FROM runs "
                            "WHERE run < ? AND run % ? = 0 ORDER BY run", (limit, step))
         rows = []
         for r in cur:
@@ -1104,7 +1070,7 @@ def summarize_db(db: str | Path, *, runs: int | None = None, metric: str = "rms_
     db = Path(db)
     if not db.is_file():
         raise ConfigError("", "no such database", str(db))
-    conn = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+    conn = read_only(db)
     try:
         study = {k: (v if k in ("fingerprint", "base_toml") else json.loads(v)) for k, v in conn.execute("SELECT key, value FROM study")}
         criteria = study_criteria(study) if criteria is None else dict(criteria)
@@ -1115,24 +1081,24 @@ def summarize_db(db: str | Path, *, runs: int | None = None, metric: str = "rms_
         finite = "{c} IS NOT NULL AND abs({c}) <= 1.7976931348623157e308"
         quant = {}
         for k in KEYS:
-            c = _q(k)
+            c = quote(k)
             where = f"run < ? AND status = 'ok' AND {finite.format(c=c)}"
             m = conn.execute(f"SELECT COUNT(*) FROM runs WHERE {where}", (limit,)).fetchone()[0]
             quant[k] = {f"{int(round(q * 100))}%": (_quantile(conn, where, (limit,), c, m, q) if m else math.nan) for q in QUANTILES}
-        cols = f"run, params, status, diverged_at, reason, {', '.join(_q(k) for k in KEYS)}"
+        cols = f"run, params, status, diverged_at, reason, {', '.join(quote(k) for k in KEYS)}"
 
         def as_row(r):
             return None if r is None else {"run": r[0], "params": json.loads(r[1]), "status": r[2], "diverged_at": r[3], "reason": r[4],
                                            **{k: (math.nan if v is None else float(v)) for k, v in zip(KEYS, r[5:])}}
 
-        c = _q(metric)
+        c = quote(metric)
         worst = conn.execute(f"SELECT {cols} FROM runs WHERE run < ? AND status = 'ok' AND {finite.format(c=c)} "
                              f"ORDER BY {c} DESC, run LIMIT 1", (limit,)).fetchone()
         if worst is None:
             worst = conn.execute(f"SELECT {cols} FROM runs WHERE run < ? AND status = 'ok' ORDER BY run LIMIT 1", (limit,)).fetchone()
         first = conn.execute(f"SELECT {cols} FROM runs WHERE run < ? AND status = 'diverged' ORDER BY diverged_at, run LIMIT 1",
                              (limit,)).fetchone()
-        bounds = " AND ".join(f"{finite.format(c=_q(m))} AND {_q(m)} <= ?" for m in criteria) or "1"
+        bounds = " AND ".join(f"{finite.format(c=quote(m))} AND {quote(m)} <= ?" for m in criteria) or "1"
         passed = conn.execute(f"SELECT COUNT(*) FROM runs WHERE run < ? AND status = 'ok' AND {bounds}",
                               (limit, *criteria.values())).fetchone()[0]
     except sqlite3.DatabaseError as exc:

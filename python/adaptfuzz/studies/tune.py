@@ -72,6 +72,7 @@ from ..errors import AdaptfuzzError
 from ..metrics import KEYS
 from ..version import __version__
 from . import montecarlo
+from .store import connect, quote
 
 __all__ = ["Parameter", "Term", "Constraint", "Tune", "TuneResult", "load", "from_table", "run", "evaluate_held_out",
            "tune", "dumps_toml", "write_outputs", "aggregate", "evaluate_configs", "AGGREGATES", "SCALES", "PENALTY"]
@@ -874,12 +875,8 @@ def assess(tn: Tune, rows: list[dict], limits) -> dict:
 
 # ---------------------------------------------------------------- the database
 
-def _q(name: str) -> str:
-    return f'"{name}"'        # the metric names are plain identifiers
-
-
 def _open(db, tn: Tune) -> sqlite3.Connection:
-    conn, tables = montecarlo.connect(db)
+    conn, tables = connect(db)
     if tables:
         if not {"study", "candidates", "scenarios"} <= tables:
             conn.close()
@@ -897,7 +894,7 @@ def _open(db, tn: Tune) -> sqlite3.Connection:
             raise ConfigError("", f"made with adaptfuzz {json.loads(stored.get('version', 'null'))}, this is {__version__}; "
                                   "use another --out", str(db))
         return conn
-    metric_cols = ", ".join(f"{_q(k)} REAL" for k in KEYS)
+    metric_cols = ", ".join(f"{quote(k)} REAL" for k in KEYS)
     with conn:
         conn.execute("CREATE TABLE study (key TEXT PRIMARY KEY, value TEXT NOT NULL)")
         conn.execute("CREATE TABLE candidates (id INTEGER PRIMARY KEY, generation INTEGER NOT NULL, restart INTEGER NOT NULL, "
@@ -939,7 +936,7 @@ def _store(conn, tn: Tune, cands: list[dict], which: str = "train") -> None:
 
 
 def _rows_of(conn, cid: int, which: str) -> list[dict]:
-    cur = conn.execute(f"SELECT status, diverged_at, reason, {', '.join(_q(k) for k in KEYS)} FROM scenarios "
+    cur = conn.execute(f"SELECT status, diverged_at, reason, {', '.join(quote(k) for k in KEYS)} FROM scenarios "
                        "WHERE candidate = ? AND \"set\" = ? ORDER BY scenario", (cid, which))
     return [{"status": r[0], "diverged_at": r[1], "reason": r[2], **{k: _real(v) for k, v in zip(KEYS, r[3:])}} for r in cur]
 
