@@ -417,7 +417,7 @@ def check(tbl: Any, schema: type, path: str, ctx: "Context", *, typed: bool = Fa
         elif isinstance(f.type, mi.StructType) and isinstance(tbl[name], dict):
             check(tbl[name], f.type.cls, f"{path}.{name}" if path else name, ctx, values=values)
     if full and done is not None and not skip:
-        done.add((id(tbl), schema))
+        done[(id(tbl), schema)] = tbl
 
 
 @functools.lru_cache(maxsize=None)

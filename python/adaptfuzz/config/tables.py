@@ -26,14 +26,14 @@ class Context:
     ----------
     source : str or None
         The file or packaged experiment, or None for a configuration built in Python.
-    checked : set, optional
-        The tables already checked whole against a declaration, as (id of the table, declaration):
-        a table met again while the file is read (a part of a sum, a controller's modification)
-        is not checked twice.
+    checked : dict, optional
+        The tables already checked whole against a declaration, (id of the table, declaration) ->
+        the table (held, so that its id stays its own): a table met again while the file is read (a
+        part of a sum, a controller's modification) is not checked twice.
     """
 
     source: str | None
-    checked: set = field(default_factory=set, repr=False, compare=False)
+    checked: dict = field(default_factory=dict, repr=False, compare=False)
 
     def error(self, key: str, reason: str) -> ConfigError:
         """The error to raise for ``key``.

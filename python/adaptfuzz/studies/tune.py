@@ -77,8 +77,8 @@ from .store import connect, quote
 __all__ = ["Parameter", "Term", "Constraint", "Tune", "TuneResult", "load", "from_table", "run", "evaluate_held_out",
            "tune", "dumps_toml", "write_outputs", "aggregate", "evaluate_configs", "AGGREGATES", "SCALES", "PENALTY"]
 
-#: Scales of a parameter: how a coordinate in [0, 1] maps onto [low, high].
-#: Aggregates of a metric over scenarios.
+#: SCALES (how a coordinate in [0, 1] maps onto [low, high]) and AGGREGATES (of a metric over the
+#: scenarios) are declared with the tuning table, in `adaptfuzz.config.documents`.
 #: The value of an infeasible candidate is PENALTY x (1 + its total violation): above any feasible
 #: objective, and ordered by the violation (a sum would lose it to rounding).
 PENALTY = 1e30
