@@ -12,7 +12,8 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 from ..metrics import CRITERION_KEY, KEYS
-from .schema import Table, json_schema_of, key, nested, reference_of
+from .publish import json_schema_of, reference_of
+from .schema import Table, key, nested
 
 __all__ = ["InitialTable", "SimulationTable", "SensorTable", "ActuatorTable", "MetricsTable", "MonteCarloTable",
            "TuneTable", "json_schema", "reference", "ParameterSpec", "ScenariosTable", "ObjectiveTable", "ConstraintSpec", "CompareEntry", "EXPERIMENT_FILE", "STUDY_FILE", "DISTRIBUTIONS", "SEED_KEYS", "AGGREGATES", "SCALES",

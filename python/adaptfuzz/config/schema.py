@@ -11,10 +11,8 @@ declaration this module derives
 - `check`: a table of a file checked against its declaration, every error a `ConfigError` naming
   the file and the exact dotted key ("paper.toml: plant.mp: must be > 0, got -1"); the loader runs
   it on every table of TOML files, ``--set`` overrides and dicts;
-- `json_schema_of`: the JSON Schema (draft 2020-12) of a file (``adaptfuzz config schema [--study]``,
-  `adaptfuzz.config.documents.json_schema`);
-- `reference_of`: the Markdown reference of a file (docs/reference/*.md,
-  `adaptfuzz.config.documents.reference`);
+- in `adaptfuzz.config.publish`: the JSON Schema (draft 2020-12) of a file (``adaptfuzz config schema
+  [--study]``) and its Markdown reference (docs/reference/*.md), for `adaptfuzz.config.documents`;
 - `rows`: the keys of a table with their facts, for the app's controls.
 
 A float key also takes a number expression in a string ("pi/6"); a key whose value is a table
@@ -27,7 +25,6 @@ from __future__ import annotations
 import difflib
 import functools
 import json
-import math
 import re
 import typing
 from dataclasses import dataclass
@@ -41,11 +38,23 @@ from .values import as_number
 if TYPE_CHECKING:
     from .tables import Context
 
-__all__ = ["Table", "key", "nested", "check", "check_keys", "fields", "keys", "choices", "Field", "json_schema_of", "reference_of", "use_registry", "summary", "defaults",
+__all__ = ["Table", "key", "nested", "check", "check_keys", "fields", "keys", "choices", "Field", "use_registry", "registry", "summary", "defaults",
+           "unwrap", "literal_values", "type_name", "BOUNDS",
            "EXPRESSION_PATTERN"]
 
 #: The registry whose kinds `nested` keys name (set by `adaptfuzz.config.registry` with `use_registry`).
 _REGISTRY: Any = None
+
+
+def registry():
+    """The registry the kinds of `nested` keys are looked up in.
+
+    Returns
+    -------
+    adaptfuzz.config.registry.Registry or None
+        The registry `use_registry` was given.
+    """
+    return _REGISTRY
 
 
 def use_registry(registry) -> None:
@@ -81,7 +90,7 @@ class _TableMeta(type(msgspec.Struct)):
             return text
         lines = [text, "", "Parameters", "----------"]
         for attr, f in zip(cls.__struct_fields__, fs):
-            kind = re.sub(r"\b(number|integer|string|boolean)\b", lambda m: _PY[m.group(1)], _md_type(f.raw).replace("`", "").replace("\\", ""))
+            kind = re.sub(r"\b(number|integer|string|boolean)\b", lambda m: _PY[m.group(1)], type_name(f.raw).replace("`", "").replace("\\", ""))
             shown = not f.required and f.default not in (None, [], {})
             lines += [f"{attr} : {kind}" + (", optional" if not f.required else ""),
                       f"    {f.doc[0].upper()}{f.doc[1:]}" + (f", {f.unit}" if f.unit else "") + (f"; default {f.default!r}." if shown else ".")]
@@ -131,7 +140,7 @@ def key(doc: str, *, unit: str = "", noun: str = "", **constraints) -> msgspec.M
     msgspec.Meta
         The metadata.
     """
-    unknown = set(constraints) - set(_BOUNDS) - {"min_length", "max_length"}
+    unknown = set(constraints) - set(BOUNDS) - {"min_length", "max_length"}
     if unknown:
         raise TypeError(f"unknown constraints {sorted(unknown)}")
     extra = {k: v for k, v in (("unit", unit), ("noun", noun)) if v}
@@ -141,7 +150,7 @@ def key(doc: str, *, unit: str = "", noun: str = "", **constraints) -> msgspec.M
 
 
 #: The bounds a key may declare on its numbers: name -> (operator, JSON Schema keyword).
-_BOUNDS = {"gt": (">", "exclusiveMinimum"), "ge": (">=", "minimum"), "lt": ("<", "exclusiveMaximum"), "le": ("<=", "maximum")}
+BOUNDS = {"gt": (">", "exclusiveMinimum"), "ge": (">=", "minimum"), "lt": ("<", "exclusiveMaximum"), "le": ("<=", "maximum")}
 
 
 def nested(kind: str, doc: str) -> msgspec.Meta:
@@ -206,8 +215,19 @@ class Field:
 _UNWRAPPED: dict[int, tuple] = {}
 
 
-def _unwrap(t):
-    """(the type without its metadata, its description, its metadata's extra), once per declared type."""
+def unwrap(t):
+    """A declared type without its metadata, once per declared type.
+
+    Parameters
+    ----------
+    t : msgspec.inspect.Type
+        The declared type.
+
+    Returns
+    -------
+    tuple
+        (the type without its metadata, its description, the merged ``extra`` of its metadata).
+    """
     got = _UNWRAPPED.get(id(t))
     if got is not None and got[0] is t:
         return got[1]
@@ -237,7 +257,19 @@ def _note_literals(tp) -> None:
             _note_literals(a)
 
 
-def _choices(t) -> tuple:
+def literal_values(t) -> tuple:
+    """The values of a declared choice in the order its declaration writes them (msgspec sorts them).
+
+    Parameters
+    ----------
+    t : msgspec.inspect.LiteralType
+        The choice.
+
+    Returns
+    -------
+    tuple
+        Its values.
+    """
     return _ORDER.get(frozenset(t.values), t.values)
 
 
@@ -259,7 +291,7 @@ def fields(schema: type) -> tuple[Field, ...]:
     for hint in typing.get_type_hints(schema, include_extras=True).values():
         _note_literals(hint)
     for f in mi.type_info(schema).fields:
-        t, doc, extra = _unwrap(f.type)
+        t, doc, extra = unwrap(f.type)
         if f.default is not msgspec.NODEFAULT:
             default = f.default
         elif f.default_factory is not msgspec.NODEFAULT:
@@ -302,7 +334,7 @@ def choices(f: Field) -> tuple:
     """
     for t in (f.type.types if isinstance(f.type, mi.UnionType) else (f.type,)):
         if isinstance(t, mi.LiteralType):
-            return _choices(t)
+            return literal_values(t)
     return ()
 
 
@@ -445,7 +477,7 @@ def _range(x: float, rng: dict, key: str, ctx: "Context", integer: bool = False)
     if integer and rng.get("ge") == 0 and rng.get("lt") == 2 ** 64 and not 0 <= x < 2 ** 64:
         # a seed or a count the core holds in 64 bits
         raise ctx.error(key, f"must be a non-negative integer below 2^64, got {int(x)}")
-    for name, (op, _) in _BOUNDS.items():
+    for name, (op, _) in BOUNDS.items():
         if name in rng and not _OK[name](x, rng[name]):
             raise ctx.error(key, f"must be {op} {_g(rng[name])}, got {int(x) if integer else _g(x)}")
 
@@ -456,11 +488,11 @@ _SCALARS = {mi.FloatType: ("a number", "number"), mi.IntType: ("an integer", "in
 
 
 def _describe(t) -> str:
-    t, _, extra = _unwrap(t)
+    t, _, extra = unwrap(t)
     if type(t) in _SCALARS:
         return _SCALARS[type(t)][0]
     if isinstance(t, mi.LiteralType):
-        return " or ".join(_q(x) for x in _choices(t))
+        return " or ".join(_q(x) for x in literal_values(t))
     if isinstance(t, mi.ListType):
         return f"a list of {_plural(t.item_type)}"
     if isinstance(t, (mi.DictType, mi.StructType)):
@@ -475,7 +507,7 @@ def _plural(t) -> str:
 
 def _shape(v: Any, t) -> bool:
     """Whether ``v`` is of the kind of value ``t`` declares (the branch of a union to report)."""
-    t, _, extra = _unwrap(t)
+    t, _, extra = unwrap(t)
     if extra.get("kind") or isinstance(t, (mi.DictType, mi.StructType)):
         return isinstance(v, dict)
     if isinstance(t, mi.ListType):
@@ -515,12 +547,12 @@ def _checker(t, noun: str = "", ranges: bool = True, bounds: tuple = ()):
 
 
 def _compile(t, noun: str, ranges: bool, rng: dict):
-    t, _, extra = _unwrap(t)
+    t, _, extra = unwrap(t)
     rng = {**rng, **extra.get("range", {})}
     if not ranges and not isinstance(t, mi.IntType):
         rng = {}
     noun = noun or extra.get("noun", "")
-    bounds = tuple(sorted((n, v) for n, v in rng.items() if n in _BOUNDS))
+    bounds = tuple(sorted((n, v) for n, v in rng.items() if n in BOUNDS))
     if extra.get("kind"):
         kind = extra["kind"]
         return lambda v, key, ctx: _kind(v, kind, key, ctx)
@@ -575,9 +607,9 @@ def _compile(t, noun: str, ranges: bool, rng: dict):
     if isinstance(t, mi.LiteralType):
         allowed = frozenset(t.values)
         if noun:
-            refusal = lambda v: f"unknown {noun} {_q(v)}; expected one of {', '.join(map(str, _choices(t)))}"  # noqa: E731
+            refusal = lambda v: f"unknown {noun} {_q(v)}; expected one of {', '.join(map(str, literal_values(t)))}"  # noqa: E731
         else:
-            refusal = lambda v: f"must be {' or '.join(_q(x) for x in _choices(t))}, got {_q(v)}"  # noqa: E731
+            refusal = lambda v: f"must be {' or '.join(_q(x) for x in literal_values(t))}, got {_q(v)}"  # noqa: E731
 
         def choice(v, key, ctx):
             if not isinstance(v, str) or v not in allowed:
@@ -617,252 +649,35 @@ def _compile(t, noun: str, ranges: bool, rng: dict):
     return None
 
 
-# ---------------------------------------------------------------- JSON Schema
+# ---------------------------------------------------------------- names of types
 
-def _js_type(t, defs: dict, rng: dict | None = None) -> dict:
-    t, doc, extra = _unwrap(t)
-    rng = {**(rng or {}), **extra.get("range", {})}
-    out: dict
-    if extra.get("kind"):
-        _kind_def(extra["kind"], defs)
-        out = {"$ref": f"#/$defs/{extra['kind']}"}
-    elif isinstance(t, mi.UnionType):
-        branches = [_js_type(b, defs, rng) for b in t.types if not isinstance(b, mi.NoneType)]
-        out = branches[0] if len(branches) == 1 else {"anyOf": branches}
-    elif isinstance(t, (mi.FloatType, mi.IntType)):
-        num = {"type": "number" if isinstance(t, mi.FloatType) else "integer"}
-        for name, (_, js) in _BOUNDS.items():
-            if name in rng:
-                num[js] = rng[name]
-        out = {"anyOf": [num, {"type": "string", "pattern": EXPRESSION_PATTERN}]} if isinstance(t, mi.FloatType) else num
-    elif isinstance(t, mi.BoolType):
-        out = {"type": "boolean"}
-    elif isinstance(t, mi.StrType):
-        out = {"type": "string", **({"minLength": rng["min_length"]} if rng.get("min_length") else {})}
-    elif isinstance(t, mi.LiteralType):
-        out = {"enum": list(_choices(t))}
-    elif isinstance(t, mi.ListType):
-        lo, hi = rng.pop("min_length", None), rng.pop("max_length", None)
-        out = {"type": "array", "items": _js_type(t.item_type, defs, rng)}
-        if lo is not None:
-            out["minItems"] = lo
-        if hi is not None:
-            out["maxItems"] = hi
-    elif isinstance(t, mi.StructType):
-        out = {"$ref": f"#/$defs/{_struct_def(t.cls, defs)}"}
-    elif isinstance(t, mi.DictType):
-        out = {"type": "object"}
-        if not isinstance(_unwrap(t.value_type)[0], mi.AnyType):
-            out["additionalProperties"] = _js_type(t.value_type, defs)
-    else:
-        out = {}
-    return out
-
-
-def _object(schema: type, defs: dict, type_name: str | None = None) -> dict:
-    props: dict = {}
-    if type_name is not None:
-        props["type"] = {"const": type_name, "description": "selects this table's declaration"}
-    required = []
-    for f in fields(schema):
-        p = dict(_js_type(f.raw, defs))
-        desc = f.doc + (f" ({f.unit})" if f.unit else "")
-        if "$ref" in p:
-            p = {"allOf": [p]}
-        p["description"] = desc
-        if f.default is not None and not f.required and f.default != {} and f.default != []:
-            p["default"] = f.default
-        props[f.name] = p
-        if f.required:
-            required.append(f.name)
-    out = {"type": "object", "properties": props, "additionalProperties": False}
-    if required:
-        out["required"] = required
-    if summary(schema):
-        out["description"] = " ".join(summary(schema).split())
-    return out
-
-
-def _struct_def(schema: type, defs: dict) -> str:
-    name = schema.__name__
-    if name not in defs:
-        defs[name] = {}
-        defs[name] = _object(schema, defs)
-    return name
-
-
-def _kind_def(kind: str, defs: dict) -> None:
-    REGISTRY = _REGISTRY
-    if kind in defs:
-        return
-    defs[kind] = {}
-    default = REGISTRY.default_type(kind)
-    names = sorted(REGISTRY[kind])
-    branches = []
-    for name in names:
-        s = REGISTRY.schema(kind, name)
-        ref = f"{kind}.{name}"
-        defs[ref] = _object(s, defs, name) if s is not None else {"type": "object"}
-        cond: dict = {"properties": {"type": {"const": name}}}
-        if name != default:
-            cond["required"] = ["type"]
-        branches.append({"if": cond, "then": {"$ref": f"#/$defs/{ref}"}})
-    defs[kind] = {"type": "object", "description": f"a {kind} table: its type selects the keys",
-                  "properties": {"type": {"enum": names}}, "allOf": branches,
-                  **({} if default else {"required": ["type"]})}
-
-
-def json_schema_of(doc: type, name: str, title: str) -> dict:
-    """The JSON Schema (draft 2020-12) of a document declared by ``doc``.
+def type_name(t) -> str:
+    """How the reference and the generated docstrings name a declared type ("list of number", "plant table").
 
     Parameters
     ----------
-    doc : type
-        The `Table` subclass of the whole file.
-    name : str
-        A short name for the schema's ``$id`` ("experiment").
-    title : str
-        Its title.
+    t : msgspec.inspect.Type
+        The declared type, with or without its metadata.
 
     Returns
     -------
-    dict
-        The schema, ready for ``json.dumps``.
+    str
+        The name (Markdown: choices in backticks).
     """
-    defs: dict = {}
-    root = _object(doc, defs)
-    return {"$schema": "https://json-schema.org/draft/2020-12/schema", "$id": f"https://adaptfuzz/{name}.schema.json",
-            "title": title, **root, "$defs": dict(sorted(defs.items()))}
-
-
-# ---------------------------------------------------------------- the Markdown reference
-
-def _md_type(t) -> str:
-    t, _, extra = _unwrap(t)
+    t, _, extra = unwrap(t)
     if extra.get("kind"):
         return f"{extra['kind']} table"
     if isinstance(t, mi.UnionType):
-        return " or ".join(_md_type(b) for b in t.types if not isinstance(b, mi.NoneType))
+        return " or ".join(type_name(b) for b in t.types if not isinstance(b, mi.NoneType))
     if type(t) in _SCALARS:
         return _SCALARS[type(t)][1]
     if isinstance(t, mi.LiteralType):
-        return " \\| ".join(f'`"{x}"`' for x in _choices(t))
+        return " \\| ".join(f'`"{x}"`' for x in literal_values(t))
     if isinstance(t, mi.ListType):
-        item = _md_type(t.item_type)
+        item = type_name(t.item_type)
         return f"list of ({item})" if " or " in item else f"list of {item}"
     if isinstance(t, mi.StructType):
         return "table"
     if isinstance(t, mi.DictType):
         return "table"
     return "any"
-
-
-def _md_range(f: Field) -> str:
-    rng = f.range or {}
-    parts = [f"{op} {_g(rng[n])}" for n, (op, _) in _BOUNDS.items() if n in rng]
-    if "min_length" in rng and rng.get("min_length") == rng.get("max_length"):
-        parts.append(f"{rng['min_length']} values")
-    else:
-        parts += [f"{w} {rng[n]} values" for n, w in (("min_length", "at least"), ("max_length", "at most")) if n in rng]
-    if isinstance(f.type, mi.UnionType) or isinstance(f.type, mi.StrType):
-        parts = [("non-empty" if p == "at least 1 values" and not isinstance(f.type, mi.ListType) else p) for p in parts]
-    return ", ".join(parts)
-
-
-def _md_default(f: Field) -> str:
-    if f.required:
-        return "required"
-    if f.default is None or f.default == {} or f.default == [] or f.kind:
-        return "—"
-    d = f.default
-    if isinstance(d, bool):
-        return f"`{str(d).lower()}`"
-    if isinstance(d, float) and math.isinf(d):
-        return '`"inf"`'
-    return f"`{json.dumps(d)}`"
-
-
-def _md_table(schema: type, path: str, typed: str | None = None, kind: str = "") -> list[str]:
-    lines = []
-    doc = " ".join(summary(schema).split())
-    lines.append(f"### {kind.capitalize()} `type = \"{typed}\"`" if typed else f"### `[{path}]`")
-    lines.append("")
-    if doc:
-        lines += [doc, ""]
-    lines += ["| key | type | unit | default | range | description |", "|---|---|---|---|---|---|"]
-    if typed:
-        lines.append(f"| `type` | string | | required | `\"{typed}\"` | selects this table |")
-    for f in fields(schema):
-        lines.append(f"| `{f.name}` | {_md_type(f.raw)} | {f.unit} | {_md_default(f)} | {_md_range(f)} | {f.doc} |")
-    lines.append("")
-    return lines
-
-
-def _walk(schema: type, path: str, out: list[str], seen: set, typed: str | None = None, kind: str = "",
-          pending: list | None = None) -> None:
-    """Sections for ``schema`` at ``path`` and, after it, for its sub-tables and kinds (each once);
-    the kinds met inside a kind's tables go to ``pending``, after that kind's section."""
-    seen.add(schema)
-    out += _md_table(schema, path, typed, kind)
-    for f in fields(schema):
-        t, _, extra = _unwrap(f.raw)
-        while isinstance(t, (mi.UnionType, mi.ListType)):
-            inner = [b for b in t.types if not isinstance(b, mi.NoneType)] if isinstance(t, mi.UnionType) else [t.item_type]
-            t, _, e2 = _unwrap(next((b for b in inner if isinstance(_unwrap(b)[0], (mi.StructType, mi.DictType, mi.ListType))), inner[0]))
-            extra = {**extra, **e2}
-        sub = f"{path}.{f.name}" if path else f.name
-        if extra.get("kind"):
-            if extra["kind"] in seen:
-                continue
-            seen.add(extra["kind"])
-            if pending is None:
-                _kind_section(extra["kind"], sub, out, seen)
-            else:
-                pending.append((extra["kind"], sub))
-        elif isinstance(t, mi.StructType) and t.cls not in seen:
-            _walk(t.cls, sub, out, seen, pending=pending)
-
-
-def _kind_section(kind: str, path: str, out: list[str], seen: set) -> None:
-    REGISTRY = _REGISTRY
-    default = REGISTRY.default_type(kind)
-    out += [f"## {kind.capitalize()} tables", "",
-            f"A {kind} table (`[{path}]` and every other key that takes one): `type` selects one of "
-            f"{', '.join(f'`{n}`' for n in sorted(REGISTRY[kind]))}" + (f" (default `{default}`)." if default else "."), ""]
-    pending: list = []
-    for name in sorted(REGISTRY[kind]):
-        s = REGISTRY.schema(kind, name)
-        if s is not None:
-            _walk(s, path, out, seen, typed=name, kind=kind, pending=pending)
-    for k, sub in pending:
-        _kind_section(k, sub, out, seen)
-
-
-def reference_of(doc: type, title: str, command: str) -> str:
-    """The Markdown reference of a document declared by ``doc``, every key with its type, unit,
-    default, range and description.
-
-    Parameters
-    ----------
-    doc : type
-        The `Table` subclass of the whole file.
-    title : str
-        The page's title.
-    command : str
-        The command that prints the page and, without its last word, the JSON Schema
-        ("adaptfuzz config reference --study").
-
-    Returns
-    -------
-    str
-        The page.
-    """
-    schema_cmd = command.replace("config reference", "config schema")
-    out = [f"# {title}", "",
-           f"<!-- generated from the declaration of the tables (adaptfuzz.config.schema): `{command}` -->", "",
-           "Numbers may be written as expressions in a string (`\"pi/6\"`, `\"2*pi\"`). Ranges are checked on "
-           f"loading; the error names the file and the dotted key. `{schema_cmd}` prints the same declaration as a "
-           "JSON Schema (see [editor support](editor.md)).", ""]
-    _walk(doc, "", out, set())
-    text = "\n".join(out).replace("### `[]`", "## The file (top level)")
-    return text.rstrip("\n") + "\n"
