@@ -124,23 +124,47 @@ def _bad_values(f):
         yield "scalar-for-list", "not-a-list"
 
 
+def _variants():
+    """The packaged experiments, and the paper's with the tables no packaged experiment has."""
+    for name in packaged_experiments():
+        yield name, _doc(name)
+    paper = _doc("paper")
+    controllers = [{"type": "pid", "kp": 50.0, "kd": 5.0}, {"type": "sliding-mode", "k": 30.0, "phi": 0.1},
+                   {"type": "feedback-linearization"}, {"type": "lqr", "r": 1.0},
+                   {"type": "hybrid", "gamma": 1000.0, "kp": 10.0, "kd": 1.0}]
+    for c in controllers:
+        yield "paper", {**paper, "controller": c}
+    mods = [{"type": "projection", "radius": 50.0}, {"type": "sigma", "sigma": 0.01},
+            {"type": "switching-sigma", "sigma": 0.01, "threshold": 10.0}, {"type": "e-modification", "nu": 0.01},
+            {"type": "dead-zone", "width": 0.001, "tau_f": 0.0}, {"type": "box", "lower": -10.0, "upper": 10.0}]
+    for m in mods:
+        yield "paper", {**paper, "controller": {**paper["controller"], "modification": m}}
+    yield "paper", {**paper, "plant": {"type": "pendulum", "friction": {"type": "tanh", "fc": 0.01, "fv": 0.005, "fs": 0.005,
+                                                                            "vs": 0.1, "eps": 0.01}}}
+
+
+@pytest.mark.parametrize("name, doc", list(_variants()), ids=lambda v: v if isinstance(v, str) else "")
+def test_the_variants_build_and_validate(experiment_validator, name, doc):
+    Experiment.from_dict(doc, source=f"{name}.toml")
+    assert [e.message for e in experiment_validator.iter_errors(doc)] == []
+
+
 def _cases():
     seen = set()
-    for name in packaged_experiments():
-        doc = _doc(name)
+    for name, doc in _variants():
         for path, schema, tbl in _struct(doc, EXPERIMENT_FILE, ""):
             if path in ("", "montecarlo", "tune") or path.startswith(("montecarlo.", "tune.", "compare")):
                 continue
             if (schema, "?") not in seen:
                 seen.add((schema, "?"))
-                yield pytest.param(name, f"{path}.no_such_key", f"{path}.no_such_key", 1.0, id=f"{name}:{path}.no_such_key")
+                yield pytest.param(name, doc, f"{path}.no_such_key", f"{path}.no_such_key", 1.0, id=f"{name}:{path}.no_such_key")
             for f in fields(schema):
                 if f.kind or (schema, f.name) in seen:
                     continue
                 seen.add((schema, f.name))
                 for what, v in _bad_values(f):
                     key = f"{path}.{f.name}"
-                    yield pytest.param(name, key, key, v, id=f"{name}:{key}:{what}")
+                    yield pytest.param(name, doc, key, key, v, id=f"{name}:{key}:{what}")
 
 
 def _dotted(parts) -> str:
@@ -172,9 +196,9 @@ def _set(doc: dict, key: str, value) -> dict:
     return doc
 
 
-@pytest.mark.parametrize("name, key, expected, value", list(_cases()))
-def test_a_refused_value_is_flagged_at_its_key(experiment_validator, name, key, expected, value):
-    doc = _set(_doc(name), key, value)
+@pytest.mark.parametrize("name, doc, key, expected, value", list(_cases()))
+def test_a_refused_value_is_flagged_at_its_key(experiment_validator, name, doc, key, expected, value):
+    doc = _set(doc, key, value)
     with pytest.raises(ConfigError) as info:
         Experiment.from_dict(doc, source=f"{name}.toml")
     assert info.value.key == expected or info.value.key.startswith(expected + "["), str(info.value)
