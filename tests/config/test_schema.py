@@ -245,3 +245,31 @@ def test_cli_prints_the_schemas():
         schema = json.loads(out)
         assert schema["$schema"] == "https://json-schema.org/draft/2020-12/schema"
         assert schema == json_schema(study=bool(extra))
+
+
+# ---------------------------------------------------------------- the study file
+
+def _study_cases():
+    from adaptfuzz.config.documents import MonteCarloTable, TuneTable
+
+    for study, schema in (("paper-montecarlo", MonteCarloTable), ("paper-literal-tune", TuneTable)):
+        table = schema.__name__ == "TuneTable" and "tune" or "montecarlo"
+        doc = _study(study)
+        yield pytest.param(study, table, doc, "no_such_key", 1, id=f"{study}:no_such_key")
+        for f in fields(schema):
+            if f.kind or isinstance(_leaf(f.type), (mi.StructType, mi.DictType)) or f.name == "experiment":
+                continue
+            for what, v in _bad_values(f):
+                yield pytest.param(study, table, doc, f.name, v, id=f"{study}:{f.name}:{what}")
+
+
+@pytest.mark.parametrize("study, table, doc, name, value", list(_study_cases()))
+def test_a_refused_study_value_is_flagged_at_its_key(study_validator, study, table, doc, name, value):
+    from adaptfuzz.studies import montecarlo, tune
+
+    doc = copy.deepcopy(doc)
+    doc[table][name] = value
+    with pytest.raises(ConfigError) as info:
+        (montecarlo.load if table == "montecarlo" else tune.load)("paper", study=doc[table])
+    assert info.value.key == f"{table}.{name}", str(info.value)
+    assert f"{table}.{name}" in _flagged(study_validator, doc)
