@@ -56,20 +56,20 @@ class ProjectionTable(Table):
 class SigmaTable(Table):
     """Leakage -sigma Gamma Theta-hat."""
 
-    sigma: Annotated[float, key("the leakage", gt=0)]
+    sigma: Annotated[float, key("the leakage (0: none)", ge=0)]
 
 
 class SwitchingSigmaTable(Table):
     """Leakage that switches on beyond |Theta-hat| = threshold."""
 
-    sigma: Annotated[float, key("the full leakage", gt=0)]
+    sigma: Annotated[float, key("the full leakage", ge=0)]
     threshold: Annotated[float, key("where the leakage starts", unit="N", gt=0)]
 
 
 class EModificationTable(Table):
     """Leakage -nu |E1| Gamma Theta-hat."""
 
-    nu: Annotated[float, key("the gain", gt=0)]
+    nu: Annotated[float, key("the gain", ge=0)]
 
 
 class DeadZoneTable(Table):

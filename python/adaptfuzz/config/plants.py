@@ -125,7 +125,7 @@ class PendulumTable(Table):
     mc: Annotated[float, key("cart mass", unit="kg", gt=0)] = 1.0
     mp: Annotated[float, key("pole mass", unit="kg", gt=0)] = 0.1
     l: Annotated[float, key("half-length of the pole", unit="m", gt=0)] = 0.5
-    g: Annotated[float, key("gravity", unit="m/s^2", gt=0)] = 9.8
+    g: Annotated[float, key("gravity", unit="m/s^2", ge=0)] = 9.8
     friction: _FRICTION = {}
 
 
@@ -135,7 +135,7 @@ class CartPoleTable(Table):
     mc: Annotated[float, key("cart mass", unit="kg", gt=0)] = 1.0
     mp: Annotated[float, key("pole mass", unit="kg", gt=0)] = 0.1
     l: Annotated[float, key("half-length of the pole", unit="m", gt=0)] = 0.5
-    g: Annotated[float, key("gravity", unit="m/s^2", gt=0)] = 9.8
+    g: Annotated[float, key("gravity", unit="m/s^2", ge=0)] = 9.8
     track: Annotated[float, key("half-length of the track (inf for none)", unit="m", gt=0)] = 2.4
     wheel_friction: Annotated[dict, nested("friction", "friction of the cart on the track (N against m/s)")] = {}
     hinge_friction: Annotated[dict, nested("friction", "friction at the hinge (N m against rad/s)")] = {}

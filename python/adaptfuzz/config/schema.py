@@ -432,7 +432,8 @@ def check(tbl: Any, schema: type, path: str, ctx: "Context", *, typed: bool = Fa
     fs, names = _plan(schema)
     extra = tbl.keys() - names - set(skip) - ({"type"} if typed else set())
     if extra:
-        check_keys({k: v for k, v in tbl.items() if not (typed and k == "type")}, [*(f.name for f in fs), *skip], path, ctx)
+        allowed = dict.fromkeys([*(f.name for f in fs), *skip])
+        check_keys({k: v for k, v in tbl.items() if not (typed and k == "type")}, allowed, path, ctx)
     full = values is True
     for f in fs:
         name = f.name
