@@ -12,13 +12,20 @@ An unknown or missing type is a ConfigError that names the key and the known typ
 from __future__ import annotations
 
 import difflib
+import importlib
 from typing import Any, Callable
 
+from .schema import check, use_registry
 from .tables import Context
 
 __all__ = ["Registry", "REGISTRY", "register", "PLANTS", "FRICTIONS", "SIGNALS", "CONTROLLERS", "MODIFICATIONS"]
 
 KINDS = ("plant", "friction", "signal", "controller", "modification", "estimator")
+
+#: The types whose builders are bridges to other tools (`adaptfuzz.interop`): (kind, type) -> the
+#: module that registers it, imported the first time the type is named or the kind is listed.
+BRIDGES = {("plant", "python"): "adaptfuzz.interop.plants", ("plant", "python-control"): "adaptfuzz.interop.plants",
+           ("plant", "gymnasium"): "adaptfuzz.interop.plants", ("plant", "fmu"): "adaptfuzz.interop.fmu"}
 
 
 class Registry:
@@ -31,7 +38,11 @@ class Registry:
     Parameters
     ----------
     kinds : sequence of str, optional
-        The kinds it holds; by default plant, friction, signal, controller and modification.
+        The kinds it holds; by default plant, friction, signal, controller, modification and estimator.
+    default_types : dict of str to str, optional
+        Kind -> the type of a table without ``type`` ({"friction": "stribeck"}).
+    bridges : dict, optional
+        (kind, type) -> the module whose import registers that type (`BRIDGES`).
 
     Examples
     --------
@@ -40,8 +51,11 @@ class Registry:
     (True, True)
     """
 
-    def __init__(self, kinds=KINDS):
+    def __init__(self, kinds=KINDS, default_types=None, bridges=None):
         self._builders: dict[str, dict[str, Callable]] = {k: {} for k in kinds}
+        self._bridges: dict[tuple[str, str], str] = dict(bridges or {})
+        self._schemas: dict[str, dict[str, type]] = {k: {} for k in kinds}
+        self._defaults: dict[str, str] = dict(default_types or {})
 
     def __getitem__(self, kind: str) -> dict[str, Callable]:
         """The builders of one kind (type name -> builder).
@@ -54,11 +68,18 @@ class Registry:
         Returns
         -------
         dict of str to callable
-            The registered builders by type name (the registry's own dict).
+            The registered builders by type name (the registry's own dict), the bridges' among them.
         """
+        self._load(kind)
         return self._builders[kind]
 
-    def register(self, kind: str, name: str) -> Callable[[Callable], Callable]:
+    def _load(self, kind: str, name: str | None = None) -> None:
+        """Import the bridges of ``kind`` not yet registered (only that of ``name`` when given)."""
+        for (k, n), module in list(self._bridges.items()):
+            if k == kind and (name is None or n == name) and n not in self._builders[kind]:
+                importlib.import_module(module)
+
+    def register(self, kind: str, name: str, schema: type | None = None) -> Callable[[Callable], Callable]:
         """Decorator: register the decorated function as the builder of ``[kind] type = name``.
 
         Parameters
@@ -67,6 +88,10 @@ class Registry:
             The kind of table it builds.
         name : str
             The ``type`` value that selects it.
+        schema : type, optional
+            The table's declaration (a `adaptfuzz.config.schema.Table` subclass): `build` checks
+            the table against it before the builder runs; the JSON Schema, the reference and the
+            app's controls are derived from it.
 
         Returns
         -------
@@ -84,8 +109,43 @@ class Registry:
             if name in builders:
                 raise ValueError(f"{kind} type {name!r} is registered twice ({builders[name].__module__} and {fn.__module__})")
             builders[name] = fn
+            if schema is not None:
+                self._schemas[kind][name] = schema
             return fn
         return add
+
+    def schema(self, kind: str, name: str) -> type | None:
+        """The declaration of ``[kind] type = name`` (None when the builder has none).
+
+        Parameters
+        ----------
+        kind : str
+            The kind of table.
+        name : str
+            The type name.
+
+        Returns
+        -------
+        type or None
+            The `adaptfuzz.config.schema.Table` subclass registered with the builder.
+        """
+        self._load(kind, name)
+        return self._schemas[kind].get(name)
+
+    def default_type(self, kind: str) -> str | None:
+        """The type of a ``kind`` table that has no ``type`` key ("stribeck" for a friction), or None.
+
+        Parameters
+        ----------
+        kind : str
+            The kind of table.
+
+        Returns
+        -------
+        str or None
+            The default type, None when ``type`` is required.
+        """
+        return self._defaults.get(kind)
 
     def type_of(self, kind: str, table: dict, path: str, ctx: Context, default: str | None = None) -> str:
         """The table's ``type`` (or ``default``), checked against the registered types.
@@ -114,8 +174,10 @@ class Registry:
             When the type is missing or unknown (the message lists the known types and suggests
             the closest one).
         """
-        builders = self._builders[kind]
         t = table.get("type", default)
+        if isinstance(t, str) and (kind, t) in self._bridges:
+            self._load(kind, t)
+        builders = self._builders[kind] if isinstance(t, str) and t in self._builders[kind] else self[kind]
         if t is None:
             raise ctx.error(f"{path}.type", f"missing; expected one of {', '.join(sorted(builders))}")
         if not isinstance(t, str) or t not in builders:
@@ -152,13 +214,22 @@ class Registry:
         ConfigError
             When the type is missing or unknown, or the builder refuses the table.
         """
-        return self._builders[kind][self.type_of(kind, table, path, ctx, default)](table, path, ctx, *args)
+        t = self.type_of(kind, table, path, ctx, default if default is not None else self.default_type(kind))
+        declared = self._schemas[kind].get(t)
+        if declared is not None:
+            check(table, declared, path, ctx, typed=True, values=False)
+        built = self._builders[kind][t](table, path, ctx, *args)
+        if declared is not None:
+            check(table, declared, path, ctx, typed=True)
+        return built
 
 
-REGISTRY = Registry()
+REGISTRY = Registry(default_types={"friction": "stribeck"}, bridges=BRIDGES)
+use_registry(REGISTRY)
 register = REGISTRY.register
-PLANTS = REGISTRY["plant"]
-FRICTIONS = REGISTRY["friction"]
-SIGNALS = REGISTRY["signal"]
-CONTROLLERS = REGISTRY["controller"]
-MODIFICATIONS = REGISTRY["modification"]
+# the registry's own dicts (a bridge's type joins PLANTS when its module is imported)
+PLANTS = REGISTRY._builders["plant"]
+FRICTIONS = REGISTRY._builders["friction"]
+SIGNALS = REGISTRY._builders["signal"]
+CONTROLLERS = REGISTRY._builders["controller"]
+MODIFICATIONS = REGISTRY._builders["modification"]

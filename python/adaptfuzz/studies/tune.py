@@ -63,27 +63,26 @@ from typing import Any, Callable
 import numpy as np
 
 from ..config import ConfigError, Experiment, packaged_experiments
+from ..config.documents import AGGREGATES, SCALES, ConstraintSpec, ObjectiveTable, ParameterSpec, ScenariosTable, TuneTable
 from ..config.overrides import MISSING, get, parse_key
+from ..config.schema import check_keys, keys
+from ..config.tables import Context
 from ..config.values import as_number
 from ..errors import AdaptfuzzError
 from ..metrics import KEYS
 from ..version import __version__
 from . import montecarlo
+from .store import connect, quote
 
 __all__ = ["Parameter", "Term", "Constraint", "Tune", "TuneResult", "load", "from_table", "run", "evaluate_held_out",
            "tune", "dumps_toml", "write_outputs", "aggregate", "evaluate_configs", "AGGREGATES", "SCALES", "PENALTY"]
 
-#: Scales of a parameter: how a coordinate in [0, 1] maps onto [low, high].
-SCALES = ("linear", "log", "integer")
-#: Aggregates of a metric over scenarios.
-AGGREGATES = ("mean", "median", "worst", "best", "quantile")
+#: SCALES (how a coordinate in [0, 1] maps onto [low, high]) and AGGREGATES (of a metric over the
+#: scenarios) are declared with the tuning table, in `adaptfuzz.config.documents`.
 #: The value of an infeasible candidate is PENALTY x (1 + its total violation): above any feasible
 #: objective, and ordered by the violation (a sum would lose it to rounding).
 PENALTY = 1e30
 
-_TUNE_KEYS = ["experiment", "reference", "seed", "budget", "sigma", "population", "restarts", "patience", "set",
-              "parameters", "scenarios", "objective", "constraints", "success"]
-_SCENARIO_KEYS = ["study", "vary", "seed", "vary_theta0_seed", "vary_noise_seed", "nominal", "training", "held_out"]
 
 
 # ---------------------------------------------------------------- the study's parts
@@ -486,11 +485,8 @@ def _err(key: str, reason: str, source: str | None) -> ConfigError:
     return ConfigError(key, reason, source)
 
 
-def _check_keys(tbl: dict, allowed: list[str], where: str, source: str | None) -> None:
-    for k in tbl:
-        if k not in allowed:
-            hint = difflib.get_close_matches(k, allowed, n=1)
-            raise _err(f"{where}.{k}", "unknown key" + (f"; did you mean {hint[0]!r}?" if hint else f"; expected one of {', '.join(allowed)}"), source)
+def _check_keys(tbl: dict, schema: type, where: str, source: str | None) -> None:
+    check_keys(tbl, keys(schema), where, Context(source))
 
 
 def _int(tbl: dict, key: str, default: int, minimum: int, where: str, source: str | None) -> int:
@@ -539,7 +535,7 @@ def _metric(name: Any, where: str, source: str | None) -> str:
 def _parameter(key: str, spec: Any, start_cfg: dict, where: str, source: str | None) -> Parameter:
     if not isinstance(spec, dict):
         raise _err(where, f"must be a table like {{ bounds = [low, high], scale = \"log\" }}, got {spec!r}", source)
-    _check_keys(spec, ["bounds", "scale", "start"], where, source)
+    _check_keys(spec, ParameterSpec, where, source)
     try:
         parse_key(key)
     except ConfigError as exc:
@@ -572,7 +568,7 @@ def _parameter(key: str, spec: Any, start_cfg: dict, where: str, source: str | N
 def _constraint(metric: str, spec: Any, where: str, source: str | None) -> Constraint:
     if not isinstance(spec, dict):
         raise _err(where, f"must be a table like {{ aggregate = \"worst\", max = 25.0 }}, got {spec!r}", source)
-    _check_keys(spec, ["aggregate", "q", "max", "min"], where, source)
+    _check_keys(spec, ConstraintSpec, where, source)
     how, q = _aggregate_of(spec, where, source, "worst")
     bounds = {}
     for side in ("max", "min"):
@@ -614,7 +610,7 @@ def from_table(start: Experiment, table: dict, *, source: str | None = None, fol
     """
     if not isinstance(table, dict):
         raise _err("tune", f"must be a table, got {table!r}", source)
-    _check_keys(table, _TUNE_KEYS, "tune", source)
+    _check_keys(table, TuneTable, "tune", source)
     sets = table.get("set", {})
     if not isinstance(sets, dict):
         raise _err("tune.set", f"must be a table of dotted keys, got {sets!r}", source)
@@ -635,7 +631,7 @@ def from_table(start: Experiment, table: dict, *, source: str | None = None, fol
     sc = table.get("scenarios", {})
     if not isinstance(sc, dict):
         raise _err("tune.scenarios", f"must be a table, got {sc!r}", source)
-    _check_keys(sc, _SCENARIO_KEYS, "tune.scenarios", source)
+    _check_keys(sc, ScenariosTable, "tune.scenarios", source)
     nominal = sc.get("nominal", True)
     if not isinstance(nominal, bool):
         raise _err("tune.scenarios.nominal", f"must be true or false, got {nominal!r}", source)
@@ -674,7 +670,7 @@ def from_table(start: Experiment, table: dict, *, source: str | None = None, fol
     terms = []
     for i, t in enumerate(obj):
         where = "tune.objective" if len(obj) == 1 else f"tune.objective[{i}]"
-        _check_keys(t, ["metric", "aggregate", "q", "weight"], where, source)
+        _check_keys(t, ObjectiveTable, where, source)
         metric = _metric(t.get("metric"), f"{where}.metric", source)
         how, q = _aggregate_of(t, where, source, "mean")
         w = as_number(t.get("weight", 1.0))
@@ -879,12 +875,8 @@ def assess(tn: Tune, rows: list[dict], limits) -> dict:
 
 # ---------------------------------------------------------------- the database
 
-def _q(name: str) -> str:
-    return f'"{name}"'        # the metric names are plain identifiers
-
-
 def _open(db, tn: Tune) -> sqlite3.Connection:
-    conn, tables = montecarlo.connect(db)
+    conn, tables = connect(db)
     if tables:
         if not {"study", "candidates", "scenarios"} <= tables:
             conn.close()
@@ -902,7 +894,7 @@ def _open(db, tn: Tune) -> sqlite3.Connection:
             raise ConfigError("", f"made with adaptfuzz {json.loads(stored.get('version', 'null'))}, this is {__version__}; "
                                   "use another --out", str(db))
         return conn
-    metric_cols = ", ".join(f"{_q(k)} REAL" for k in KEYS)
+    metric_cols = ", ".join(f"{quote(k)} REAL" for k in KEYS)
     with conn:
         conn.execute("CREATE TABLE study (key TEXT PRIMARY KEY, value TEXT NOT NULL)")
         conn.execute("CREATE TABLE candidates (id INTEGER PRIMARY KEY, generation INTEGER NOT NULL, restart INTEGER NOT NULL, "
@@ -944,7 +936,7 @@ def _store(conn, tn: Tune, cands: list[dict], which: str = "train") -> None:
 
 
 def _rows_of(conn, cid: int, which: str) -> list[dict]:
-    cur = conn.execute(f"SELECT status, diverged_at, reason, {', '.join(_q(k) for k in KEYS)} FROM scenarios "
+    cur = conn.execute(f"SELECT status, diverged_at, reason, {', '.join(quote(k) for k in KEYS)} FROM scenarios "
                        "WHERE candidate = ? AND \"set\" = ? ORDER BY scenario", (cid, which))
     return [{"status": r[0], "diverged_at": r[1], "reason": r[2], **{k: _real(v) for k, v in zip(KEYS, r[3:])}} for r in cur]
 
