@@ -44,6 +44,8 @@ fn paper_engine(mamdani: bool) -> Engine {
             rules,
         }],
         firing_threshold: 0.0,
+        remainder: Default::default(),
+        hedges: Vec::new(),
     })
     .unwrap()
 }

@@ -191,6 +191,8 @@ mod tests {
             outputs: vec![OutputSpec::new("u", -10.0, 10.0, Defuzzifier::WeightedAverage(WeightedKind::TakagiSugeno), None, out_terms)],
             blocks: vec![RuleBlockSpec { name: String::new(), enabled: true, conjunction: Some(TNorm::AlgebraicProduct), disjunction: None, implication: None, activation: Activation::General, rules }],
             firing_threshold: 0.0,
+            remainder: Default::default(),
+            hedges: Vec::new(),
         })
         .unwrap()
     }

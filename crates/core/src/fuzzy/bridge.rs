@@ -106,7 +106,7 @@ pub fn to_grid(engine: &Engine) -> crate::Result<(GridFls, Vec<f64>)> {
     }
     let blocks: Vec<_> = spec.blocks.iter().filter(|b| !b.rules.is_empty()).collect();
     let tnorm = match blocks.as_slice() {
-        [b] => b.conjunction.unwrap_or(TNorm::AlgebraicProduct),
+        [b] => b.conjunction.clone().unwrap_or(TNorm::AlgebraicProduct),
         _ => return Err(Error::new("rule blocks", format!("must be exactly one non-empty block, got {}", blocks.len()))),
     };
     let mut strides = vec![1usize; p];
@@ -167,6 +167,8 @@ mod tests {
             outputs: vec![OutputSpec::new("u", -10.0, 10.0, Defuzzifier::WeightedAverage(WeightedKind::TakagiSugeno), None, out_terms)],
             blocks: vec![RuleBlockSpec { name: String::new(), enabled: true, conjunction: Some(tnorm), disjunction: None, implication: None, activation: Activation::General, rules }],
             firing_threshold: 0.0,
+            remainder: Default::default(),
+            hedges: Vec::new(),
         };
         Engine::new(spec).unwrap()
     }
@@ -199,7 +201,7 @@ mod tests {
     proptest! {
         #[test]
         fn grid_equals_general_on_the_partition(x0 in -0.5f64..=0.5, x1 in -2.0f64..=2.0, t in 0usize..2) {
-            let tn = [TNorm::AlgebraicProduct, TNorm::Minimum][t];
+            let tn = [TNorm::AlgebraicProduct, TNorm::Minimum][t].clone();
             let e = paper_engine(tn);
             let (g, theta) = to_grid(&e).unwrap();
             let mut ws = e.workspace();

@@ -150,7 +150,7 @@ mod tests {
         let input = InputSpec::new("x", 0.0, 1.0, vec![TermSpec::new("low", "Triangle", &[0.0, 0.25, 0.5])]);
         let output = OutputSpec::new("y", 2.0, 4.0, Defuzzifier::WeightedAverage(WeightedKind::TakagiSugeno), None, vec![TermSpec::new("c", "Constant", &[3.5])]);
         let block = RuleBlockSpec { name: String::new(), enabled: true, conjunction: None, disjunction: None, implication: None, activation: Activation::General, rules: vec![String::from("if x is low then y is c")] };
-        EngineSpec { name: String::new(), inputs: vec![input], outputs: vec![output], blocks: vec![block], firing_threshold: 0.0 }
+        EngineSpec { name: String::new(), inputs: vec![input], outputs: vec![output], blocks: vec![block], firing_threshold: 0.0, remainder: Default::default(), hedges: Vec::new() }
     }
 
     fn with(policy: NoRuleFired) -> Engine {

@@ -5,9 +5,14 @@
 //! Grammar (lowest precedence first): `or`, `and`, comparisons (`== != < <= > >=`), `+ -`,
 //! `* / %`, unary `- + !`, `^` (right associative), then numbers, `pi`, `e`, variables,
 //! `x` (the argument: the input value for an input term, the activation degree for a
-//! consequent) and calls `f(a)` / `f(a, b)` of: abs acos asin atan ceil cos cosh exp floor
-//! log log10 log2 round sin sinh sqrt tan tanh (one argument); atan2 fmod max min pow (two).
-//! Logical and comparison results are 1 or 0.
+//! consequent) and calls `f(a)` / `f(a, b)` of: abs acos acosh asin asinh atan atanh ceil cos
+//! cosh exp floor log log10 log1p log2 round sin sinh sqrt tan tanh (one argument); atan2 fmod
+//! max min pow and fuzzylite's comparisons eq neq lt le gt ge (two); `pi()` (none). `**` is
+//! `^` and `~` is unary minus, as in fuzzylite. Logical and comparison results are 1 or 0.
+//!
+//! `%` is the remainder as the file's dialect defines it ([`Remainder`]): C++ fuzzylite's
+//! `fmod` (the sign of the dividend) or pyfuzzylite's floored remainder (numpy's `remainder`,
+//! the sign of the divisor). `fmod(a, b)` is always the truncated one.
 
 use crate::Error;
 use alloc::{format, string::String, vec::Vec};
@@ -22,11 +27,53 @@ const MAX_NODES: usize = 1000;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum F1 {
-    Abs, Acos, Asin, Atan, Ceil, Cos, Cosh, Exp, Floor, Log, Log10, Log2, Round, Sin, Sinh, Sqrt, Tan, Tanh, Neg, Not,
+    Abs, Acos, Acosh, Asin, Asinh, Atan, Atanh, Ceil, Cos, Cosh, Exp, Floor, Log, Log10, Log1p, Log2, Round, Sin, Sinh, Sqrt, Tan, Tanh, Neg, Not,
 }
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum F2 {
-    Add, Sub, Mul, Div, Rem, Pow, Atan2, Fmod, Max, Min, Eq, Ne, Lt, Le, Gt, Ge, And, Or,
+    Add, Sub, Mul, Div, Floored, Pow, Atan2, Fmod, Max, Min, Eq, Ne, Lt, Le, Gt, Ge, And, Or,
+}
+
+/// What `%` means: the dialect of the file an expression comes from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Remainder {
+    /// C's `fmod` (C++ fuzzylite, MATLAB): `a - b trunc(a / b)`, the sign of `a`.
+    #[default]
+    Truncated,
+    /// numpy's `remainder` (pyfuzzylite): `a - b floor(a / b)`, the sign of `b`.
+    Floored,
+}
+
+impl Remainder {
+    /// "fmod" or "floored".
+    pub fn name(self) -> &'static str {
+        match self {
+            Remainder::Truncated => "fmod",
+            Remainder::Floored => "floored",
+        }
+    }
+
+    pub fn parse(name: &str) -> crate::Result<Remainder> {
+        match name {
+            "fmod" | "truncated" => Ok(Remainder::Truncated),
+            "floored" => Ok(Remainder::Floored),
+            _ => Err(Error::new("remainder", format!("must be \"fmod\" or \"floored\", got {name:?}"))),
+        }
+    }
+}
+
+/// numpy's `remainder`: the floored modulo, with the sign of `b` (NaN for b = 0, `a` for a
+/// finite `a` and an infinite `b` of the same sign, `b` for one of the opposite sign).
+#[inline]
+fn floored(a: f64, b: f64) -> f64 {
+    let r = a % b;
+    if r == 0.0 {
+        0.0f64.copysign(b)
+    } else if (r < 0.0) != (b < 0.0) {
+        r + b
+    } else {
+        r
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -52,8 +99,13 @@ impl Function {
     /// Parse `text`; `names[i]` is the variable at index `i` of the value array given to
     /// [`eval`](Self::eval). Errors name the offending token and its character position.
     pub fn parse(text: &str, names: &[&str]) -> crate::Result<Function> {
+        Function::parse_with(text, names, Remainder::Truncated)
+    }
+
+    /// [`parse`](Self::parse) with `%` read as `remainder` defines it.
+    pub fn parse_with(text: &str, names: &[&str], remainder: Remainder) -> crate::Result<Function> {
         let tokens = tokenize(text)?;
-        let mut p = Parser { toks: &tokens, pos: 0, names, nodes: Vec::new(), depth: 0 };
+        let mut p = Parser { toks: &tokens, pos: 0, names, nodes: Vec::new(), depth: 0, remainder };
         let root = p.expr(0)?;
         if p.nodes.len() > MAX_NODES {
             return Err(Error::new("function", format!("expression has more than {MAX_NODES} operations")));
@@ -90,8 +142,11 @@ impl Function {
                 match f {
                     F1::Abs => a.abs(),
                     F1::Acos => a.acos(),
+                    F1::Acosh => a.acosh(),
                     F1::Asin => a.asin(),
+                    F1::Asinh => a.asinh(),
                     F1::Atan => a.atan(),
+                    F1::Atanh => a.atanh(),
                     F1::Ceil => a.ceil(),
                     F1::Cos => a.cos(),
                     F1::Cosh => a.cosh(),
@@ -99,6 +154,7 @@ impl Function {
                     F1::Floor => a.floor(),
                     F1::Log => a.ln(),
                     F1::Log10 => a.log10(),
+                    F1::Log1p => a.ln_1p(),
                     F1::Log2 => a.log2(),
                     F1::Round => a.round(),
                     F1::Sin => a.sin(),
@@ -118,7 +174,8 @@ impl Function {
                     F2::Sub => a - b,
                     F2::Mul => a * b,
                     F2::Div => a / b,
-                    F2::Rem | F2::Fmod => a % b,
+                    F2::Fmod => a % b,
+                    F2::Floored => floored(a, b),
                     F2::Pow => a.powf(b),
                     F2::Atan2 => a.atan2(b),
                     F2::Max => a.max(b),
@@ -178,9 +235,9 @@ fn tokenize(text: &str) -> crate::Result<Vec<Tok>> {
             while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_' || b[i] == b'.') {
                 i += 1;
             }
-        } else if i + 1 < b.len() && matches!(&b[i..i + 2], b"==" | b"!=" | b"<=" | b">=" | b"&&" | b"||") {
+        } else if i + 1 < b.len() && matches!(&b[i..i + 2], b"==" | b"!=" | b"<=" | b">=" | b"&&" | b"||" | b"**") {
             i += 2;
-        } else if b"+-*/%^(),<>!".contains(&c) {
+        } else if b"+-*/%^(),<>!~".contains(&c) {
             i += 1;
         } else {
             let ch = text[i..].chars().next().unwrap_or('?');
@@ -197,9 +254,10 @@ struct Parser<'a> {
     names: &'a [&'a str],
     nodes: Vec<Node>,
     depth: usize,
+    remainder: Remainder,
 }
 
-fn binop(t: &str) -> Option<(F2, u8, bool)> {
+fn binop(t: &str, remainder: Remainder) -> Option<(F2, u8, bool)> {
     // (operator, precedence, right associative)
     Some(match t {
         "or" | "||" => (F2::Or, 1, false),
@@ -214,8 +272,8 @@ fn binop(t: &str) -> Option<(F2, u8, bool)> {
         "-" => (F2::Sub, 4, false),
         "*" => (F2::Mul, 5, false),
         "/" => (F2::Div, 5, false),
-        "%" => (F2::Rem, 5, false),
-        "^" => (F2::Pow, 7, true),
+        "%" => (if remainder == Remainder::Floored { F2::Floored } else { F2::Fmod }, 5, false),
+        "^" | "**" => (F2::Pow, 7, true),
         _ => return None,
     })
 }
@@ -243,7 +301,8 @@ impl Parser<'_> {
             return Err(Error::new("function", format!("expression nested deeper than {MAX_DEPTH} levels")));
         }
         let mut lhs = self.unary()?;
-        while let Some((op, prec, right)) = self.peek().and_then(binop) {
+        let remainder = self.remainder;
+        while let Some((op, prec, right)) = self.peek().and_then(|t| binop(t, remainder)) {
             if prec < min_prec {
                 break;
             }
@@ -257,7 +316,7 @@ impl Parser<'_> {
 
     fn unary(&mut self) -> crate::Result<u32> {
         match self.peek() {
-            Some("-") => {
+            Some("-") | Some("~") => {
                 self.pos += 1;
                 // binds looser than ^: -x^2 = -(x^2)
                 let a = self.expr(6)?;
@@ -300,6 +359,10 @@ impl Parser<'_> {
         self.pos += 1;
         if self.peek() == Some("(") {
             self.pos += 1;
+            if t == "pi" && self.peek() == Some(")") {
+                self.pos += 1;
+                return Ok(self.push(Node::Num(core::f64::consts::PI)));
+            }
             let a = self.expr(0)?;
             let node = if self.peek() == Some(",") {
                 self.pos += 1;
@@ -310,6 +373,12 @@ impl Parser<'_> {
                     "max" => F2::Max,
                     "min" => F2::Min,
                     "pow" => F2::Pow,
+                    "eq" => F2::Eq,
+                    "neq" => F2::Ne,
+                    "lt" => F2::Lt,
+                    "le" => F2::Le,
+                    "gt" => F2::Gt,
+                    "ge" => F2::Ge,
                     _ => return Err(Error::new("function", format!("unknown function {t:?} of two arguments at character {}", tok.at))),
                 };
                 Node::Call2(f, a, b)
@@ -317,8 +386,11 @@ impl Parser<'_> {
                 let f = match t {
                     "abs" | "fabs" => F1::Abs,
                     "acos" => F1::Acos,
+                    "acosh" => F1::Acosh,
                     "asin" => F1::Asin,
+                    "asinh" => F1::Asinh,
                     "atan" => F1::Atan,
+                    "atanh" => F1::Atanh,
                     "ceil" => F1::Ceil,
                     "cos" => F1::Cos,
                     "cosh" => F1::Cosh,
@@ -326,6 +398,7 @@ impl Parser<'_> {
                     "floor" => F1::Floor,
                     "log" => F1::Log,
                     "log10" => F1::Log10,
+                    "log1p" => F1::Log1p,
                     "log2" => F1::Log2,
                     "round" => F1::Round,
                     "sin" => F1::Sin,
@@ -381,7 +454,46 @@ mod tests {
         assert!(ev("sin(a)/a", 0.0, &[0.0, 0.0]).is_nan());
     }
 
+    #[test]
+    fn comparison_functions_and_remainders() {
+        // fuzzylite's comparison functions are its operators spelled as calls
+        for (f, op) in [("eq", "=="), ("neq", "!="), ("lt", "<"), ("le", "<="), ("gt", ">"), ("ge", ">=")] {
+            for (a, b) in [(1.0, 2.0), (2.0, 2.0), (3.0, 2.0)] {
+                let call = ev(&format!("{f}(a, b)"), 0.0, &[a, b]);
+                assert_eq!(call, ev(&format!("a {op} b"), 0.0, &[a, b]), "{f}({a}, {b})");
+            }
+        }
+        assert_eq!(ev("ge(a, 1) * 10 + lt(b, 0)", 0.0, &[1.0, -1.0]), 11.0);
+        assert_eq!(ev("2 ** 3 + ~1", 0.0, &[]), 7.0);
+        assert_eq!(ev("pi()", 0.0, &[]), core::f64::consts::PI);
+        assert!((ev("log1p(a) + asinh(a) - atanh(b) + acosh(2)", 0.0, &[0.5, 0.25]) - (0.5f64.ln_1p() + 0.5f64.asinh() - 0.25f64.atanh() + 2f64.acosh())).abs() < 1e-15);
+        // % by dialect: -7 % 3 is -1 in C (fmod) and 2 in numpy (remainder)
+        let rem = |t: &str, r: Remainder, a: f64, b: f64| Function::parse_with(t, &["a", "b"], r).unwrap().eval(0.0, &[a, b]);
+        for (a, b, trunc, floor) in [(-7.0, 3.0, -1.0, 2.0), (7.0, -3.0, 1.0, -2.0), (7.0, 3.0, 1.0, 1.0), (-7.0, -3.0, -1.0, -1.0), (5.5, 2.0, 1.5, 1.5), (-6.0, 3.0, -0.0, 0.0)] {
+            assert_eq!(rem("a % b", Remainder::Truncated, a, b), trunc, "fmod({a}, {b})");
+            assert_eq!(rem("a % b", Remainder::Floored, a, b), floor, "remainder({a}, {b})");
+            assert_eq!(rem("fmod(a, b)", Remainder::Floored, a, b), trunc, "fmod stays truncated");
+        }
+        // numpy: remainder(x, 0) and remainder(inf, y) are NaN; remainder(1, -inf) is -inf
+        assert!(rem("a % b", Remainder::Floored, 1.0, 0.0).is_nan());
+        assert!(rem("a % b", Remainder::Floored, f64::INFINITY, 2.0).is_nan());
+        assert_eq!(rem("a % b", Remainder::Floored, 1.0, f64::INFINITY), 1.0);
+        assert_eq!(rem("a % b", Remainder::Floored, 1.0, f64::NEG_INFINITY), f64::NEG_INFINITY);
+        assert_eq!(Remainder::parse("floored").unwrap(), Remainder::Floored);
+        assert!(Remainder::parse("euclid").unwrap_err().to_string().starts_with("remainder: must be"));
+    }
+
     proptest::proptest! {
+        #[test]
+        fn floored_remainder_has_the_sign_of_the_divisor(a in -1e6f64..1e6, b in -1e3f64..1e3) {
+            proptest::prop_assume!(b != 0.0);
+            let r = floored(a, b);
+            proptest::prop_assert!(r == 0.0 || (r < 0.0) == (b < 0.0), "{a} % {b} = {r}");
+            proptest::prop_assert!(r.abs() <= b.abs(), "{a} % {b} = {r}");
+            let q = ((a - r) / b).round();
+            proptest::prop_assert!((a - (q * b + r)).abs() <= 1e-9 * a.abs().max(1.0), "{a} = {q} {b} + {r}");
+        }
+
         #[test]
         fn arbitrary_text_never_panics(text in "[a-z0-9().,+*/^%<>=!&| -]{0,40}", x in -10.0f64..10.0) {
             if let Ok(f) = Function::parse(&text, &["a", "b"]) {

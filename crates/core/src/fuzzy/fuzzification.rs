@@ -17,7 +17,7 @@ use num_traits::Float;
 /// Samples of the numeric scan (odd: x0 itself is one of them).
 const SCAN: usize = 129;
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Fuzzifier {
     Singleton,
     /// A'(x) = exp(-(x - x0)^2 / (2 sigma^2)); composed with `tnorm`.
@@ -57,7 +57,7 @@ impl Fuzzifier {
 
     /// The text [`parse`](Self::parse) reads.
     pub fn to_text(&self) -> alloc::string::String {
-        match *self {
+        match self {
             Fuzzifier::Singleton => "singleton".into(),
             Fuzzifier::Gaussian { sigma, tnorm } => alloc::format!("gaussian {sigma} {}", tnorm.fuzzylite_name()),
             Fuzzifier::Triangular { half_width, tnorm } => alloc::format!("triangular {half_width} {}", tnorm.fuzzylite_name()),
@@ -66,10 +66,11 @@ impl Fuzzifier {
 
     /// The degree of `term` for the crisp input `x0`.
     pub fn degree(&self, term: &Term, x0: f64, vars: &[f64]) -> f64 {
-        match *self {
+        match self {
             Fuzzifier::Singleton => term.membership(x0, vars),
             _ if x0.is_nan() => f64::NAN,
             Fuzzifier::Gaussian { sigma, tnorm } => {
+                let sigma = *sigma;
                 if let (Shape::Gaussian(m, s), true) = (&term.shape, term.height == 1.0) {
                     if x0.is_infinite() {
                         return 0.0;
@@ -81,13 +82,18 @@ impl Fuzzifier {
                         _ => {}
                     }
                 }
+                // at an infinite input the input's own set is 1 there (not inf - inf)
                 let a = |x: f64| {
+                    if x == x0 {
+                        return 1.0;
+                    }
                     let z = (x - x0) / sigma;
                     (-0.5 * z * z).exp()
                 };
                 sup(|x| tnorm.apply(a(x), term.membership(x, vars)), x0, 4.0 * sigma)
             }
             Fuzzifier::Triangular { half_width, tnorm } => {
+                let half_width = *half_width;
                 let a = |x: f64| (1.0 - (x - x0).abs() / half_width).max(0.0);
                 sup(|x| tnorm.apply(a(x), term.membership(x, vars)), x0, half_width)
             }
@@ -145,7 +151,7 @@ mod tests {
         let t = term("Gaussian", &[1.0, 0.5]);
         let tt = term("Gaussian", &[1.0, 0.5, 0.999_999_999_999]); // forces the numeric path
         for tn in [TNorm::AlgebraicProduct, TNorm::Minimum] {
-            let f = Fuzzifier::gaussian(0.3, tn).unwrap();
+            let f = Fuzzifier::gaussian(0.3, tn.clone()).unwrap();
             for x0 in [-1.0, 0.0, 0.7, 1.0, 2.5] {
                 let a = f.degree(&t, x0, &[]);
                 let b = f.degree(&tt, x0, &[]);

@@ -61,8 +61,8 @@ impl GridFls {
         &self.partitions
     }
 
-    pub fn tnorm(&self) -> TNorm {
-        self.tnorm
+    pub fn tnorm(&self) -> &TNorm {
+        &self.tnorm
     }
 
     /// The cell of each input: (index of the lower set, membership of the upper one).
@@ -368,7 +368,7 @@ mod tests {
         #[test]
         fn regressor_is_a_partition_of_unity(x0 in -1e3f64..1e3, x1 in -1e3f64..1e3, t in 0usize..7) {
             let mut g = paper();
-            g.tnorm = TNorm::ALL[t];
+            g.tnorm = TNorm::ALL[t].clone();
             let mut out = vec![0.0; 25];
             g.regressor(&[x0 * 1e-3, x1], &mut out).unwrap();
             prop_assert!(out.iter().all(|&v| v >= 0.0));

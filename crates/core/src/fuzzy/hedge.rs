@@ -1,11 +1,50 @@
 //! Linguistic hedges modifying a membership degree: `not`, `very`, `somewhat`, `extremely`,
 //! `seldom`, `any` (fuzzylite's set). In a proposition `x is very not A` they apply from the
 //! term outwards: very(not(A(x))).
+//!
+//! A [`HedgeFunction`] is fuzzylite's hedge given as an expression of `x`, the degree it
+//! modifies (`sqrt(x)`), under a name the rules use like a built-in hedge's.
+use super::function::Function;
+use crate::Error;
+use alloc::{format, string::String, sync::Arc};
 #[cfg(not(feature = "std"))]
 #[allow(unused_imports)] // unused when a dev-dependency brings std into the build
 use num_traits::Float;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// A named hedge given as an expression of `x` (fuzzylite's HedgeFunction).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HedgeFunction(Arc<(String, Function)>);
+
+impl HedgeFunction {
+    /// The hedge `name` (a word that is no built-in hedge) computing `text` of `x`.
+    pub fn new(name: &str, text: &str) -> crate::Result<HedgeFunction> {
+        let field = format!("hedge {name:?}");
+        let word = !name.is_empty() && name.chars().all(|c| c.is_alphanumeric() || c == '_') && !name.starts_with(|c: char| c.is_ascii_digit());
+        if !word {
+            return Err(Error::new(&field, "name must be a word of letters, digits and '_', not starting with a digit"));
+        }
+        if Hedge::parse(name).is_some() || matches!(name, "if" | "then" | "is" | "and" | "or" | "with") {
+            return Err(Error::new(&field, "name is a built-in hedge or a keyword of the rule language"));
+        }
+        let f = Function::parse(text, &[]).map_err(|e| Error::new(&field, e.message))?;
+        Ok(HedgeFunction(Arc::new((String::from(name), f))))
+    }
+
+    pub fn name(&self) -> &str {
+        &self.0 .0
+    }
+
+    pub fn text(&self) -> &str {
+        self.0 .1.text()
+    }
+
+    #[inline]
+    pub fn apply(&self, mu: f64) -> f64 {
+        self.0 .1.eval(mu, &[])
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
 pub enum Hedge {
     /// 1 - mu
     Not,
@@ -19,13 +58,15 @@ pub enum Hedge {
     Seldom,
     /// Always 1: `x is any` holds for every x.
     Any,
+    /// A user's hedge.
+    Function(HedgeFunction),
 }
 
 impl Hedge {
     pub const ALL: [Hedge; 6] = [Hedge::Not, Hedge::Very, Hedge::Somewhat, Hedge::Extremely, Hedge::Seldom, Hedge::Any];
 
     #[inline]
-    pub fn apply(self, mu: f64) -> f64 {
+    pub fn apply(&self, mu: f64) -> f64 {
         match self {
             Hedge::Not => 1.0 - mu,
             Hedge::Very => mu * mu,
@@ -37,10 +78,11 @@ impl Hedge {
                 if mu <= 0.5 { (0.5 * mu).sqrt() } else { 1.0 - (0.5 * (1.0 - mu)).sqrt() }
             }
             Hedge::Any => 1.0,
+            Hedge::Function(f) => f.apply(mu),
         }
     }
 
-    pub fn name(self) -> &'static str {
+    pub fn name(&self) -> &str {
         match self {
             Hedge::Not => "not",
             Hedge::Very => "very",
@@ -48,11 +90,13 @@ impl Hedge {
             Hedge::Extremely => "extremely",
             Hedge::Seldom => "seldom",
             Hedge::Any => "any",
+            Hedge::Function(f) => f.name(),
         }
     }
 
+    /// A built-in hedge by name.
     pub fn parse(name: &str) -> Option<Hedge> {
-        Hedge::ALL.iter().copied().find(|h| h.name() == name)
+        Hedge::ALL.iter().find(|h| h.name() == name).cloned()
     }
 }
 
@@ -69,7 +113,20 @@ mod tests {
         assert_eq!(Hedge::Extremely.apply(0.25), 0.125);
         assert!((Hedge::Seldom.apply(0.125) - 0.25).abs() < 1e-15);
         assert_eq!(Hedge::Any.apply(f64::NAN), 1.0);
-        for h in Hedge::ALL { assert_eq!(Hedge::parse(h.name()), Some(h)); }
+        for h in Hedge::ALL { assert_eq!(Hedge::parse(h.name()), Some(h.clone())); }
+    }
+
+    #[test]
+    fn hedge_functions() {
+        let h = Hedge::Function(HedgeFunction::new("twice_very", "x^4").unwrap());
+        assert_eq!(h.apply(0.5), 0.0625);
+        assert_eq!(h.name(), "twice_very");
+        assert!(h.apply(f64::NAN).is_nan());
+        let e = HedgeFunction::new("very", "x").unwrap_err().to_string();
+        assert!(e.starts_with("hedge \"very\": name is a built-in hedge"), "{e}");
+        let e = HedgeFunction::new("h", "y + 1").unwrap_err().to_string();
+        assert!(e.starts_with("hedge \"h\": unknown variable \"y\""), "{e}");
+        assert!(HedgeFunction::new("2h", "x").is_err());
     }
 
     proptest! {
@@ -80,6 +137,8 @@ mod tests {
                 prop_assert!((0.0..=1.0).contains(&v), "{:?}({mu}) = {v}", h);
             }
             prop_assert!((Hedge::Seldom.apply(Hedge::Extremely.apply(mu)) - mu).abs() < 1e-9);
+            let f = Hedge::Function(HedgeFunction::new("sq", "x * x").unwrap());
+            prop_assert_eq!(f.apply(mu), Hedge::Very.apply(mu));
         }
     }
 }

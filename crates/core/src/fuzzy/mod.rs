@@ -9,6 +9,7 @@
 pub mod bridge;
 pub mod defuzzifier;
 pub mod engine;
+pub mod exact;
 pub mod fallback;
 pub mod function;
 pub mod fuzzification;

@@ -39,6 +39,10 @@ pub trait Names {
         let _ = (var, index);
         None
     }
+    /// A hedge by name: the built-in ones unless the system defines more.
+    fn hedge(&self, name: &str) -> Option<Hedge> {
+        Hedge::parse(name)
+    }
     fn output(&self, name: &str) -> Option<usize> {
         match self.variable(name) {
             Some(VarRef::Output(o)) => Some(o),
@@ -168,7 +172,7 @@ impl Rule {
             let output = names.output(part[0]).ok_or_else(|| err(format!("{:?} is not an output variable", part[0])))?;
             let mut hedges = Vec::new();
             for h in &part[2..part.len() - 1] {
-                let hh = Hedge::parse(h).filter(|h| *h != Hedge::Any).ok_or_else(|| err(format!("{h:?} is not a hedge")))?;
+                let hh = names.hedge(h).filter(|h| *h != Hedge::Any).ok_or_else(|| err(format!("{h:?} is not a hedge")))?;
                 hedges.push(hh);
             }
             let tname = part[part.len() - 1];
@@ -270,13 +274,14 @@ impl<'a> AnteParser<'a> {
         loop {
             let Some(t) = self.peek() else { return Err(format!("expected a hedge or a term of {vname:?}, found the end")) };
             // a term name wins over a hedge of the same spelling only when nothing follows it
-            if let Some(h) = Hedge::parse(t) {
+            if let Some(h) = self.names.hedge(t) {
                 let term_here = resolve_term(self.names, var, t);
                 let next_is_word = matches!(self.toks.get(self.pos + 1), Some(n) if !matches!(*n, "and" | "or" | ")"));
                 if term_here.is_none() || next_is_word {
                     self.pos += 1;
+                    let any = h == Hedge::Any;
                     hedges.push(h);
-                    if h == Hedge::Any {
+                    if any {
                         self.props.push(Proposition { var, term: None, hedges });
                         self.ops.push(Op::Prop((self.props.len() - 1) as u32));
                         return Ok(());

@@ -5,6 +5,8 @@
 use super::spec::{Activation, EngineSpec, InputSpec, OutputSpec, RuleBlockSpec, TermSpec};
 use super::{Block, Engine, In, Out, ZMode};
 use crate::fuzzy::defuzzifier::{self, Defuzzifier, WeightedKind};
+use crate::fuzzy::function::Remainder;
+use crate::fuzzy::hedge::{Hedge, HedgeFunction};
 use crate::fuzzy::rule::{Names, Op, Rule, VarRef};
 use crate::fuzzy::term::Term;
 use crate::fuzzy::SNorm;
@@ -14,9 +16,13 @@ use alloc::{format, vec, vec::Vec};
 struct Resolver<'a> {
     inputs: &'a [InputSpec],
     outputs: &'a [OutputSpec],
+    hedges: &'a [HedgeFunction],
 }
 
 impl Names for Resolver<'_> {
+    fn hedge(&self, name: &str) -> Option<Hedge> {
+        self.hedges.iter().find(|h| h.name() == name).map(|h| Hedge::Function(h.clone())).or_else(|| Hedge::parse(name))
+    }
     fn variable(&self, name: &str) -> Option<VarRef> {
         if let Some(i) = self.inputs.iter().position(|v| v.name == name) {
             return Some(VarRef::Input(i));
@@ -99,9 +105,10 @@ impl Engine {
     /// Compile `spec`. Errors name the variable, term, block or rule at fault.
     pub fn new(spec: EngineSpec) -> crate::Result<Engine> {
         let names = check_variables(&spec)?;
-        let (inputs, n_mu) = compile_inputs(&spec.inputs, &names)?;
-        let (mut outputs, n_acc) = compile_outputs(&spec.outputs, &names, spec.inputs.len())?;
-        let CompiledRules { rules, slots, blocks, stack, n_acts } = compile_blocks(&spec, &inputs, &outputs)?;
+        let (inputs, n_mu) = compile_inputs(&spec.inputs, &names, spec.remainder)?;
+        let (mut outputs, n_acc) = compile_outputs(&spec.outputs, &names, spec.inputs.len(), spec.remainder)?;
+        let hedges = compile_hedges(&spec.hedges)?;
+        let CompiledRules { rules, slots, blocks, stack, n_acts } = compile_blocks(&spec, &inputs, &outputs, &hedges)?;
         group_aggregations(&mut outputs, &blocks, &rules);
         tabulate_outputs(&mut outputs);
         let order = block_order(&spec.blocks, &blocks, &rules, outputs.len())?;
@@ -142,14 +149,27 @@ fn check_variables(spec: &EngineSpec) -> crate::Result<Vec<&str>> {
     Ok(names)
 }
 
+/// The system's own hedges, names unique and none a variable's or a built-in hedge's.
+fn compile_hedges(specs: &[(String, String)]) -> crate::Result<Vec<HedgeFunction>> {
+    let mut out: Vec<HedgeFunction> = Vec::with_capacity(specs.len());
+    for (name, text) in specs {
+        let h = HedgeFunction::new(name, text)?;
+        if out.iter().any(|o| o.name() == name) {
+            return Err(Error::new(&format!("hedge {name:?}"), "is defined twice"));
+        }
+        out.push(h);
+    }
+    Ok(out)
+}
+
 /// The terms of one variable (`kind` "input" or "output"), names unique; a Function term's
 /// expression may name any variable of `names`, the first `n_inputs` of them inputs.
-fn compile_terms(kind: &str, var: &str, terms: &[TermSpec], names: &[&str], n_inputs: usize) -> crate::Result<Vec<Term>> {
+fn compile_terms(kind: &str, var: &str, terms: &[TermSpec], names: &[&str], n_inputs: usize, remainder: Remainder) -> crate::Result<Vec<Term>> {
     let mut out: Vec<Term> = Vec::with_capacity(terms.len());
     for t in terms {
         let f = format!("{kind} {var:?} term {:?}", t.name);
         check_name(&f, &t.name)?;
-        let mut term = Term::new(&f, &t.name, &t.kind, &t.params, &t.text, names)?;
+        let mut term = Term::new_with(&f, &t.name, &t.kind, &t.params, &t.text, names, remainder)?;
         term.bind_inputs(n_inputs);
         out.push(term);
     }
@@ -157,17 +177,17 @@ fn compile_terms(kind: &str, var: &str, terms: &[TermSpec], names: &[&str], n_in
 }
 
 /// The input variables, each with its slice of the membership cache; the cache's size.
-fn compile_inputs(specs: &[InputSpec], names: &[&str]) -> crate::Result<(Vec<In>, usize)> {
+fn compile_inputs(specs: &[InputSpec], names: &[&str], remainder: Remainder) -> crate::Result<(Vec<In>, usize)> {
     let mut inputs = Vec::new();
     let mut n_mu = 0;
     for v in specs {
-        let terms = compile_terms("input", &v.name, &v.terms, names, specs.len())?;
+        let terms = compile_terms("input", &v.name, &v.terms, names, specs.len(), remainder)?;
         // a Function may serve as a membership function of x (fuzzylite allows it)
         if let Some(t) = terms.iter().find(|t| t.is_crisp() && t.kind() != "Function") {
             return Err(Error::new(&format!("input {:?} term {:?}", v.name, t.name), format!("{} is a consequent term, not a membership function", t.kind())));
         }
         let k = terms.len();
-        inputs.push(In { enabled: v.enabled, lo: v.min, hi: v.max, lock: v.lock_range, terms, fuzzifier: v.fuzzifier, mu: n_mu });
+        inputs.push(In { enabled: v.enabled, lo: v.min, hi: v.max, lock: v.lock_range, terms, fuzzifier: v.fuzzifier.clone(), mu: n_mu });
         n_mu += k;
     }
     Ok((inputs, n_mu))
@@ -175,12 +195,12 @@ fn compile_inputs(specs: &[InputSpec], names: &[&str]) -> crate::Result<(Vec<In>
 
 /// The output variables, each with its slice of the accumulator, its defuzzifier checked
 /// against its range and terms, and each term's consequent mode; the accumulator's size.
-fn compile_outputs(specs: &[OutputSpec], names: &[&str], n_inputs: usize) -> crate::Result<(Vec<Out>, usize)> {
+fn compile_outputs(specs: &[OutputSpec], names: &[&str], n_inputs: usize, remainder: Remainder) -> crate::Result<(Vec<Out>, usize)> {
     let mut outputs = Vec::new();
     let mut n_acc = 0;
     for v in specs {
         let f = format!("output {:?}", v.name);
-        let terms = compile_terms("output", &v.name, &v.terms, names, n_inputs)?;
+        let terms = compile_terms("output", &v.name, &v.terms, names, n_inputs, remainder)?;
         let mut z = Vec::with_capacity(terms.len());
         let mut centers = vec![f64::NAN; terms.len()];
         if let Some(d) = v.defuzzifier {
@@ -202,7 +222,7 @@ fn compile_outputs(specs: &[OutputSpec], names: &[&str], n_inputs: usize) -> cra
             lo: v.min,
             hi: v.max,
             lock: v.lock_range,
-            aggregation: v.aggregation,
+            aggregation: v.aggregation.clone(),
             defuzzifier: v.defuzzifier,
             default: v.default,
             lock_previous: v.lock_previous,
@@ -258,8 +278,8 @@ fn consequent_mode(f: &str, d: Defuzzifier, t: &Term) -> crate::Result<ZMode> {
 
 /// Parse every block's rules against the variables and check them against the block's
 /// operators; a General block's rules in dependency order.
-fn compile_blocks(spec: &EngineSpec, inputs: &[In], outputs: &[Out]) -> crate::Result<CompiledRules> {
-    let resolver = Resolver { inputs: &spec.inputs, outputs: &spec.outputs };
+fn compile_blocks(spec: &EngineSpec, inputs: &[In], outputs: &[Out], hedges: &[HedgeFunction]) -> crate::Result<CompiledRules> {
+    let resolver = Resolver { inputs: &spec.inputs, outputs: &spec.outputs, hedges };
     let mut c = CompiledRules { rules: Vec::new(), slots: Vec::new(), blocks: Vec::new(), stack: 1, n_acts: 0 };
     for (bi, b) in spec.blocks.iter().enumerate() {
         let bname = if b.name.is_empty() { format!("rule block {}", bi + 1) } else { format!("rule block {:?}", b.name) };
@@ -285,7 +305,7 @@ fn compile_blocks(spec: &EngineSpec, inputs: &[In], outputs: &[Out]) -> crate::R
         if b.activation == Activation::General {
             members = order_general_block(&bname, members, &c.rules, &spec.outputs)?;
         }
-        c.blocks.push(Block { enabled: b.enabled, conjunction: b.conjunction, disjunction: b.disjunction, implication: b.implication, activation: b.activation, rules: members });
+        c.blocks.push(Block { enabled: b.enabled, conjunction: b.conjunction.clone(), disjunction: b.disjunction.clone(), implication: b.implication.clone(), activation: b.activation, rules: members });
     }
     Ok(c)
 }
@@ -340,10 +360,10 @@ fn group_aggregations(outputs: &mut [Out], blocks: &[Block], rules: &[Rule]) {
         if out.aggregation != Some(SNorm::Maximum) {
             continue;
         }
-        let mut imps = blocks.iter().filter(|b| b.rules.iter().any(|&r| rules[r].consequents.iter().any(|c| c.output == o))).map(|b| b.implication);
+        let mut imps = blocks.iter().filter(|b| b.rules.iter().any(|&r| rules[r].consequents.iter().any(|c| c.output == o))).map(|b| &b.implication);
         if let Some(first) = imps.next() {
             if imps.all(|i| i == first) {
-                out.grouped = Some(first);
+                out.grouped = Some(first.clone());
             }
         }
     }

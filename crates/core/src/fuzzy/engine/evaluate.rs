@@ -18,7 +18,8 @@ struct Act {
     out: usize,
     term: usize,
     degree: f64,
-    implication: Option<TNorm>,
+    /// The block that fired it (whose implication shapes its set).
+    block: usize,
 }
 
 /// Scratch space of one evaluation thread, and the state lock-previous needs.
@@ -90,7 +91,7 @@ impl Workspace {
 /// a number here (the table is finite, a fired degree is a number and the sums start at 0), so
 /// min and max are plain comparisons (what `f64::min`/`max` give on numbers, vectorised).
 #[inline]
-fn combine(agg: &mut [f64], row: &[f64], d: f64, imp: Option<TNorm>, s: SNorm) {
+fn combine(agg: &mut [f64], row: &[f64], d: f64, imp: Option<&TNorm>, s: &SNorm) {
     #[inline(always)]
     fn max(a: f64, b: f64) -> f64 {
         if a > b { a } else { b }
@@ -130,12 +131,12 @@ impl Engine {
     }
 
     #[inline]
-    fn antecedent(&self, r: usize, conj: Option<TNorm>, disj: Option<SNorm>, ws: &mut Workspace) -> f64 {
+    fn antecedent(&self, r: usize, conj: Option<&TNorm>, disj: Option<&SNorm>, ws: &mut Workspace) -> f64 {
         if let Some(slots) = &self.conj[r] {
             let mut v = ws.mu[slots[0]];
             let mut nan = v.is_nan();
             if slots.len() > 1 {
-                let t = conj.unwrap_or(TNorm::Minimum); // checked at construction
+                let t = conj.unwrap_or(&TNorm::Minimum); // checked at construction
                 for &s in &slots[1..] {
                     let m = ws.mu[s];
                     nan |= m.is_nan();
@@ -147,7 +148,7 @@ impl Engine {
         self.antecedent_program(r, conj, disj, ws)
     }
 
-    fn antecedent_program(&self, r: usize, conj: Option<TNorm>, disj: Option<SNorm>, ws: &mut Workspace) -> f64 {
+    fn antecedent_program(&self, r: usize, conj: Option<&TNorm>, disj: Option<&SNorm>, ws: &mut Workspace) -> f64 {
         let rule = &self.rules[r];
         let slots = &self.slots[r];
         let mut sp = 0usize;
@@ -191,7 +192,7 @@ impl Engine {
 
     /// Fire rule `r` with `degree` into its consequents; `DETAIL` records the degree per rule.
     #[inline]
-    fn fire<const DETAIL: bool>(&self, r: usize, degree: f64, implication: Option<TNorm>, ws: &mut Workspace) {
+    fn fire<const DETAIL: bool>(&self, r: usize, degree: f64, block: usize, ws: &mut Workspace) {
         if !(degree > 0.0 && degree >= self.spec.firing_threshold) {
             return;
         }
@@ -208,7 +209,7 @@ impl Engine {
                 d = h.apply(d);
             }
             let slot = out.acc + c.term;
-            ws.acc[slot] = match out.aggregation {
+            ws.acc[slot] = match &out.aggregation {
                 Some(s) if ws.hits[slot] > 0 => s.apply(ws.acc[slot], d),
                 Some(_) => d,
                 None => ws.acc[slot] + d,
@@ -216,7 +217,7 @@ impl Engine {
             ws.hits[slot] += 1;
             ws.count[c.output] += 1;
             if self.needs_acts {
-                ws.acts.push(Act { out: c.output, term: c.term, degree: d, implication });
+                ws.acts.push(Act { out: c.output, term: c.term, degree: d, block });
             }
         }
     }
@@ -253,14 +254,14 @@ impl Engine {
             match b.activation {
                 Activation::General => {
                     for &r in &b.rules {
-                        let d = self.antecedent(r, b.conjunction, b.disjunction, ws);
+                        let d = self.antecedent(r, b.conjunction.as_ref(), b.disjunction.as_ref(), ws);
                         ws.degrees[r] = d;
-                        self.fire::<DETAIL>(r, d, b.implication, ws);
+                        self.fire::<DETAIL>(r, d, bi, ws);
                     }
                 }
                 act => {
                     for &r in &b.rules {
-                        ws.degrees[r] = self.antecedent(r, b.conjunction, b.disjunction, ws);
+                        ws.degrees[r] = self.antecedent(r, b.conjunction.as_ref(), b.disjunction.as_ref(), ws);
                         ws.picked[r] = false;
                     }
                     let positive = |d: f64| d > 0.0;
@@ -270,7 +271,7 @@ impl Engine {
                             for &r in &b.rules {
                                 let d = ws.degrees[r];
                                 if positive(d) {
-                                    self.fire::<DETAIL>(r, d / sum, b.implication, ws);
+                                    self.fire::<DETAIL>(r, d / sum, bi, ws);
                                 }
                             }
                         }
@@ -281,7 +282,7 @@ impl Engine {
                                 let r = if first { b.rules[k] } else { b.rules[b.rules.len() - 1 - k] };
                                 let d = ws.degrees[r];
                                 if fired < n && positive(d) && d >= threshold {
-                                    self.fire::<DETAIL>(r, d, b.implication, ws);
+                                    self.fire::<DETAIL>(r, d, bi, ws);
                                     fired += 1;
                                 }
                             }
@@ -301,14 +302,14 @@ impl Engine {
                                 }
                                 let Some(r) = best else { break };
                                 ws.picked[r] = true;
-                                self.fire::<DETAIL>(r, ws.degrees[r], b.implication, ws);
+                                self.fire::<DETAIL>(r, ws.degrees[r], bi, ws);
                             }
                         }
                         Activation::Threshold(c, v) => {
                             for &r in &b.rules {
                                 let d = ws.degrees[r];
                                 if c.holds(d, v) {
-                                    self.fire::<DETAIL>(r, d, b.implication, ws);
+                                    self.fire::<DETAIL>(r, d, bi, ws);
                                 }
                             }
                         }
@@ -329,23 +330,23 @@ impl Engine {
             if matches!(out.defuzzifier, Some(Defuzzifier::CenterOfSums(_))) {
                 for a in ws.acts.iter().filter(|a| a.out == o) {
                     let y = out.terms[a.term].membership(x, vars);
-                    m += a.implication.map_or(y, |t| t.apply(a.degree, y));
+                    m += self.blocks[a.block].implication.as_ref().map_or(y, |t| t.apply(a.degree, y));
                 }
                 return m;
             }
-            if let Some(imp) = out.grouped {
+            if let Some(imp) = &out.grouped {
                 for (t, term) in out.terms.iter().enumerate() {
                     if ws.hits[out.acc + t] > 0 {
                         let y = term.membership(x, vars);
-                        m = m.max(imp.map_or(y, |i| i.apply(ws.acc[out.acc + t], y)));
+                        m = m.max(imp.as_ref().map_or(y, |i| i.apply(ws.acc[out.acc + t], y)));
                     }
                 }
                 return m;
             }
-            let s = out.aggregation.unwrap_or(SNorm::Maximum);
+            let s = out.aggregation.as_ref().unwrap_or(&SNorm::Maximum);
             for a in ws.acts.iter().filter(|a| a.out == o) {
                 let y = out.terms[a.term].membership(x, vars);
-                m = s.apply(m, a.implication.map_or(y, |t| t.apply(a.degree, y)));
+                m = s.apply(m, self.blocks[a.block].implication.as_ref().map_or(y, |t| t.apply(a.degree, y)));
             }
             m
         }
@@ -363,21 +364,21 @@ impl Engine {
     fn aggregate_table(&self, o: usize, ws: &Workspace, agg: &mut [f64]) -> (usize, usize) {
         let out = &self.outputs[o];
         let n = out.grid.len();
-        let sparse = |imp: Option<TNorm>, s: SNorm| matches!(imp, None | Some(TNorm::Minimum) | Some(TNorm::AlgebraicProduct)) && matches!(s, SNorm::Maximum | SNorm::UnboundedSum);
+        let sparse = |imp: Option<&TNorm>, s: &SNorm| matches!(imp, None | Some(TNorm::Minimum) | Some(TNorm::AlgebraicProduct)) && matches!(s, SNorm::Maximum | SNorm::UnboundedSum);
         let sum = matches!(out.defuzzifier, Some(Defuzzifier::CenterOfSums(_)));
-        let s = if sum { SNorm::UnboundedSum } else { out.aggregation.unwrap_or(SNorm::Maximum) };
+        let s = if sum { &SNorm::UnboundedSum } else { out.aggregation.as_ref().unwrap_or(&SNorm::Maximum) };
         // the contributions in order: (term, degree, implication)
-        let grouped = out.grouped.filter(|_| !sum);
-        let contributions = |f: &mut dyn FnMut(usize, f64, Option<TNorm>)| {
+        let grouped = out.grouped.as_ref().filter(|_| !sum);
+        let contributions = |f: &mut dyn FnMut(usize, f64, Option<&TNorm>)| {
             if let Some(imp) = grouped {
                 for t in 0..out.terms.len() {
                     if ws.hits[out.acc + t] > 0 {
-                        f(t, ws.acc[out.acc + t], imp);
+                        f(t, ws.acc[out.acc + t], imp.as_ref());
                     }
                 }
             } else {
                 for a in ws.acts.iter().filter(|a| a.out == o) {
-                    f(a.term, a.degree, a.implication);
+                    f(a.term, a.degree, self.blocks[a.block].implication.as_ref());
                 }
             }
         };
@@ -773,7 +774,7 @@ mod tests {
             "if Ambient is very MEDIUM then Power is MEDIUM".into(),
         ];
         for imp in TNorm::ALL {
-            spec.blocks[0].implication = Some(imp);
+            spec.blocks[0].implication = Some(imp.clone());
             let e = Engine::new(spec.clone()).unwrap();
             assert!(e.outputs[0].grouped.is_some());
             let mut ungrouped = e.clone();
@@ -795,8 +796,8 @@ mod tests {
         for d in ["Centroid", "MeanOfMaximum", "SmallestOfMaximum", "LargestOfMaximum", "CenterOfSums", "DiscreteCentroid", "DiscreteBisector", "DiscreteMeanOfMaximum"] {
             for (imp, agg) in [(TNorm::Minimum, SNorm::Maximum), (TNorm::AlgebraicProduct, SNorm::Maximum), (TNorm::Minimum, SNorm::AlgebraicSum), (TNorm::HamacherProduct, SNorm::BoundedSum)] {
                 spec.outputs[0].defuzzifier = Some(Defuzzifier::parse(d, 101, "").unwrap());
-                spec.outputs[0].aggregation = Some(agg);
-                spec.blocks[0].implication = Some(imp);
+                spec.outputs[0].aggregation = Some(agg.clone());
+                spec.blocks[0].implication = Some(imp.clone());
                 let e = Engine::new(spec.clone()).unwrap();
                 assert!(!e.outputs[0].table.is_empty(), "{d}");
                 let mut plain = e.clone();
@@ -891,8 +892,8 @@ mod tests {
         fn mamdani_outputs_stay_in_range(x in -2.0f64..3.0, d in 0usize..7, s in 0usize..9, t in 0usize..7) {
             let mut spec = dimmer(false);
             spec.outputs[0].defuzzifier = Some(Defuzzifier::parse(["Centroid", "Bisector", "MeanOfMaximum", "SmallestOfMaximum", "LargestOfMaximum", "CenterOfSets", "CenterOfSums"][d], 101, "").unwrap());
-            spec.outputs[0].aggregation = Some(SNorm::ALL[s]);
-            spec.blocks[0].implication = Some(TNorm::ALL[t]);
+            spec.outputs[0].aggregation = Some(SNorm::ALL[s].clone());
+            spec.blocks[0].implication = Some(TNorm::ALL[t].clone());
             let e = Engine::new(spec).unwrap();
             let y = eval1(&e, &[x]);
             prop_assert!(y.is_nan() || (0.0..=1.0).contains(&y), "{y}");

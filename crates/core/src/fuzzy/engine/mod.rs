@@ -151,7 +151,7 @@ impl Engine {
             let k = match out.defuzzifier {
                 None => continue,
                 Some(d) if d.weighted_kind().is_none() => {
-                    let imps: Vec<Option<TNorm>> = self.blocks.iter().filter(|b| b.rules.iter().any(|&r| self.rules[r].consequents.iter().any(|c| c.output == o))).map(|b| b.implication).collect();
+                    let imps: Vec<Option<TNorm>> = self.blocks.iter().filter(|b| b.rules.iter().any(|&r| self.rules[r].consequents.iter().any(|c| c.output == o))).map(|b| b.implication.clone()).collect();
                     if !imps.is_empty() && imps.iter().all(|i| *i == Some(TNorm::AlgebraicProduct)) { "Larsen" } else { "Mamdani" }
                 }
                 Some(_) => {
@@ -204,7 +204,7 @@ pub(crate) mod test_support {
             OutputSpec::new("Power", 0.0, 1.0, Defuzzifier::Centroid(200), Some(SNorm::Maximum), vec![tri("LOW", 0.0, 0.25, 0.5), tri("MEDIUM", 0.25, 0.5, 0.75), tri("HIGH", 0.5, 0.75, 1.0)])
         };
         let rules = ["if Ambient is DARK then Power is HIGH", "if Ambient is MEDIUM then Power is MEDIUM", "if Ambient is BRIGHT then Power is LOW"];
-        EngineSpec { name: "SimpleDimmer".into(), inputs: vec![input], outputs: vec![output], blocks: vec![block(None, None, if sugeno { None } else { Some(TNorm::Minimum) }, &rules)], firing_threshold: FUZZYLITE_THRESHOLD }
+        EngineSpec { name: "SimpleDimmer".into(), inputs: vec![input], outputs: vec![output], blocks: vec![block(None, None, if sugeno { None } else { Some(TNorm::Minimum) }, &rules)], firing_threshold: FUZZYLITE_THRESHOLD, remainder: Default::default(), hedges: Vec::new() }
     }
 
     pub(crate) fn eval1(e: &Engine, x: &[f64]) -> f64 {

@@ -2,6 +2,7 @@
 //! data that [`Engine::new`](super::Engine::new) compiles; the file writers read it back.
 
 use crate::fuzzy::defuzzifier::Defuzzifier;
+use crate::fuzzy::function::Remainder;
 use crate::fuzzy::fuzzification::Fuzzifier;
 use crate::fuzzy::{SNorm, TNorm};
 use crate::Error;
@@ -188,6 +189,11 @@ pub struct EngineSpec {
     /// tolerance of 1e-6 ([`FUZZYLITE_THRESHOLD`]; the file readers set it), 0 fires every
     /// positive degree (exact, as the grid system does).
     pub firing_threshold: f64,
+    /// What `%` means in the Function terms (the dialect of the file).
+    pub remainder: Remainder,
+    /// Hedges the rules may use beside the built-in ones: (name, expression of x), fuzzylite's
+    /// HedgeFunction.
+    pub hedges: Vec<(String, String)>,
 }
 
 /// fuzzylite's tolerance (macheps) below which a rule's degree counts as 0.

@@ -3,14 +3,20 @@
 //! A [`Term`] is built from its fuzzylite class name and parameters, as a .fll file writes them
 //! (`Triangle 0 0.5 1`); MATLAB names map onto them in the .fis reader (trimf -> Triangle,
 //! gaussmf [s c] -> Gaussian c s, ...). Every shape takes an optional last parameter, the
-//! height (default 1). Memberships are in [0, height] for every x except NaN, which gives NaN.
+//! height (default 1): Discrete takes it as an odd last value after its pairs, Function as its
+//! one parameter. Memberships are in [0, height] for every x except NaN, which gives NaN (and a
+//! Ramp whose start equals its end, NaN everywhere as in fuzzylite; a SemiEllipse whose start
+//! equals its end is NaN at that point).
 //! `Constant`, `Linear` and `Function` are consequent terms of Takagi-Sugeno systems: their
-//! "membership" is a crisp value.
+//! "membership" is a crisp value (a Function's scaled by its height).
+//!
+//! `Piecewise`, `InversePiecewise` and `GeneralPiecewise` are scikit-fuzzy's piecemf, ipiecemf
+//! and gpiecemf (parameters a b c, and e f g for the general one).
 
 pub mod piecewise;
 pub mod smooth;
 
-use super::function::Function;
+use super::function::{Function, Remainder};
 use crate::Error;
 use alloc::{boxed::Box, format, string::String, vec::Vec};
 #[cfg(not(feature = "std"))]
@@ -44,6 +50,11 @@ pub enum Shape {
     /// number of input variables (the engine sets it; the leading values of `vars`).
     Linear(Vec<f64>, usize),
     Function(Box<Function>),
+    Arc(f64, f64),
+    SemiEllipse(f64, f64),
+    Piecewise(f64, f64, f64),
+    InversePiecewise(f64, f64, f64),
+    GeneralPiecewise([f64; 6]),
 }
 
 /// A named term of a variable.
@@ -55,7 +66,7 @@ pub struct Term {
 }
 
 /// (fuzzylite class name, number of shape parameters; None = variable).
-pub const KINDS: [(&str, Option<usize>); 21] = [
+pub const KINDS: [(&str, Option<usize>); 26] = [
     ("Triangle", Some(3)),
     ("Trapezoid", Some(4)),
     ("Rectangle", Some(2)),
@@ -77,7 +88,21 @@ pub const KINDS: [(&str, Option<usize>); 21] = [
     ("Constant", Some(1)),
     ("Linear", None),
     ("Function", Some(0)),
+    ("Arc", Some(2)),
+    ("SemiEllipse", Some(2)),
+    ("Piecewise", Some(3)),
+    ("InversePiecewise", Some(3)),
+    ("GeneralPiecewise", Some(6)),
 ];
+
+/// scikit-fuzzy's requirement on piecemf's [a, b, c], made strict where its formula would
+/// divide by zero or leave [0, 1]: 0 <= b, a < b <= c, c > 0.
+fn piece_params(field: &str, kind: &str, a: f64, b: f64, c: f64) -> crate::Result<()> {
+    if !(a < b && b <= c && b >= 0.0 && c > 0.0) {
+        return Err(Error::new(field, format!("{kind} needs a < b <= c with b >= 0 and c > 0, got [{a}, {b}, {c}]")));
+    }
+    Ok(())
+}
 
 fn ordered(field: &str, kind: &str, p: &[f64]) -> crate::Result<()> {
     if let Some(i) = p.windows(2).position(|w| !(w[0] <= w[1])) {
@@ -95,6 +120,11 @@ impl Term {
     /// its expression in `text`, compiled over `names` (the engine's variables, inputs then
     /// outputs); `field` names the term in errors.
     pub fn new(field: &str, name: &str, kind: &str, params: &[f64], text: &str, names: &[&str]) -> crate::Result<Term> {
+        Term::new_with(field, name, kind, params, text, names, Remainder::Truncated)
+    }
+
+    /// [`new`](Self::new) with a Function's `%` read as `remainder` defines it.
+    pub fn new_with(field: &str, name: &str, kind: &str, params: &[f64], text: &str, names: &[&str], remainder: Remainder) -> crate::Result<Term> {
         let Some(&(kind, n)) = KINDS.iter().find(|(k, _)| k.eq_ignore_ascii_case(kind)) else {
             let all: Vec<&str> = KINDS.iter().map(|k| k.0).collect();
             return Err(Error::new(field, format!("unknown term type {kind:?}; expected one of {}", all.join(", "))));
@@ -104,12 +134,16 @@ impl Term {
         }
         let mut height = 1.0;
         let p: &[f64] = match n {
-            Some(n) if params.len() == n + 1 && kind != "Constant" && kind != "Function" => {
+            None if kind == "Discrete" && params.len() % 2 == 1 && params.len() >= 3 => {
+                height = params[params.len() - 1];
+                &params[..params.len() - 1]
+            }
+            Some(n) if params.len() == n + 1 && kind != "Constant" => {
                 height = params[n];
                 &params[..n]
             }
             Some(n) if params.len() != n => {
-                return Err(Error::new(field, format!("{kind} takes {n} parameters{}, got {}", if n > 0 && kind != "Constant" { format!(" (or {} with a height)", n + 1) } else { String::new() }, params.len())));
+                return Err(Error::new(field, format!("{kind} takes {n} parameters{}, got {}", if kind != "Constant" { format!(" (or {} with a height)", n + 1) } else { String::new() }, params.len())));
             }
             _ => params,
         };
@@ -131,7 +165,7 @@ impl Term {
             }
             "Discrete" => {
                 if p.len() < 2 || p.len() % 2 != 0 {
-                    return Err(Error::new(field, format!("Discrete takes an even number (>= 2) of parameters x1 y1 x2 y2 ..., got {}", p.len())));
+                    return Err(Error::new(field, format!("Discrete takes pairs x1 y1 x2 y2 ... (at least one) and an optional height, got {} values", params.len())));
                 }
                 let mut pts: Vec<(f64, f64)> = p.chunks(2).map(|c| (c[0], c[1])).collect();
                 if let Some(i) = pts.iter().position(|(x, y)| !x.is_finite() || !(0.0..=1.0).contains(y)) {
@@ -182,8 +216,22 @@ impl Term {
             "Constant" => Shape::Constant(p[0]),
             "Linear" => Shape::Linear(p.to_vec(), usize::MAX),
             "Function" => {
-                let f = Function::parse(text, names).map_err(|e| Error::new(field, e.message))?;
+                let f = Function::parse_with(text, names, remainder).map_err(|e| Error::new(field, e.message))?;
                 Shape::Function(Box::new(f))
+            }
+            "Arc" => Shape::Arc(p[0], p[1]),
+            "SemiEllipse" => Shape::SemiEllipse(p[0], p[1]),
+            "Piecewise" | "InversePiecewise" => {
+                piece_params(field, kind, p[0], p[1], p[2])?;
+                if kind == "Piecewise" { Shape::Piecewise(p[0], p[1], p[2]) } else { Shape::InversePiecewise(p[0], p[1], p[2]) }
+            }
+            "GeneralPiecewise" => {
+                piece_params(field, kind, p[0], p[1], p[2])?;
+                piece_params(field, kind, p[3], p[4], p[5])?;
+                if !(p[2] <= p[3] || p[5] <= p[0]) {
+                    return Err(Error::new(field, format!("GeneralPiecewise needs c <= e or g <= a, got [{}, {}, {}] and [{}, {}, {}]", p[0], p[1], p[2], p[3], p[4], p[5])));
+                }
+                Shape::GeneralPiecewise([p[0], p[1], p[2], p[3], p[4], p[5]])
             }
             _ => unreachable!(),
         };
@@ -228,6 +276,11 @@ impl Term {
             Shape::Constant(_) => "Constant",
             Shape::Linear(..) => "Linear",
             Shape::Function(_) => "Function",
+            Shape::Arc(..) => "Arc",
+            Shape::SemiEllipse(..) => "SemiEllipse",
+            Shape::Piecewise(..) => "Piecewise",
+            Shape::InversePiecewise(..) => "InversePiecewise",
+            Shape::GeneralPiecewise(_) => "GeneralPiecewise",
         }
     }
 
@@ -235,7 +288,8 @@ impl Term {
     pub fn params(&self) -> Vec<f64> {
         use alloc::vec;
         match &self.shape {
-            Shape::Triangle(a, b, c) | Shape::Bell(a, b, c) => vec![*a, *b, *c],
+            Shape::Triangle(a, b, c) | Shape::Bell(a, b, c) | Shape::Piecewise(a, b, c) | Shape::InversePiecewise(a, b, c) => vec![*a, *b, *c],
+            Shape::GeneralPiecewise(p) => p.to_vec(),
             Shape::Trapezoid(a, b, c, d)
             | Shape::GaussianProduct(a, b, c, d)
             | Shape::PiShape(a, b, c, d)
@@ -250,7 +304,9 @@ impl Term {
             | Shape::Ramp(a, b)
             | Shape::Sigmoid(a, b)
             | Shape::SShape(a, b)
-            | Shape::ZShape(a, b) => vec![*a, *b],
+            | Shape::ZShape(a, b)
+            | Shape::Arc(a, b)
+            | Shape::SemiEllipse(a, b) => vec![*a, *b],
             Shape::Discrete(xs, ys) => xs.iter().zip(ys).flat_map(|(x, y)| [*x, *y]).collect(),
             Shape::Constant(c) => vec![*c],
             Shape::Linear(c, _) => c.clone(),
@@ -273,7 +329,7 @@ impl Term {
 
     /// True for the monotonic shapes a Tsukamoto consequent may use.
     pub fn is_monotonic(&self) -> bool {
-        matches!(self.shape, Shape::Ramp(..) | Shape::Sigmoid(..) | Shape::SShape(..) | Shape::ZShape(..) | Shape::Concave(..))
+        matches!(self.shape, Shape::Ramp(..) | Shape::Sigmoid(..) | Shape::SShape(..) | Shape::ZShape(..) | Shape::Concave(..) | Shape::Arc(..))
     }
 
     /// Membership at `x` (crisp value for Constant/Linear/Function). `vars` are the engine's
@@ -310,7 +366,12 @@ impl Term {
                 }
                 return v;
             }
-            Shape::Function(f) => return f.eval(x, vars),
+            Shape::Function(f) => return self.height * f.eval(x, vars),
+            Shape::Arc(a, b) => p::arc(x, *a, *b),
+            Shape::SemiEllipse(a, b) => p::semi_ellipse(x, *a, *b),
+            Shape::Piecewise(a, b, c) => p::piece(x, *a, *b, *c),
+            Shape::InversePiecewise(a, b, c) => 1.0 - p::piece(x, *a, *b, *c),
+            Shape::GeneralPiecewise(q) => p::general_piece(x, *q),
         };
         self.height * m
     }
@@ -333,6 +394,12 @@ impl Term {
             }
             Shape::Concave(i, e) => {
                 if i <= e { 2.0 * e - i - (e - i) / w } else { (i - e) / w + 2.0 * e - i }
+            }
+            // fuzzylite: x = c -+ sqrt(r^2 - (w r)^2), c = end, r = end - start
+            Shape::Arc(s, e) => {
+                let r = e - s;
+                let d = (r * r - (w * r) * (w * r)).sqrt();
+                if s < e { e - d } else { e + d }
             }
             _ => f64::NAN,
         }
@@ -375,6 +442,58 @@ mod tests {
     }
 
     #[test]
+    fn arc_semi_ellipse_piecewise_and_heights() {
+        // Arc 0 2: quarter circle centred at (2, 0) of radius 2: sqrt(4 - (x - 2)^2) / 2
+        let a = t("Arc", &[0.0, 2.0]);
+        assert_eq!(a.membership(0.0, &[]), 0.0);
+        assert_eq!(a.membership(2.0, &[]), 1.0);
+        assert!((a.membership(1.0, &[]) - 3f64.sqrt() / 2.0).abs() < 1e-15);
+        assert_eq!(a.membership(-1.0, &[]), 0.0);
+        assert_eq!(a.membership(f64::INFINITY, &[]), 1.0);
+        assert_eq!(a.membership(f64::NEG_INFINITY, &[]), 0.0);
+        let d = t("Arc", &[2.0, 0.0, 0.5]);
+        assert!((d.membership(1.0, &[]) - 0.5 * 3f64.sqrt() / 2.0).abs() < 1e-15);
+        assert_eq!(d.membership(-5.0, &[]), 0.5);
+        assert_eq!(d.membership(f64::NEG_INFINITY, &[]), 0.5);
+        assert_eq!(t("Arc", &[1.0, 1.0]).membership(1.0, &[]), 0.0);
+        // SemiEllipse 0 2: sqrt(1 - (x - 1)^2)
+        let e = t("SemiEllipse", &[0.0, 2.0, 0.8]);
+        assert!((e.membership(0.5, &[]) - 0.8 * 0.75f64.sqrt()).abs() < 1e-15);
+        assert_eq!(e.membership(1.0, &[]), 0.8);
+        assert_eq!(e.membership(2.5, &[]), 0.0);
+        assert_eq!(e.membership(f64::INFINITY, &[]), 0.0);
+        assert!(t("SemiEllipse", &[1.0, 1.0]).membership(1.0, &[]).is_nan());
+        assert_eq!(t("SemiEllipse", &[1.0, 1.0]).membership(1.5, &[]), 0.0);
+        // piecemf [1, 2, 4]: 0, 2 (x - 1) / 4 on [1, 2], x / 4 on [2, 4], 1
+        let p = t("Piecewise", &[1.0, 2.0, 4.0]);
+        for (x, y) in [(0.0, 0.0), (1.0, 0.0), (1.5, 0.25), (2.0, 0.5), (3.0, 0.75), (4.0, 1.0), (9.0, 1.0)] {
+            assert_eq!(p.membership(x, &[]), y, "piecemf at {x}");
+            assert_eq!(t("InversePiecewise", &[1.0, 2.0, 4.0]).membership(x, &[]), 1.0 - y, "ipiecemf at {x}");
+        }
+        let g = t("GeneralPiecewise", &[1.0, 2.0, 4.0, 5.0, 6.0, 8.0]);
+        for (x, y) in [(0.0, 0.0), (1.5, 0.25), (3.0, 0.75), (4.5, 1.0), (5.5, 1.0 - 6.0 * 0.5 / 8.0), (7.0, 1.0 - 7.0 / 8.0), (9.0, 0.0)] {
+            assert!((g.membership(x, &[]) - y).abs() < 1e-15, "gpiecemf at {x}: {}", g.membership(x, &[]));
+        }
+        let g = t("GeneralPiecewise", &[5.0, 6.0, 8.0, 1.0, 2.0, 4.0]);
+        for (x, y) in [(0.0, 1.0), (3.0, 0.25), (4.5, 0.0), (7.0, 7.0 / 8.0), (9.0, 1.0)] {
+            assert!((g.membership(x, &[]) - y).abs() < 1e-15, "gpiecemf (g <= a) at {x}");
+        }
+        // heights: Discrete's odd last value, Function's one parameter
+        let d = t("Discrete", &[0.0, 0.0, 1.0, 1.0, 0.5]);
+        assert_eq!(d.membership(0.5, &[]), 0.25);
+        assert_eq!(d.params(), vec![0.0, 0.0, 1.0, 1.0]);
+        let f = Term::new("t", "f", "Function", &[0.5], "x * 2", &[]).unwrap();
+        assert_eq!(f.membership(0.25, &[]), 0.25);
+        // fuzzylite: a Ramp of equal ends is NaN everywhere
+        assert!(t("Ramp", &[1.0, 1.0]).membership(0.0, &[]).is_nan());
+        assert!(t("Ramp", &[1.0, 1.0]).membership(f64::INFINITY, &[]).is_nan());
+        for (k, p) in [("Piecewise", vec![2.0, 1.0, 4.0]), ("Piecewise", vec![-2.0, -1.0, 4.0]), ("Piecewise", vec![-2.0, 0.0, 0.0]), ("GeneralPiecewise", vec![1.0, 2.0, 4.0, 3.0, 6.0, 8.0])] {
+            assert!(Term::new("f", "A", k, &p, "", &[]).is_err(), "{k} {p:?}");
+        }
+        assert!(Term::new("f", "A", "Discrete", &[0.0, 0.0, 1.0, 1.0, 2.0], "", &[]).unwrap_err().to_string().contains("height must be in [0, 1]"));
+    }
+
+    #[test]
     fn errors_name_the_problem() {
         let e = Term::new("input.x.term A", "A", "Triangel", &[0.0], "", &[]).unwrap_err().to_string();
         assert!(e.starts_with("input.x.term A: unknown term type \"Triangel\""), "{e}");
@@ -392,9 +511,9 @@ mod tests {
 
     #[test]
     fn tsukamoto_inverts() {
-        for (k, p) in [("Ramp", vec![0.0, 2.0]), ("Ramp", vec![2.0, 0.0]), ("Sigmoid", vec![1.0, 4.0]), ("SShape", vec![0.0, 2.0]), ("ZShape", vec![0.0, 2.0]), ("Concave", vec![0.0, 2.0]), ("Concave", vec![2.0, 0.0])] {
+        for (k, p) in [("Arc", vec![0.0, 2.0]), ("Arc", vec![3.0, -1.0, 0.7]), ("Ramp", vec![0.0, 2.0]), ("Ramp", vec![2.0, 0.0]), ("Sigmoid", vec![1.0, 4.0]), ("SShape", vec![0.0, 2.0]), ("ZShape", vec![0.0, 2.0]), ("Concave", vec![0.0, 2.0]), ("Concave", vec![2.0, 0.0])] {
             let term = t(k, &p);
-            for w in [0.1, 0.3, 0.5, 0.7, 0.9] {
+            for w in [0.1, 0.3, 0.5, 0.7, 0.9].map(|w| w * term.height) {
                 let x = term.tsukamoto(w);
                 assert!((term.membership(x, &[]) - w).abs() < 1e-9, "{k} {p:?} at {w}: x {x}");
             }
@@ -403,7 +522,7 @@ mod tests {
 
     fn shapes() -> impl Strategy<Value = Term> {
         let a = -5.0f64..5.0;
-        (0usize..18, proptest::collection::vec(-5.0f64..5.0, 4), 0.01f64..3.0, a).prop_map(|(k, mut v, w, c)| {
+        (0usize..23, proptest::collection::vec(-5.0f64..5.0, 4), 0.01f64..3.0, a, 0.0f64..=1.0).prop_map(|(k, mut v, w, c, h)| {
             v.sort_by(|a, b| a.total_cmp(b));
             let (kind, p): (&str, Vec<f64>) = match k {
                 0 => ("Triangle", v[..3].to_vec()),
@@ -423,8 +542,15 @@ mod tests {
                 14 => ("Ramp", vec![v[0], v[3]]),
                 15 => ("Sigmoid", vec![c, (w - 1.5) * 10.0]),
                 16 => ("SShape", vec![v[0], v[2]]),
-                _ => ("ZShape", vec![v[0], v[2]]),
+                17 => ("ZShape", vec![v[0], v[2]]),
+                18 => ("Arc", if w > 1.5 { vec![v[0], v[3] + 0.01] } else { vec![v[3] + 0.01, v[0]] }),
+                19 => ("SemiEllipse", vec![v[0], v[3] + 0.01]),
+                20 => ("Piecewise", vec![v[0] - 6.0, w, w + c.abs()]),
+                21 => ("InversePiecewise", vec![-w, v[1].abs(), v[1].abs() + w]),
+                _ => ("GeneralPiecewise", vec![v[0] - 20.0, w, w + 1.0, w + 2.0, w + 3.0, w + 3.5]),
             };
+            let mut p = p;
+            p.push(h);
             Term::new("t", "A", kind, &p, "", &[]).unwrap()
         })
     }
@@ -434,7 +560,7 @@ mod tests {
         fn memberships_are_in_unit_interval(term in shapes(), x in -20.0f64..20.0) {
             for x in [x, f64::INFINITY, f64::NEG_INFINITY, 1e308, -1e308] {
                 let m = term.membership(x, &[]);
-                prop_assert!((0.0..=1.0).contains(&m), "{:?} at {x}: {m}", term);
+                prop_assert!((0.0..=term.height).contains(&m), "{:?} at {x}: {m}", term);
             }
             prop_assert!(term.membership(f64::NAN, &[]).is_nan());
         }
