@@ -7,8 +7,9 @@
 //!               "terms": [{"name", "kind", "params": [...], "text": ""}]}],
 //!  "outputs": [{"name", "enabled", "range", "lock_range", "aggregation": "Maximum" | None,
 //!               "defuzzifier": "Centroid 200" | None, "default": nan, "lock_previous", "terms"}],
-//!  "rule_blocks": [{"name", "enabled", "conjunction": "Minimum" | None, "disjunction",
-//!                   "implication", "activation": "General", "rules": [str]}]}
+//!  "rule_blocks": [{"name", "enabled", "conjunction": "Minimum" | "NormFunction a * b" | None,
+//!                   "disjunction", "implication", "activation": "General", "rules": [str]}],
+//!  "remainder": "fmod" | "floored", "hedges": {name: expression of x}}
 //! ```
 
 use crate::convert::{array1, array2, mat2, vec1};
@@ -16,6 +17,7 @@ use crate::errors::{err, value_error};
 use crate::fuzzy::PyGridFls;
 use crate::pickling::{equal, kwargs, reduce, same};
 use adaptfuzz_core::fuzzy::engine::{Activation, EngineSpec, InputSpec, OutputSpec, RuleBlockSpec, TermSpec, Workspace};
+use adaptfuzz_core::fuzzy::function::Remainder;
 use adaptfuzz_core::fuzzy::{Defuzzifier, Engine, Fuzzifier, NoRuleFired, SNorm, TNorm};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -133,7 +135,18 @@ fn spec_from(d: &Bound<'_, PyDict>) -> PyResult<EngineSpec> {
         }
     }
     let firing_threshold: f64 = opt(d, "firing_threshold", "system", 0.0)?;
-    Ok(EngineSpec { name, inputs, outputs, blocks, firing_threshold })
+    let rem: String = opt(d, "remainder", "system", String::from("fmod"))?;
+    let remainder = Remainder::parse(&rem).map_err(|e| value_error("system remainder", e.message))?;
+    let mut hedges = Vec::new();
+    if let Some(h) = d.get_item("hedges")? {
+        let h = dict(&h, "system hedges")?;
+        for (k, v) in h.iter() {
+            let name: String = k.extract().map_err(|_| value_error("system hedges", "names must be strings"))?;
+            let text: String = v.extract().map_err(|_| value_error(&format!("system hedges {name}"), "must be an expression (a string)"))?;
+            hedges.push((name, text));
+        }
+    }
+    Ok(EngineSpec { name, inputs, outputs, blocks, firing_threshold, remainder, hedges })
 }
 
 fn terms_to<'py>(py: Python<'py>, ts: &[TermSpec]) -> PyResult<Bound<'py, PyList>> {
@@ -171,7 +184,7 @@ fn spec_to<'py>(py: Python<'py>, s: &EngineSpec) -> PyResult<Bound<'py, PyDict>>
         e.set_item("enabled", v.enabled)?;
         e.set_item("range", (v.min, v.max))?;
         e.set_item("lock_range", v.lock_range)?;
-        e.set_item("aggregation", v.aggregation.map(|a| a.fuzzylite_name()))?;
+        e.set_item("aggregation", v.aggregation.as_ref().map(|a| a.to_text()))?;
         e.set_item("defuzzifier", v.defuzzifier.map(|f| f.to_text()))?;
         e.set_item("default", v.default)?;
         e.set_item("lock_previous", v.lock_previous)?;
@@ -184,15 +197,21 @@ fn spec_to<'py>(py: Python<'py>, s: &EngineSpec) -> PyResult<Bound<'py, PyDict>>
         let e = PyDict::new(py);
         e.set_item("name", &b.name)?;
         e.set_item("enabled", b.enabled)?;
-        e.set_item("conjunction", b.conjunction.map(|t| t.fuzzylite_name()))?;
-        e.set_item("disjunction", b.disjunction.map(|t| t.fuzzylite_name()))?;
-        e.set_item("implication", b.implication.map(|t| t.fuzzylite_name()))?;
+        e.set_item("conjunction", b.conjunction.as_ref().map(|t| t.to_text()))?;
+        e.set_item("disjunction", b.disjunction.as_ref().map(|t| t.to_text()))?;
+        e.set_item("implication", b.implication.as_ref().map(|t| t.to_text()))?;
         e.set_item("activation", b.activation.to_text())?;
         e.set_item("rules", b.rules.clone())?;
         blocks.append(e)?;
     }
     d.set_item("rule_blocks", blocks)?;
     d.set_item("firing_threshold", s.firing_threshold)?;
+    d.set_item("remainder", s.remainder.name())?;
+    let hedges = PyDict::new(py);
+    for (k, v) in &s.hedges {
+        hedges.set_item(k, v)?;
+    }
+    d.set_item("hedges", hedges)?;
     Ok(d)
 }
 

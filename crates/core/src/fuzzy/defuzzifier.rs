@@ -100,6 +100,9 @@ pub const MATLAB_SAMPLE_POINTS: usize = 101;
 pub const DEFAULT_RESOLUTION: usize = 100;
 /// Most samples an integral defuzzifier takes.
 pub const MAX_RESOLUTION: usize = 1 << 20;
+/// The resolution that stands for exact defuzzification (text: "exact"): for sets made of
+/// piecewise-linear terms, computed from their breakpoints (see [`exact`](super::exact)).
+pub const EXACT: usize = 0;
 
 impl Defuzzifier {
     pub const NAMES: [&'static str; 14] = [
@@ -126,8 +129,11 @@ impl Defuzzifier {
             Error::new("defuzzifier", format!("unknown defuzzifier {name:?}; expected one of {}", Self::NAMES.join(", ")))
         })?;
         let integral = !matches!(*n, "WeightedAverage" | "WeightedSum");
-        if integral && !(2..=MAX_RESOLUTION).contains(&resolution) {
-            return Err(Error::new("resolution", format!("must be in 2..={MAX_RESOLUTION}, got {resolution}")));
+        let exact_ok = integral && !n.starts_with("Discrete");
+        if resolution == EXACT && exact_ok {
+            // exact: no samples
+        } else if integral && !(2..=MAX_RESOLUTION).contains(&resolution) {
+            return Err(Error::new("resolution", format!("must be in 2..={MAX_RESOLUTION}{}, got {resolution}", if exact_ok { " or \"exact\"" } else { "" })));
         }
         let k = match kind {
             "" | "Automatic" => WeightedKind::Automatic,
@@ -163,7 +169,12 @@ impl Defuzzifier {
         }
         let res = match w.get(1) {
             None => DEFAULT_RESOLUTION,
-            Some(t) => t.parse::<usize>().map_err(|_| Error::new("resolution", format!("must be a whole number, got {t:?}")))?,
+            Some(t) if t.eq_ignore_ascii_case("exact") => EXACT,
+            Some(t) => match t.parse::<usize>() {
+                // a count of samples; 0 is no count (exact is spelt out)
+                Ok(r) if r != EXACT => r,
+                _ => return Err(Error::new("resolution", format!("must be a whole number >= 2 or \"exact\", got {t:?}"))),
+            },
         };
         Defuzzifier::parse(name, res, "")
     }
@@ -171,6 +182,7 @@ impl Defuzzifier {
     /// The text [`parse_text`](Self::parse_text) reads.
     pub fn to_text(&self) -> alloc::string::String {
         match (self.resolution(), self.weighted_kind()) {
+            (Some(EXACT), _) => format!("{} exact", self.name()),
             (Some(r), _) => format!("{} {r}", self.name()),
             (None, Some(k)) => format!("{} {}", self.name(), match k {
                 WeightedKind::Automatic => "Automatic",
@@ -216,6 +228,11 @@ impl Defuzzifier {
             Defuzzifier::WeightedAverage(k) | Defuzzifier::WeightedSum(k) => Some(k),
             _ => None,
         }
+    }
+
+    /// True for the exact (unsampled) form of an integral defuzzifier.
+    pub fn is_exact(&self) -> bool {
+        self.resolution() == Some(EXACT)
     }
 
     /// True when the defuzzifier samples the aggregated set (needs an aggregation s-norm).
@@ -356,8 +373,35 @@ pub fn centroid_samples(xs: &[f64], ys: &[f64]) -> f64 {
 }
 
 /// The x splitting the area in two halves: cells are added from the side with the smaller
-/// area so far, and the two last abscissae are averaged with inverse area weights.
+/// area so far, and the two last abscissae are averaged with inverse area weights. When that x
+/// falls where the set is 0 (a plateau of zeros between two halves), every sample of the
+/// plateau halves the area (their running sums tie), and the bisector is the middle of those
+/// samples, as pyfuzzylite takes it.
 pub fn bisector(mu: impl Fn(f64) -> f64, min: f64, max: f64, resolution: usize) -> f64 {
+    let x = two_sided_bisector(&mu, min, max, resolution);
+    // at (or within rounding of) a zero of the set: look for a plateau of halving points
+    if !(x.is_finite() && mu(x) < MACHEPS) {
+        return x;
+    }
+    // the samples whose running area is nearest half the total, and their mean
+    let total: f64 = (0..resolution).map(|i| mu(midpoint(min, max, resolution, i))).sum();
+    let (mut run, mut best, mut sum, mut count) = (0.0, f64::INFINITY, 0.0, 0usize);
+    for i in 0..resolution {
+        let xi = midpoint(min, max, resolution, i);
+        run += mu(xi);
+        let gap = (run / total - 0.5).abs();
+        if gap < best {
+            (best, sum, count) = (gap, xi, 1);
+        } else if gap == best {
+            sum += xi;
+            count += 1;
+        }
+    }
+    // one nearest sample is no plateau: the two-sided result stands
+    if count > 1 { sum / count as f64 } else { x }
+}
+
+fn two_sided_bisector(mu: impl Fn(f64) -> f64, min: f64, max: f64, resolution: usize) -> f64 {
     if !(min + max).is_finite() {
         return f64::NAN;
     }
@@ -462,6 +506,19 @@ mod tests {
     }
 
     #[test]
+    fn bisector_of_a_plateau_of_zeros_is_its_middle() {
+        // two equal triangles on [0, 2] and [6, 8]: every x of [2, 6] halves the area; the
+        // samples whose running sums tie are 1.995 (the last of the left triangle, whose sum
+        // already holds the half), 2.005, ..., 5.995: their mean 3.995 (pyfuzzylite's value)
+        let mu = |x: f64| triangle(x, 0.0, 1.0, 2.0) + triangle(x, 6.0, 7.0, 8.0);
+        let b = bisector(mu, 0.0, 8.0, 800);
+        assert!((b - 3.995).abs() < 1e-9, "{b}");
+        // unequal ones: the ordinary bisector, inside the larger
+        let mu = |x: f64| triangle(x, 0.0, 1.0, 2.0) + 2.0 * triangle(x, 6.0, 7.0, 8.0) / 2.0 + triangle(x, 6.0, 7.0, 8.0);
+        assert!(bisector(mu, 0.0, 8.0, 800) > 6.0);
+    }
+
+    #[test]
     fn centroid_of_samples_equals_the_sequential_centroid() {
         let mu = |x: f64| triangle(x, -0.3, 0.2, 0.9).min(0.7) + 0.1 * triangle(x, 0.5, 0.8, 1.0);
         for r in [2usize, 3, 7, 100, 201] {
@@ -471,6 +528,20 @@ mod tests {
             assert!((a - b).abs() <= 1e-14, "{r}: {a} vs {b}");
         }
         assert!(centroid_samples(&[0.0, 1.0], &[0.0, 0.0]).is_nan());
+    }
+
+    #[test]
+    fn exact_text() {
+        for n in ["Centroid", "Bisector", "MeanOfMaximum", "SmallestOfMaximum", "LargestOfMaximum", "CenterOfSets", "CenterOfSums"] {
+            let d = Defuzzifier::parse_text(&format!("{n} exact")).unwrap();
+            assert!(d.is_exact(), "{n}");
+            assert_eq!(d.to_text(), format!("{n} exact"));
+        }
+        let e = Defuzzifier::parse_text("DiscreteCentroid exact").unwrap_err().to_string();
+        assert!(e.starts_with("resolution: must be in 2..="), "{e}");
+        assert!(!Defuzzifier::parse_text("Centroid 100").unwrap().is_exact());
+        assert!(Defuzzifier::parse_text("Centroid 0").unwrap_err().to_string().contains("or \"exact\", got \"0\""));
+        assert!(Defuzzifier::parse("Centroid", EXACT, "").unwrap().is_exact());
     }
 
     #[test]

@@ -109,6 +109,7 @@ impl Engine {
         let (mut outputs, n_acc) = compile_outputs(&spec.outputs, &names, spec.inputs.len(), spec.remainder)?;
         let hedges = compile_hedges(&spec.hedges)?;
         let CompiledRules { rules, slots, blocks, stack, n_acts } = compile_blocks(&spec, &inputs, &outputs, &hedges)?;
+        super::exact::check(&outputs, &blocks, &rules, &names[spec.inputs.len()..])?;
         group_aggregations(&mut outputs, &blocks, &rules);
         tabulate_outputs(&mut outputs);
         let order = block_order(&spec.blocks, &blocks, &rules, outputs.len())?;
@@ -207,7 +208,7 @@ fn compile_outputs(specs: &[OutputSpec], names: &[&str], n_inputs: usize, remain
             check_defuzzifier(&f, v, d, &terms)?;
             if let Defuzzifier::CenterOfSets(r) = d {
                 for (c, t) in centers.iter_mut().zip(&terms) {
-                    *c = defuzzifier::centroid(|x| t.membership(x, &[]), v.min, v.max, r);
+                    *c = if d.is_exact() { super::exact::term_centroid(t, v.min, v.max) } else { defuzzifier::centroid(|x| t.membership(x, &[]), v.min, v.max, r) };
                 }
             }
             for t in &terms {

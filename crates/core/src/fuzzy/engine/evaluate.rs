@@ -14,12 +14,12 @@ use num_traits::Float;
 use alloc::{format, vec, vec::Vec};
 
 #[derive(Clone, Copy, Debug)]
-struct Act {
-    out: usize,
-    term: usize,
-    degree: f64,
+pub(super) struct Act {
+    pub(super) out: usize,
+    pub(super) term: usize,
+    pub(super) degree: f64,
     /// The block that fired it (whose implication shapes its set).
-    block: usize,
+    pub(super) block: usize,
 }
 
 /// Scratch space of one evaluation thread, and the state lock-previous needs.
@@ -27,10 +27,10 @@ struct Act {
 pub struct Workspace {
     values: Vec<f64>,
     mu: Vec<f64>,
-    acc: Vec<f64>,
-    hits: Vec<u32>,
+    pub(super) acc: Vec<f64>,
+    pub(super) hits: Vec<u32>,
     count: Vec<u32>,
-    acts: Vec<Act>,
+    pub(super) acts: Vec<Act>,
     stack: Vec<f64>,
     degrees: Vec<f64>,
     picked: Vec<bool>,
@@ -39,6 +39,9 @@ pub struct Workspace {
     agg: Vec<f64>,
     /// Per rule, the degree it fired with in the last detailed evaluation (0: did not fire).
     fired: Vec<f64>,
+    /// Scratch of exact defuzzification: knots, lines, pieces (grown on first use, then
+    /// reused).
+    exact: (Vec<f64>, Vec<(f64, f64)>, Vec<crate::fuzzy::exact::Piece>),
 }
 
 /// How one evaluation came about, written by [`Engine::evaluate_detail`] into buffers the
@@ -79,6 +82,19 @@ pub struct DetailSizes {
 }
 
 impl Workspace {
+    /// The scratch of exact defuzzification, emptied.
+    pub(super) fn take_exact(&mut self) -> (Vec<f64>, Vec<(f64, f64)>, Vec<crate::fuzzy::exact::Piece>) {
+        let (mut k, mut l, mut p) = core::mem::take(&mut self.exact);
+        k.clear();
+        l.clear();
+        p.clear();
+        (k, l, p)
+    }
+
+    pub(super) fn put_exact(&mut self, k: Vec<f64>, l: Vec<(f64, f64)>, p: Vec<crate::fuzzy::exact::Piece>) {
+        self.exact = (k, l, p);
+    }
+
     /// Whether some rule activated output `o` in the last evaluation (false: the output took
     /// its no-rule-fired value).
     pub fn activated(&self, o: usize) -> bool {
@@ -127,6 +143,7 @@ impl Engine {
             prev: vec![f64::NAN; self.outputs.len()],
             agg: vec![0.0; self.outputs.iter().filter(|o| !o.table.is_empty()).map(|o| o.grid.len()).max().unwrap_or(0)],
             fired: vec![0.0; self.rules.len()],
+            exact: (Vec::new(), Vec::new(), Vec::new()),
         }
     }
 
@@ -322,7 +339,7 @@ impl Engine {
 
     /// The membership of output `o`'s aggregated set at x, evaluating its terms (the path of
     /// outputs without a table, and of Bisector).
-    fn aggregated_at<'a>(&'a self, o: usize, ws: &'a Workspace) -> impl Fn(f64) -> f64 + 'a {
+    pub(super) fn aggregated_at<'a>(&'a self, o: usize, ws: &'a Workspace) -> impl Fn(f64) -> f64 + 'a {
         let out = &self.outputs[o];
         move |x: f64| {
             let vars = &ws.values;
@@ -420,6 +437,9 @@ impl Engine {
             };
             ws.agg = agg;
             return y;
+        }
+        if d.is_exact() {
+            return self.defuzzify_exact(o, d, ws);
         }
         let vars = &ws.values;
         let mu = self.aggregated_at(o, ws);

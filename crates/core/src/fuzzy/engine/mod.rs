@@ -26,6 +26,7 @@
 
 mod compile;
 mod evaluate;
+mod exact;
 pub mod spec;
 
 pub use evaluate::{Detail, DetailSizes, Workspace};

@@ -327,6 +327,28 @@ impl Term {
         matches!(self.shape, Shape::Constant(_) | Shape::Linear(..) | Shape::Function(_))
     }
 
+    /// True for the shapes made of lines (the ones exact defuzzification takes).
+    pub fn is_piecewise_linear(&self) -> bool {
+        matches!(
+            self.shape,
+            Shape::Triangle(..) | Shape::Trapezoid(..) | Shape::Rectangle(..) | Shape::Discrete(..) | Shape::Ramp(..) | Shape::Binary(..) | Shape::Piecewise(..) | Shape::InversePiecewise(..) | Shape::GeneralPiecewise(_)
+        )
+    }
+
+    /// Append the x at which a piecewise-linear term changes slope or jumps (between two of
+    /// them it is one line); nothing for the other shapes.
+    pub fn breakpoints(&self, out: &mut Vec<f64>) {
+        match &self.shape {
+            Shape::Triangle(a, b, c) | Shape::Piecewise(a, b, c) | Shape::InversePiecewise(a, b, c) => out.extend_from_slice(&[*a, *b, *c]),
+            Shape::Trapezoid(a, b, c, d) => out.extend_from_slice(&[*a, *b, *c, *d]),
+            Shape::Rectangle(a, b) | Shape::Ramp(a, b) => out.extend_from_slice(&[*a, *b]),
+            Shape::Binary(a, _) => out.push(*a),
+            Shape::Discrete(xs, _) => out.extend_from_slice(xs),
+            Shape::GeneralPiecewise(p) => out.extend_from_slice(p),
+            _ => {}
+        }
+    }
+
     /// True for the monotonic shapes a Tsukamoto consequent may use.
     pub fn is_monotonic(&self) -> bool {
         matches!(self.shape, Shape::Ramp(..) | Shape::Sigmoid(..) | Shape::SShape(..) | Shape::ZShape(..) | Shape::Concave(..) | Shape::Arc(..))
