@@ -1768,3 +1768,19 @@ def simulate_batch(runs: Sequence[dict[str, Any]], windows: Sequence[tuple[float
     Exception
         The exception of a Python plant, as it was (the first run's in the order of ``runs``).
     """
+
+def defuzz(x: ArrayLike, mfx: ArrayLike, mode: str) -> float:
+    """scikit-fuzzy's defuzz of the set sampled as ``mfx`` at ``x`` (centroid, bisector, mom, som, lom)."""
+    ...
+
+def dcentroid(x: ArrayLike, mfx: ArrayLike, x0: float) -> float:
+    """scikit-fuzzy's dcentroid: the centroid computed about ``x0``."""
+    ...
+
+def lambda_cut(mfx: ArrayLike, level: float) -> NDArray[np.float64]:
+    """scikit-fuzzy's lambda_cut: 1 where ``mfx > level`` (``>=`` for level 1), else 0."""
+    ...
+
+def lambda_cut_boundaries(x: ArrayLike, mfx: ArrayLike, level: float) -> NDArray[np.float64]:
+    """The x where the sampled set crosses its lambda-cut at ``level``."""
+    ...

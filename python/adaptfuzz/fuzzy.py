@@ -3,17 +3,25 @@ inputs (the paper's eq. 11-13), the general engine ``FuzzySystem`` and ``Adaptiv
 and the spec-building sugar that turns a grid system into a general one.
 
 ``FuzzySystem`` is the Rust class itself (``adaptfuzz._core.FuzzySystem``); read one from a file
-with `adaptfuzz.io`, or build it from a specification dict (see ``FuzzySystem.spec()``).
+with `adaptfuzz.io`, or build it from a specification dict (see ``FuzzySystem.spec()``). Its norms
+may be ``"NormFunction <expression of a and b>"``, its ``"hedges"`` a dict of named expressions of
+``x`` (fuzzylite's HedgeFunction), and an integral defuzzifier ``"Centroid exact"`` (exact
+defuzzification of piecewise-linear outputs); see docs/fuzzy.md.
+
+scikit-fuzzy's operations on sampled sets are here too: `defuzz`, `dcentroid`, `lambda_cut` and
+`lambda_cut_boundaries` (computed in the core).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ._core import AdaptiveGeneralController, FuzzySystem, GridFls, TriangularPartition
+from ._core import AdaptiveGeneralController, FuzzySystem, GridFls, TriangularPartition, dcentroid, defuzz, lambda_cut
+from ._core import lambda_cut_boundaries
 from .errors import ParameterError
 
-__all__ = ["GridFls", "TriangularPartition", "FuzzySystem", "AdaptiveGeneralController", "system_from_grid", "table_rules"]
+__all__ = ["GridFls", "TriangularPartition", "FuzzySystem", "AdaptiveGeneralController", "system_from_grid", "table_rules",
+           "defuzz", "dcentroid", "lambda_cut", "lambda_cut_boundaries"]
 
 
 def system_from_grid(fls, theta, names=None, output: str = "u", name: str = "grid") -> FuzzySystem:

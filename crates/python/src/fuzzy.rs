@@ -1,8 +1,10 @@
-//! The grid fuzzy system of the paper (eq. 11-13) and its triangular partitions.
+//! The grid fuzzy system of the paper (eq. 11-13) and its triangular partitions; scikit-fuzzy's
+//! operations on sampled sets (defuzz, dcentroid, lambda-cuts).
 
 use crate::convert::{array1, array2, mat2, vec1};
 use crate::errors::{err, value_error};
 use crate::pickling::{equal, kwargs, reduce};
+use adaptfuzz_core::fuzzy::sampled::{self, Mode};
 use adaptfuzz_core::fuzzy::{GridFls, TNorm, TriangularPartition};
 use numpy::{PyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -178,9 +180,42 @@ fn rows_of(x: &Bound<'_, PyAny>, p: usize) -> PyResult<(usize, Vec<f64>)> {
     Ok((rows, v))
 }
 
+/// scikit-fuzzy's defuzz of the set sampled as `mfx` at `x` (mode centroid, bisector, mom,
+/// som or lom).
+#[pyfunction]
+fn defuzz(x: &Bound<'_, PyAny>, mfx: &Bound<'_, PyAny>, mode: &str) -> PyResult<f64> {
+    let m = Mode::parse(mode).map_err(err)?;
+    sampled::defuzzify(&vec1(x, "x")?, &vec1(mfx, "mfx")?, m).map_err(err)
+}
+
+/// scikit-fuzzy's dcentroid: the centroid computed about `x0`.
+#[pyfunction]
+fn dcentroid(x: &Bound<'_, PyAny>, mfx: &Bound<'_, PyAny>, x0: f64) -> PyResult<f64> {
+    sampled::dcentroid(&vec1(x, "x")?, &vec1(mfx, "mfx")?, x0).map_err(err)
+}
+
+/// scikit-fuzzy's lambda_cut: 1 where mfx > level (>= for level 1), else 0.
+#[pyfunction]
+fn lambda_cut<'py>(py: Python<'py>, mfx: &Bound<'py, PyAny>, level: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let ys = vec1(mfx, "mfx")?;
+    let mut out = vec![0.0; ys.len()];
+    sampled::lambda_cut(&ys, level, &mut out);
+    Ok(array1(py, out))
+}
+
+/// The x where the sampled set crosses its lambda-cut at `level`.
+#[pyfunction]
+fn lambda_cut_boundaries<'py>(py: Python<'py>, x: &Bound<'py, PyAny>, mfx: &Bound<'py, PyAny>, level: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    Ok(array1(py, sampled::lambda_cut_boundaries(&vec1(x, "x")?, &vec1(mfx, "mfx")?, level).map_err(err)?))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyTriangularPartition>()?;
     m.add_class::<PyGridFls>()?;
+    m.add_function(wrap_pyfunction!(defuzz, m)?)?;
+    m.add_function(wrap_pyfunction!(dcentroid, m)?)?;
+    m.add_function(wrap_pyfunction!(lambda_cut, m)?)?;
+    m.add_function(wrap_pyfunction!(lambda_cut_boundaries, m)?)?;
     Ok(())
 }
 

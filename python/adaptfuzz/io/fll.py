@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from ..errors import ParameterError
 from ._common import FUZZYLITE_THRESHOLD, FormatError, Lines, build_system, fmt_number, parse_number, read_text
 
 __all__ = ["read_fll", "write_fll", "loads_fll", "dumps_fll", "parse_fll"]
@@ -178,13 +179,28 @@ def parse_fll(text: str, path: str | Path = "<string>"):
     return spec, lines
 
 
-def read_fll(path: str | Path):
+DIALECTS = {"fuzzylite": "fmod", "pyfuzzylite": "floored"}
+"""Who wrote a .fll file, and what ``%`` means in its Function terms: C++ fuzzylite's ``fmod``
+(the sign of the dividend) or pyfuzzylite's numpy ``remainder`` (the sign of the divisor)."""
+
+
+def _remainder(dialect: str) -> str:
+    if dialect not in DIALECTS:
+        raise ParameterError(f"dialect: must be 'fuzzylite' or 'pyfuzzylite', got {dialect!r}", "dialect",
+                             f"must be 'fuzzylite' or 'pyfuzzylite', got {dialect!r}")
+    return DIALECTS[dialect]
+
+
+def read_fll(path: str | Path, dialect: str = "fuzzylite"):
     """Read a fuzzylite .fll file into a `FuzzySystem`.
 
     Parameters
     ----------
     path : str or Path
         The .fll file (UTF-8).
+    dialect : {"fuzzylite", "pyfuzzylite"}, default "fuzzylite"
+        Whose semantics the file has: ``%`` in Function terms is C's ``fmod`` for fuzzylite,
+        numpy's floored ``remainder`` for pyfuzzylite.
 
     Returns
     -------
@@ -195,12 +211,14 @@ def read_fll(path: str | Path):
     ------
     FormatError
         When the file is not UTF-8 or is malformed, naming the file and line.
+    ParameterError
+        When ``dialect`` is neither "fuzzylite" nor "pyfuzzylite".
     """
     path, text = read_text(path)
-    return loads_fll(text, path)
+    return loads_fll(text, path, dialect=dialect)
 
 
-def loads_fll(text: str, path: str | Path = "<string>"):
+def loads_fll(text: str, path: str | Path = "<string>", dialect: str = "fuzzylite"):
     """A `FuzzySystem` from FLL text.
 
     Parameters
@@ -209,6 +227,8 @@ def loads_fll(text: str, path: str | Path = "<string>"):
         The FLL text.
     path : str or Path, default "<string>"
         Only names the source in errors.
+    dialect : {"fuzzylite", "pyfuzzylite"}, default "fuzzylite"
+        As for `read_fll`.
 
     Returns
     -------
@@ -219,8 +239,12 @@ def loads_fll(text: str, path: str | Path = "<string>"):
     ------
     FormatError
         When the text is malformed, naming the line.
+    ParameterError
+        When ``dialect`` is neither "fuzzylite" nor "pyfuzzylite".
     """
+    remainder = _remainder(dialect)
     spec, lines = parse_fll(text, path)
+    spec["remainder"] = remainder
     return build_system(spec, lines)
 
 

@@ -25,7 +25,7 @@ pub struct Piece {
 
 impl Piece {
     #[inline]
-    fn area(&self) -> f64 {
+    pub fn area(&self) -> f64 {
         0.5 * (self.b - self.a) * (self.ya + self.yb)
     }
     #[inline]
@@ -33,7 +33,7 @@ impl Piece {
         (self.b - self.a) / 6.0 * (self.ya * (2.0 * self.a + self.b) + self.yb * (self.a + 2.0 * self.b))
     }
     /// The t in [0, b - a] at which the area from a reaches `r` (0 <= r <= area).
-    fn reach(&self, r: f64) -> f64 {
+    pub fn reach(&self, r: f64) -> f64 {
         let w = self.b - self.a;
         let m = (self.yb - self.ya) / w;
         // (m / 2) t^2 + ya t = r, in the form without cancellation

@@ -18,6 +18,7 @@ pub mod hedge;
 pub mod norm;
 pub mod partition;
 pub mod rule;
+pub mod sampled;
 pub mod term;
 
 pub use defuzzifier::Defuzzifier;
