@@ -22,6 +22,12 @@ the same rows on one thread (RAYON_NUM_THREADS=1); pyfuzzylite its vectorised pr
 The three run interleaved, round after round, and the medians are compared:
     ADAPTFUZZ_CONFORMANCE=/work/shared/conformance python3 benchmarks/bench_fuzzy.py --fll \
         --peers-python /tmp/fuzzpeers/bin/python
+
+With --engines, every .fll engine of ADAPTFUZZ_CONFORMANCE and of tests/data/pyfuzzylite8 that both
+load, adaptfuzz's evaluate(X) on one thread against pyfuzzylite 8's vectorised process() in this
+interpreter (the `bench` extra), interleaved round after round, medians per row and their ratio; and
+exact defuzzification (resolution "exact") against the files' sampled one on the engines it applies to:
+    ADAPTFUZZ_CONFORMANCE=/work/shared/conformance python3 benchmarks/bench_fuzzy.py --engines
 """
 
 from __future__ import annotations
@@ -356,6 +362,93 @@ def fll_section(args) -> str:
     return "\n".join(lines) + "\n"
 
 
+def load_average() -> str:
+    try:
+        return " ".join(Path("/proc/loadavg").read_text().split()[:3])
+    except OSError:
+        return "n/a"
+
+
+def engine_files(root: Path) -> list[Path]:
+    """Every .fll engine of the conformance directory and of the tests' pyfuzzylite data."""
+    conf = os.environ.get("ADAPTFUZZ_CONFORMANCE")
+    files = sorted(Path(conf).glob("*.fll")) if conf else []
+    return files + sorted((root / "tests" / "data" / "pyfuzzylite8").glob("*.fll"))
+
+
+def per_row(fn, X, rounds_out: list) -> None:
+    t = time.perf_counter()
+    fn(X)
+    rounds_out.append((time.perf_counter() - t) / len(X))
+
+
+def engines_section(args) -> str:
+    """adaptfuzz against pyfuzzylite's process() on every engine both load; exact against sampled."""
+    from adaptfuzz import FuzzySystem, io
+
+    import fuzzylite as fl
+
+    root = Path(__file__).resolve().parents[1]
+    load_before = load_average()
+    table, exact = [], []
+    for path in engine_files(root):
+        try:
+            ours = io.read_fll(path)
+            theirs = fl.FllImporter().from_file(str(path))
+        except Exception as e:  # noqa: BLE001 - a file one of the two cannot load is left out, and said so
+            table.append(f"| {path.name} | not loaded: {type(e).__name__} | | | |")
+            continue
+        X = fll_rows(path, args.fll_rows)
+
+        def peer(M, e=theirs):
+            for i, v in enumerate(e.input_variables):
+                v.value = M[:, i]
+            e.process()
+
+        try:
+            peer(X[:2])
+        except Exception as e:  # noqa: BLE001 - some of pyfuzzylite's activation methods take scalars only
+            table.append(f"| {path.name} | | pyfuzzylite cannot process rows in a vector: {str(e)[:60]} | | |")
+            continue
+        a, b = [], []
+        for _ in range(args.fll_rounds):
+            per_row(ours.evaluate, X, a)
+            per_row(peer, X, b)
+        ma, mb = float(np.median(a)), float(np.median(b))
+        table.append(f"| {path.name} | {ma * 1e9:.0f} | {mb * 1e9:.0f} | {mb / ma:.1f} | {len(X)} |")
+        spec = ours.spec()
+        changed = False
+        for o in spec["outputs"]:
+            d = (o.get("defuzzifier") or "").split()
+            if d and d[0] in ("Centroid", "Bisector", "MeanOfMaximum", "SmallestOfMaximum", "LargestOfMaximum", "CenterOfSums"):
+                o["defuzzifier"] = f"{d[0]} exact"
+                changed = True
+        if not changed:
+            continue
+        try:
+            ex = FuzzySystem(spec)
+        except Exception as e:  # noqa: BLE001 - exact applies to piecewise-linear outputs only
+            exact.append(f"| {path.name} | refused: {str(e)[:90]} | | | |")
+            continue
+        c, d = [], []
+        for _ in range(args.fll_rounds):
+            per_row(ours.evaluate, X, c)
+            per_row(ex.evaluate, X, d)
+        diff = float(np.nanmax(np.abs(ours.evaluate(X) - ex.evaluate(X))))
+        exact.append(f"| {path.name} | {np.median(c) * 1e9:.0f} | {np.median(d) * 1e9:.0f} | {np.median(c) / np.median(d):.2f} | {diff:.2g} |")
+    lines = ["## Fuzzy engines: adaptfuzz evaluate(X) against pyfuzzylite's vectorised process(), one core", "",
+             f"Machine: {platform.machine()}, {os.cpu_count()} cores; load average {load_before} before, {load_average()} after "
+             f"(a shared machine: absolute figures are inflated, the ratios compare like with like in one run). "
+             f"Date: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}. pyfuzzylite {fl.__version__}, numpy {np.__version__}. "
+             f"Medians of {args.fll_rounds} interleaved rounds; RAYON_NUM_THREADS=1.", "",
+             "Reproduce: `ADAPTFUZZ_CONFORMANCE=/work/shared/conformance python3 benchmarks/bench_fuzzy.py --engines`", "",
+             "| engine | adaptfuzz ns/row | pyfuzzylite ns/row | pyfuzzylite / adaptfuzz | rows |", "|---|---|---|---|---|", *table, "",
+             "### Exact defuzzification against the file's sampled one", "",
+             "The same engine with each integral defuzzifier's resolution replaced by `exact` (where its outputs are piecewise linear).", "",
+             "| engine | sampled ns/row | exact ns/row | sampled / exact | max abs difference |", "|---|---|---|---|---|", *exact]
+    return "\n".join(lines) + "\n"
+
+
 def fmt_time(s):
     return f"{s * 1e9:.0f} ns" if s < 1e-6 else (f"{s * 1e6:.2f} us" if s < 1e-3 else f"{s * 1e3:.2f} ms")
 
@@ -370,6 +463,7 @@ def main(argv=None):
     ap.add_argument("--fll", action="store_true", help="Mamdani .fll engines against fuzzylite C++ and pyfuzzylite (one core)")
     ap.add_argument("--fll-rows", type=int, default=20000, help="rows per system and pass with --fll")
     ap.add_argument("--fll-rounds", type=int, default=5, help="interleaved rounds with --fll")
+    ap.add_argument("--engines", action="store_true", help="every .fll engine against pyfuzzylite's process(), and exact against sampled (one core)")
     ap.add_argument("--fll-peer", help=argparse.SUPPRESS)
     ap.add_argument("--fll-files", help=argparse.SUPPRESS)
     ap.add_argument("--fll-rowfiles", help=argparse.SUPPRESS)
@@ -379,6 +473,10 @@ def main(argv=None):
     if args.fll_peer:
         res = fll_peer(json.loads(args.fll_files), json.loads(args.fll_rowfiles), repeats=3)
         Path(args.fll_peer).write_text(json.dumps(res))
+        return 0
+    if args.engines:
+        os.environ["RAYON_NUM_THREADS"] = "1"  # before adaptfuzz starts its thread pool
+        publish(engines_section(args), "bench_fuzzy_engines", args.out)
         return 0
     if args.fll:
         os.environ["RAYON_NUM_THREADS"] = "1"  # before adaptfuzz starts its thread pool
