@@ -57,6 +57,8 @@ def test_heights_of_discrete_and_function():
     np.testing.assert_allclose(d.membership("u", "t", [-1.0, 1.0, 2.0, 3.0]), [0.0, 0.25, 0.5, 0.5], rtol=0, atol=0)
     f = one_input("Function", [0.5], text="u / 10")
     np.testing.assert_allclose(f.membership("u", "t", [2.0, 4.0]), [0.1, 0.2], rtol=1e-15)
+    with pytest.raises(AdaptfuzzError, match="a Function's height cannot be written in FLL"):
+        io.dumps_fll(f)
     with pytest.raises(AdaptfuzzError, match=r"height must be in \[0, 1\]"):
         one_input("Discrete", [0.0, 0.0, 2.0, 1.0, 2.0])
 
@@ -186,6 +188,12 @@ def test_hedge_functions_from_python():
     assert q.spec()["hedges"] == {"quartic": "x ^ 4"}
     with pytest.raises(AdaptfuzzError, match=r"hedge \"very\": name is a built-in hedge"):
         fuzzy.FuzzySystem(dict(spec, hedges={"very": "x"}))
+    # .fll has no HedgeFunction; the writer keeps one as an Engine line of its own
+    text = io.dumps_fll(q)
+    assert "  hedge: quartic HedgeFunction x ^ 4" in text
+    np.testing.assert_array_equal(io.loads_fll(text, "q.fll").evaluate(X2), q.evaluate(X2))
+    with pytest.raises(AdaptfuzzError, match="hedge: expected 'hedge: NAME HedgeFunction EXPRESSION'"):
+        io.loads_fll(text.replace("HedgeFunction", "Hedge"), "bad.fll")
 
 
 REMAINDER = """Engine: r

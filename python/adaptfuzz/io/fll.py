@@ -21,7 +21,7 @@ _TNORMS = {"Minimum", "AlgebraicProduct", "BoundedDifference", "DrasticProduct",
            "HamacherProduct", "NilpotentMinimum"}
 _SECTIONS = ("Engine", "InputVariable", "OutputVariable", "RuleBlock")
 _KEYS = {
-    "Engine": {"description", "firing-threshold"},
+    "Engine": {"description", "firing-threshold", "hedge"},
     "InputVariable": {"description", "enabled", "range", "lock-range", "term", "fuzzifier"},
     "OutputVariable": {"description", "enabled", "range", "lock-range", "aggregation", "accumulation",
                        "defuzzifier", "default", "lock-previous", "lock-valid", "term"},
@@ -114,6 +114,13 @@ def parse_fll(text: str, path: str | Path = "<string>"):
             raise lines.error(n, f"unknown key {key!r} in {section} (expected one of "
                                  f"{', '.join(sorted(_KEYS[section]))})")
         if key == "description":
+            continue
+        if key == "hedge":  # adaptfuzz extension: `hedge: NAME HedgeFunction EXPRESSION` (fuzzylite writes none)
+            parts = value.split(None, 2)
+            if len(parts) != 3 or parts[1] != "HedgeFunction":
+                raise lines.error(n, f"hedge: expected 'hedge: NAME HedgeFunction EXPRESSION', got {value.strip()!r}")
+            spec.setdefault("hedges", {})[parts[0]] = parts[2].strip()
+            lines.mark(("hedge", parts[0]), n)
             continue
         if key == "firing-threshold":  # adaptfuzz extension, written only when not fuzzylite's 1e-6
             try:
@@ -269,10 +276,15 @@ def dumps_fll(system) -> str:
     out = [f"Engine: {spec.get('name', '')}"]
     if spec.get("firing_threshold", FUZZYLITE_THRESHOLD) != FUZZYLITE_THRESHOLD:
         out.append(f"  firing-threshold: {fmt_number(spec['firing_threshold'])}")
+    for name, text in spec.get("hedges", {}).items():
+        out.append(f"  hedge: {name} HedgeFunction {text}")
 
     def terms(v):
         for t in v["terms"]:
             if t["kind"] == "Function":
+                if list(t.get("params") or []) not in ([], [1.0]):
+                    raise ParameterError(f"term {t['name']}: a Function's height cannot be written in FLL (fuzzylite's "
+                                         "Function has none)", "system", "a Function's height has no FLL form")
                 out.append(f"  term: {t['name']} Function {t['text']}")
             else:
                 params = " ".join(fmt_number(p) for p in t["params"])
