@@ -995,6 +995,92 @@ def table_rules(table: str, output: str) -> list[str]:
         One rule text per cell.
     """
 
+def defuzz(x: ArrayLike, mfx: ArrayLike, mode: str) -> float:
+    """scikit-fuzzy's defuzz of a sampled set.
+
+    Parameters
+    ----------
+    x : array_like
+        The sample abscissae, sorted.
+    mfx : array_like
+        The set's degree at each x (finite, >= 0).
+    mode : {"centroid", "bisector", "mom", "som", "lom"}
+        Centroid or bisector of the set linear between samples; mean, least or greatest x of the
+        samples at the maximum.
+
+    Returns
+    -------
+    float
+        The crisp value.
+
+    Raises
+    ------
+    ParameterError
+        When the lengths differ, x is unsorted, mode is unknown or the set is 0 everywhere.
+    """
+
+def dcentroid(x: ArrayLike, mfx: ArrayLike, x0: float) -> float:
+    """scikit-fuzzy's dcentroid: the centroid of a sampled set computed about ``x0``.
+
+    Parameters
+    ----------
+    x : array_like
+        The sample abscissae, sorted.
+    mfx : array_like
+        The set's degree at each x.
+    x0 : float
+        The point the moments are taken about.
+
+    Returns
+    -------
+    float
+        x0 + the centroid of the set shifted by -x0.
+
+    Raises
+    ------
+    ParameterError
+        As `defuzz`.
+    """
+
+def lambda_cut(mfx: ArrayLike, level: float) -> NDArray[np.float64]:
+    """scikit-fuzzy's lambda_cut of a sampled set.
+
+    Parameters
+    ----------
+    mfx : array_like
+        The degrees.
+    level : float
+        The cut.
+
+    Returns
+    -------
+    ndarray
+        1 where mfx > level (mfx >= level for a level of 1), else 0.
+    """
+
+def lambda_cut_boundaries(x: ArrayLike, mfx: ArrayLike, level: float) -> NDArray[np.float64]:
+    """Where a sampled set, linear between samples, crosses its lambda-cut.
+
+    Parameters
+    ----------
+    x : array_like
+        The sample abscissae, sorted.
+    mfx : array_like
+        The degrees.
+    level : float
+        The cut.
+
+    Returns
+    -------
+    ndarray
+        The crossing abscissae, sorted.
+
+    Raises
+    ------
+    ParameterError
+        When the lengths differ or x is unsorted.
+    """
+
 # ------------------------------------------------------------------ controllers
 
 class Controller:
@@ -1768,19 +1854,3 @@ def simulate_batch(runs: Sequence[dict[str, Any]], windows: Sequence[tuple[float
     Exception
         The exception of a Python plant, as it was (the first run's in the order of ``runs``).
     """
-
-def defuzz(x: ArrayLike, mfx: ArrayLike, mode: str) -> float:
-    """scikit-fuzzy's defuzz of the set sampled as ``mfx`` at ``x`` (centroid, bisector, mom, som, lom)."""
-    ...
-
-def dcentroid(x: ArrayLike, mfx: ArrayLike, x0: float) -> float:
-    """scikit-fuzzy's dcentroid: the centroid computed about ``x0``."""
-    ...
-
-def lambda_cut(mfx: ArrayLike, level: float) -> NDArray[np.float64]:
-    """scikit-fuzzy's lambda_cut: 1 where ``mfx > level`` (``>=`` for level 1), else 0."""
-    ...
-
-def lambda_cut_boundaries(x: ArrayLike, mfx: ArrayLike, level: float) -> NDArray[np.float64]:
-    """The x where the sampled set crosses its lambda-cut at ``level``."""
-    ...
