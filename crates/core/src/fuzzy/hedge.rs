@@ -16,8 +16,14 @@ use num_traits::Float;
 pub struct HedgeFunction(Arc<(String, Function)>);
 
 impl HedgeFunction {
-    /// The hedge `name` (a word that is no built-in hedge) computing `text` of `x`.
+    /// The hedge `name` (a word that is no built-in hedge) computing `text` of `x` (which may
+    /// lead with fuzzylite's class name, "HedgeFunction x^4").
     pub fn new(name: &str, text: &str) -> crate::Result<HedgeFunction> {
+        let text = text.trim();
+        let text = match text.strip_prefix("HedgeFunction") {
+            Some(rest) if rest.starts_with(char::is_whitespace) => rest.trim(),
+            _ => text,
+        };
         let field = format!("hedge {name:?}");
         let word = !name.is_empty() && name.chars().all(|c| c.is_alphanumeric() || c == '_') && !name.starts_with(|c: char| c.is_ascii_digit());
         if !word {
@@ -121,6 +127,7 @@ mod tests {
         let h = Hedge::Function(HedgeFunction::new("twice_very", "x^4").unwrap());
         assert_eq!(h.apply(0.5), 0.0625);
         assert_eq!(h.name(), "twice_very");
+        assert_eq!(HedgeFunction::new("q", "HedgeFunction x^4").unwrap().text(), "x^4");
         assert!(h.apply(f64::NAN).is_nan());
         let e = HedgeFunction::new("very", "x").unwrap_err().to_string();
         assert!(e.starts_with("hedge \"very\": name is a built-in hedge"), "{e}");

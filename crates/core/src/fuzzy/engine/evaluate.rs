@@ -438,7 +438,8 @@ impl Engine {
             ws.agg = agg;
             return y;
         }
-        if d.is_exact() {
+        // centre of sets needs no set: its exact centres are computed once
+        if d.is_exact() && !matches!(d, Defuzzifier::CenterOfSets(_)) {
             return self.defuzzify_exact(o, d, ws);
         }
         let vars = &ws.values;

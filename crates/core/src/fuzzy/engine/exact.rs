@@ -145,6 +145,28 @@ mod tests {
     }
 
     #[test]
+    fn exact_centre_of_sets_and_discrete_terms() {
+        // centre of sets with exact centroids: a triangle's is (a + b + c) / 3
+        let mut spec = dimmer(false);
+        spec.outputs[0].defuzzifier = Some(Defuzzifier::parse_text("CenterOfSets exact").unwrap());
+        let e = Engine::new(spec).unwrap();
+        assert!((eval1(&e, &[0.25]) - 0.75).abs() < 1e-15);
+        assert!((eval1(&e, &[0.375]) - 0.625).abs() < 1e-15, "{}", eval1(&e, &[0.375]));
+        // a Discrete output term is as exact as the triangle it draws
+        let mut spec = dimmer(false);
+        spec.outputs[0].terms[2] = TermSpec::new("HIGH", "Discrete", &[0.5, 0.0, 0.75, 1.0, 1.0, 0.0]);
+        spec.outputs[0].defuzzifier = Some(Defuzzifier::parse_text("Centroid exact").unwrap());
+        let d = Engine::new(spec.clone()).unwrap();
+        spec.outputs[0].terms[2] = tri("HIGH", 0.5, 0.75, 1.0);
+        let t = Engine::new(spec).unwrap();
+        for i in 0..11 {
+            let x = i as f64 / 10.0;
+            let (a, b) = (eval1(&d, &[x]), eval1(&t, &[x]));
+            assert!((a.is_nan() && b.is_nan()) || (a - b).abs() < 1e-14, "{x}: {a} vs {b}");
+        }
+    }
+
+    #[test]
     fn exact_refuses_what_it_cannot_compute() {
         let mut spec = dimmer(false);
         spec.outputs[0].defuzzifier = Some(Defuzzifier::parse_text("Centroid exact").unwrap());
