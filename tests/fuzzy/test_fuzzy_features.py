@@ -176,6 +176,10 @@ def test_norm_functions_in_fll_equal_the_norms_they_spell():
     np.testing.assert_array_equal(again.evaluate(X2), named.evaluate(X2))
     with pytest.raises(AdaptfuzzError, match=r"unknown variable \"c\""):
         io.loads_fll(MAMDANI.format(conj="NormFunction a * c", disj="Maximum", hedge="very"), "bad.fll")
+    # .fis and FCL have no NormFunction: the writers refuse rather than write another norm
+    for dumps in (io.dumps_fis, io.dumps_fcl):
+        with pytest.raises(AdaptfuzzError, match=r"conjunction 'NormFunction a \* b' has no (\.fis|FCL) form"):
+            dumps(spelt)
 
 
 def test_hedge_functions_from_python():
@@ -194,6 +198,8 @@ def test_hedge_functions_from_python():
     np.testing.assert_array_equal(io.loads_fll(text, "q.fll").evaluate(X2), q.evaluate(X2))
     with pytest.raises(AdaptfuzzError, match="hedge: expected 'hedge: NAME HedgeFunction EXPRESSION'"):
         io.loads_fll(text.replace("HedgeFunction", "Hedge"), "bad.fll")
+    with pytest.raises(AdaptfuzzError, match=r"hedge functions \(quartic\) have no FCL form"):
+        io.dumps_fcl(q)
 
 
 REMAINDER = """Engine: r
@@ -259,6 +265,11 @@ def test_exact_defuzzification_of_a_triangle_is_its_closed_form():
     sampled = triangle_system(f"Bisector {2 ** 20}").evaluate([[0.5]])[0, 0]
     assert abs(sampled - x) > 1e3 * abs(ex - x)
     assert triangle_system("Centroid exact").spec()["outputs"][0]["defuzzifier"] == "Centroid exact"
+    text = io.dumps_fll(triangle_system("Centroid exact"))
+    assert "defuzzifier: Centroid exact" in text and io.loads_fll(text, "t.fll").evaluate([[0.5]])[0, 0] == pytest.approx(4.0, rel=1e-12)
+    for dumps in (io.dumps_fis, io.dumps_fcl):
+        with pytest.raises(AdaptfuzzError, match="exact defuzzification has no (.fis|FCL) form"):
+            dumps(triangle_system("Centroid exact"))
 
 
 @given(st.lists(st.tuples(st.floats(0, 8), st.floats(0.1, 3), st.floats(0, 2), st.floats(0.1, 3)), min_size=1, max_size=4),

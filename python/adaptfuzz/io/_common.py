@@ -12,13 +12,13 @@ from .. import _core
 FUZZYLITE_THRESHOLD = 1e-6
 
 __all__ = ["FUZZYLITE_THRESHOLD", "FormatError", "Lines", "read_text", "fmt_number", "parse_number", "build_system",
-           "SEMANTICS", "with_no_rule_fired"]
+           "SEMANTICS", "with_no_rule_fired", "no_extensions"]
 
 #: How a file's numbers are meant: MATLAB's evalfis or fuzzylite's engine.
 SEMANTICS = ("matlab", "fuzzylite")
 
 
-from ..errors import FormatError, ParameterError
+from ..errors import ExportError, FormatError, ParameterError
 
 
 def parse_number(text: str) -> float:
@@ -146,3 +146,18 @@ def read_text(path: str | Path) -> tuple[Path, str]:
         return path, path.read_text(encoding="utf-8")
     except UnicodeDecodeError as e:
         raise FormatError(path, 1, f"not UTF-8 text ({e.reason} at byte {e.start})") from None
+
+
+def no_extensions(spec: dict, fmt: str) -> None:
+    """Refuse what `fmt` cannot say: NormFunction norms, HedgeFunction hedges, exact defuzzification."""
+    for b in spec.get("rule_blocks", []):
+        for key in ("conjunction", "disjunction", "implication"):
+            if (b.get(key) or "").startswith("NormFunction"):
+                raise ExportError(f"rule block {b.get('name') or ''}".rstrip(), f"{key} {b[key]!r} has no {fmt} form")
+    for o in spec["outputs"]:
+        if (o.get("aggregation") or "").startswith("NormFunction"):
+            raise ExportError(f"output {o['name']!r}", f"aggregation {o['aggregation']!r} has no {fmt} form")
+        if (o.get("defuzzifier") or "").endswith(" exact"):
+            raise ExportError(f"output {o['name']!r}", f"exact defuzzification has no {fmt} form")
+    if spec.get("hedges"):
+        raise ExportError("hedges", f"hedge functions ({', '.join(spec['hedges'])}) have no {fmt} form")

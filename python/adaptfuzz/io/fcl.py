@@ -43,7 +43,7 @@ import re
 from pathlib import Path
 
 from ..errors import ExportError, ParameterError
-from ._common import FUZZYLITE_THRESHOLD, FormatError, Lines, build_system, fmt_number, parse_number, read_text, with_no_rule_fired
+from ._common import FUZZYLITE_THRESHOLD, FormatError, Lines, build_system, fmt_number, no_extensions, parse_number, read_text, with_no_rule_fired
 
 __all__ = ["read_fcl", "write_fcl", "loads_fcl", "dumps_fcl", "parse_fcl"]
 
@@ -476,6 +476,7 @@ def dumps_fcl(system) -> str:
         FCL does not name), naming it.
     """
     spec = system if isinstance(system, dict) else system.spec()
+    no_extensions(spec, "FCL")
     ind = "  "
     out = [f"FUNCTION_BLOCK {spec.get('name', '')}".rstrip(), ""]
     if spec.get("firing_threshold", FUZZYLITE_THRESHOLD) != FUZZYLITE_THRESHOLD:

@@ -39,7 +39,7 @@ import re
 from pathlib import Path
 
 from ..errors import ExportError, ParameterError
-from ._common import (FUZZYLITE_THRESHOLD, SEMANTICS, FormatError, Lines, build_system, fmt_number, parse_number, read_text,
+from ._common import (FUZZYLITE_THRESHOLD, SEMANTICS, FormatError, Lines, build_system, fmt_number, no_extensions, parse_number, read_text,
                       with_no_rule_fired)
 
 __all__ = ["read_fis", "write_fis", "loads_fis", "dumps_fis", "parse_fis", "DEFAULT_RESOLUTION",
@@ -567,6 +567,7 @@ def dumps_fis(system) -> str:
     if len(ops) > 1:
         raise ExportError("rule blocks", "different operators have no .fis form")
     conj, disj, imp = ops.pop() if ops else (None, None, None)
+    no_extensions(spec, ".fis")
     if any(b.get("activation", "General") != "General" for b in blocks):
         raise ExportError("rule blocks", "activation methods other than General have no .fis form")
     defuzz = {(o.get("defuzzifier") or "").split()[0] if o.get("defuzzifier") else "" for o in spec["outputs"]}
