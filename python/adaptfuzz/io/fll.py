@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from ..errors import ParameterError
 from ._common import FUZZYLITE_THRESHOLD, FormatError, Lines, build_system, fmt_number, parse_number, read_text
 
 __all__ = ["read_fll", "write_fll", "loads_fll", "dumps_fll", "parse_fll"]
@@ -20,7 +21,7 @@ _TNORMS = {"Minimum", "AlgebraicProduct", "BoundedDifference", "DrasticProduct",
            "HamacherProduct", "NilpotentMinimum"}
 _SECTIONS = ("Engine", "InputVariable", "OutputVariable", "RuleBlock")
 _KEYS = {
-    "Engine": {"description", "firing-threshold"},
+    "Engine": {"description", "firing-threshold", "hedge"},
     "InputVariable": {"description", "enabled", "range", "lock-range", "term", "fuzzifier"},
     "OutputVariable": {"description", "enabled", "range", "lock-range", "aggregation", "accumulation",
                        "defuzzifier", "default", "lock-previous", "lock-valid", "term"},
@@ -114,6 +115,13 @@ def parse_fll(text: str, path: str | Path = "<string>"):
                                  f"{', '.join(sorted(_KEYS[section]))})")
         if key == "description":
             continue
+        if key == "hedge":  # adaptfuzz extension: `hedge: NAME HedgeFunction EXPRESSION` (fuzzylite writes none)
+            parts = value.split(None, 2)
+            if len(parts) != 3 or parts[1] != "HedgeFunction":
+                raise lines.error(n, f"hedge: expected 'hedge: NAME HedgeFunction EXPRESSION', got {value.strip()!r}")
+            spec.setdefault("hedges", {})[parts[0]] = parts[2].strip()
+            lines.mark(("hedge", parts[0]), n)
+            continue
         if key == "firing-threshold":  # adaptfuzz extension, written only when not fuzzylite's 1e-6
             try:
                 spec["firing_threshold"] = parse_number(value)
@@ -178,13 +186,28 @@ def parse_fll(text: str, path: str | Path = "<string>"):
     return spec, lines
 
 
-def read_fll(path: str | Path):
+DIALECTS = {"fuzzylite": "fmod", "pyfuzzylite": "floored"}
+"""Who wrote a .fll file, and what ``%`` means in its Function terms: C++ fuzzylite's ``fmod``
+(the sign of the dividend) or pyfuzzylite's numpy ``remainder`` (the sign of the divisor)."""
+
+
+def _remainder(dialect: str) -> str:
+    if dialect not in DIALECTS:
+        raise ParameterError(f"dialect: must be 'fuzzylite' or 'pyfuzzylite', got {dialect!r}", "dialect",
+                             f"must be 'fuzzylite' or 'pyfuzzylite', got {dialect!r}")
+    return DIALECTS[dialect]
+
+
+def read_fll(path: str | Path, dialect: str = "fuzzylite"):
     """Read a fuzzylite .fll file into a `FuzzySystem`.
 
     Parameters
     ----------
     path : str or Path
         The .fll file (UTF-8).
+    dialect : {"fuzzylite", "pyfuzzylite"}, default "fuzzylite"
+        Whose semantics the file has: ``%`` in Function terms is C's ``fmod`` for fuzzylite,
+        numpy's floored ``remainder`` for pyfuzzylite.
 
     Returns
     -------
@@ -195,12 +218,14 @@ def read_fll(path: str | Path):
     ------
     FormatError
         When the file is not UTF-8 or is malformed, naming the file and line.
+    ParameterError
+        When ``dialect`` is neither "fuzzylite" nor "pyfuzzylite".
     """
     path, text = read_text(path)
-    return loads_fll(text, path)
+    return loads_fll(text, path, dialect=dialect)
 
 
-def loads_fll(text: str, path: str | Path = "<string>"):
+def loads_fll(text: str, path: str | Path = "<string>", dialect: str = "fuzzylite"):
     """A `FuzzySystem` from FLL text.
 
     Parameters
@@ -209,6 +234,8 @@ def loads_fll(text: str, path: str | Path = "<string>"):
         The FLL text.
     path : str or Path, default "<string>"
         Only names the source in errors.
+    dialect : {"fuzzylite", "pyfuzzylite"}, default "fuzzylite"
+        As for `read_fll`.
 
     Returns
     -------
@@ -219,8 +246,12 @@ def loads_fll(text: str, path: str | Path = "<string>"):
     ------
     FormatError
         When the text is malformed, naming the line.
+    ParameterError
+        When ``dialect`` is neither "fuzzylite" nor "pyfuzzylite".
     """
+    remainder = _remainder(dialect)
     spec, lines = parse_fll(text, path)
+    spec["remainder"] = remainder
     return build_system(spec, lines)
 
 
@@ -245,10 +276,15 @@ def dumps_fll(system) -> str:
     out = [f"Engine: {spec.get('name', '')}"]
     if spec.get("firing_threshold", FUZZYLITE_THRESHOLD) != FUZZYLITE_THRESHOLD:
         out.append(f"  firing-threshold: {fmt_number(spec['firing_threshold'])}")
+    for name, text in spec.get("hedges", {}).items():
+        out.append(f"  hedge: {name} HedgeFunction {text}")
 
     def terms(v):
         for t in v["terms"]:
             if t["kind"] == "Function":
+                if list(t.get("params") or []) not in ([], [1.0]):
+                    raise ParameterError(f"term {t['name']}: a Function's height cannot be written in FLL (fuzzylite's "
+                                         "Function has none)", "system", "a Function's height has no FLL form")
                 out.append(f"  term: {t['name']} Function {t['text']}")
             else:
                 params = " ".join(fmt_number(p) for p in t["params"])

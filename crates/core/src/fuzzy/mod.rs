@@ -9,6 +9,7 @@
 pub mod bridge;
 pub mod defuzzifier;
 pub mod engine;
+pub mod exact;
 pub mod fallback;
 pub mod function;
 pub mod fuzzification;
@@ -17,6 +18,7 @@ pub mod hedge;
 pub mod norm;
 pub mod partition;
 pub mod rule;
+pub mod sampled;
 pub mod term;
 
 pub use defuzzifier::Defuzzifier;
