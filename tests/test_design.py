@@ -1,9 +1,11 @@
-"""Design maths: gains, P from the Lyapunov equation (mind the transpose), Table 1."""
+"""Design maths: gains, P from the Lyapunov equation (mind the transpose), Table 1; linearisations
+that refuse a derivative which jumps or kinks at the point; the order budget."""
 
 import numpy as np
 import pytest
 
-from adaptfuzz import design
+from adaptfuzz import Experiment, design
+from adaptfuzz.errors import DesignError
 
 
 def test_gains_place_the_poles():
@@ -164,3 +166,79 @@ def test_design_imports_python_control_only_when_asked(monkeypatch):
         design.statespace(Pendulum())
     a, b = design.linearise(Pendulum())           # the matrices need no python-control
     assert design.place(a, b, [-3.0, -4.0]).shape == (2,) and design.lqr(a, b, [1.0, 1.0], 1.0).shape == (2,)
+
+
+# ------------------------------------------------------------------ non-smooth plants and the order budget
+
+def test_a_jump_at_the_point_is_refused_with_the_way_out():
+    from adaptfuzz._core import Pendulum, StribeckFriction
+    plant = Experiment.load("paper").built.plant.plant     # Stribeck hinge friction: sign(velocity) jumps at 0
+    with pytest.raises(DesignError, match=r"^plant: d angular velocity' / d angular velocity is not defined at angular "
+                                          r"velocity = 0: the derivative jumps or kinks there .*friction='remove'"):
+        design.linearise(plant)
+    a, b = design.linearise(plant, friction="remove")
+    a0, b0 = design.linearise(plant.without_friction())
+    np.testing.assert_array_equal(a, a0)
+    np.testing.assert_array_equal(b, b0)
+    assert abs(a[1, 1]) < 1.0                              # not the -482,927 of a difference across the jump
+    # off the jump the friction is smooth, and its slope is part of the linearisation
+    a1, _ = design.linearise(Pendulum(friction=StribeckFriction(fc=0.1, fv=0.05, fs=0.02, vs=0.1)), [0.0, 0.5])
+    np.testing.assert_allclose(a1, design.linearise(Pendulum(friction=StribeckFriction(fc=0.1, fv=0.05, fs=0.02, vs=0.1)),
+                                                    [0.0, 0.5], h=1e-5)[0], rtol=1e-4, atol=1e-6)
+
+
+def test_statespace_refuses_the_paper_plant_and_takes_its_frictionless_model():
+    _control()
+    plant = Experiment.load("paper").built.plant.plant
+    with pytest.raises(DesignError, match=r"^plant: .* is not defined at angular velocity = 0"):
+        design.statespace(plant)
+    ss = design.statespace(plant, friction="remove")
+    np.testing.assert_array_equal(ss.A, design.linearise(plant.without_friction())[0])
+
+
+@pytest.mark.parametrize("offset", [0.0, 0.7, -1.3])
+def test_a_kink_of_a_python_plant_is_refused(offset):
+    from adaptfuzz._core import PythonPlant
+    kinked = PythonPlant(lambda t, x, u, d: [x[1], -abs(x[0] - offset) + u], dim=2)
+    with pytest.raises(DesignError, match=r"^plant: d x2' / d x1 is not defined at x1 = "):
+        design.linearise(kinked, [offset, 0.0])
+    a, _ = design.linearise(kinked, [offset + 0.5, 0.0])   # smooth there: slope -1
+    np.testing.assert_allclose(a, [[0.0, 1.0], [-1.0, 0.0]], atol=1e-8)
+
+
+@pytest.mark.parametrize(("kw", "message"), [
+    ({"friction": "ignore"}, r"^friction: must be 'refuse' or 'remove', got 'ignore'$"),
+    ({"h": 0.0}, r"^h: must be a finite difference step > 0, got 0.0$"),
+    ({"h": True}, r"^h: must be a finite difference step > 0, got True$"),
+    ({"x_eq": [0.0]}, r"^x_eq: must have 2 values \(the plant's states\), got shape \(1,\)$"),
+])
+def test_linearise_checks_its_arguments(kw, message):
+    from adaptfuzz._core import Pendulum
+    with pytest.raises(DesignError, match=message):
+        design.linearise(Pendulum(), **kw)
+
+
+@pytest.mark.parametrize(("n", "message"), [
+    (10 ** 6, r"^n: an error dynamics of order 1e\+06 would solve 1e\+06 x 1e\+06 matrix equations \(about 1e\+18 "
+              r"operations\), over the order budget of 100: use a lower order, or raise ADAPTFUZZ_MAX_ORDER$"),
+    (101, r"^n: an error dynamics of order 101 would solve"),
+    (0, r"^n: must be >= 1 \(the order\), got 0$"),
+    (-3, r"^n: must be >= 1 \(the order\), got -3$"),
+    (True, r"^n: must be a whole number >= 1 \(the order\), got bool True$"),
+    (2.0, r"^n: must be a whole number >= 1 \(the order\), got float 2.0$"),
+    ("2", r"^n: must be a whole number >= 1 \(the order\), got str '2'$"),
+])
+def test_the_design_order_is_sized_before_any_work(n, message):
+    with pytest.raises(DesignError, match=message):
+        design.error_dynamics(n, poles=[-1.0] * 3)
+
+
+def test_the_order_budget_is_raised_by_its_variable(monkeypatch):
+    monkeypatch.setenv("ADAPTFUZZ_MAX_ORDER", "2")
+    with pytest.raises(DesignError, match=r"^n: an error dynamics of order 3 .* over the order budget of 2"):
+        design.error_dynamics(3, poles=[-1.0] * 3)
+    monkeypatch.setenv("ADAPTFUZZ_MAX_ORDER", "many")
+    with pytest.raises(DesignError, match=r"^ADAPTFUZZ_MAX_ORDER: must be a whole number, got 'many'$"):
+        design.error_dynamics(2, poles=[-1.0] * 2)
+    monkeypatch.setenv("ADAPTFUZZ_MAX_ORDER", "3")
+    assert design.error_dynamics(3, poles=[-1.0, -2.0, -3.0]).p.shape == (3, 3)

@@ -1595,6 +1595,10 @@ class Sensor:
     def quantum(self) -> list[float]: ...
     @property
     def seed(self) -> int: ...
+    @property
+    def measurements(self) -> int:
+        """The number of measurements taken since the seed: the noise generator's position, which
+        a copy or a pickle keeps (restored by drawing that many measurements' noise again)."""
     def measure(self, x: ArrayLike) -> _Vector:
         """One measurement of the state, as the loop takes one per control period.
 

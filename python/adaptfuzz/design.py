@@ -14,6 +14,7 @@ or such a system. The maths is scipy's and numpy's either way.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -265,8 +266,15 @@ def _system_matrices(system, continuous: bool) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(system.A, dtype=float), np.asarray(system.B, dtype=float)
 
 
-def linearise(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6):
+def linearise(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6, *, friction: str = "refuse"):
     """Linearise a plant about an equilibrium by central differences of its derivative.
+
+    A derivative that is not differentiable at the point (a Coulomb or Stribeck friction's
+    jump of sign(velocity) at zero velocity, any other jump or kink) has no linearisation there:
+    central differences across a jump give entries of the order of jump / h (A22 = -482,927 for
+    the paper's pendulum), and are refused. The test compares, for each state, the central
+    differences at h and 2h (a jump scales them as 1/h) and the one-sided ones (a kink makes
+    them differ); a smooth derivative passes both to within 1e-3 (1 + |entry|).
 
     Parameters
     ----------
@@ -277,7 +285,11 @@ def linearise(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6):
     u_eq : float, default 0.0
         The input there.
     h : float, default 1e-6
-        The difference step.
+        The difference step, finite and > 0.
+    friction : {"refuse", "remove"}, default "refuse"
+        What to do with a plant whose derivative is not differentiable at the point: refuse it
+        with a `DesignError` that says which state and why, or linearise the plant's frictionless
+        model (``plant.without_friction()``) instead, as the LQR designs of experiment files do.
 
     Returns
     -------
@@ -285,6 +297,13 @@ def linearise(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6):
         (n, n), d x' / d x.
     b : numpy.ndarray
         (n, 1), d x' / d u; so that x' ~ A (x - x_eq) + B (u - u_eq).
+
+    Raises
+    ------
+    DesignError
+        When the derivative is not differentiable at the point (and ``friction`` is "refuse",
+        or the frictionless model is not either), ``friction`` or ``h`` is not one of the values
+        above, or ``x_eq`` is not of the plant's dimension.
 
     Examples
     --------
@@ -294,18 +313,43 @@ def linearise(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6):
     >>> round(float(a[1, 0]), 2), round(float(b[1, 0]), 3)
     (15.78, 1.463)
     """
+    if friction not in ("refuse", "remove"):
+        raise DesignError("friction", f"must be 'refuse' or 'remove', got {friction!r}")
+    if isinstance(h, bool) or not isinstance(h, (int, float, np.floating)) or not (np.isfinite(h) and h > 0):
+        raise DesignError("h", f"must be a finite difference step > 0, got {h!r}")
+    if friction == "remove":
+        plant = plant.without_friction()
     n = plant.dim
     x_eq = np.zeros(n) if x_eq is None else np.asarray(x_eq, dtype=float)
+    if x_eq.shape != (n,):
+        raise DesignError("x_eq", f"must have {n} values (the plant's states), got shape {x_eq.shape}")
+    f0 = plant.derivative(x_eq, u_eq)
     a = np.zeros((n, n))
     for i in range(n):
         d = np.zeros(n)
         d[i] = h
-        a[:, i] = (plant.derivative(x_eq + d, u_eq) - plant.derivative(x_eq - d, u_eq)) / (2 * h)
+        up, down = plant.derivative(x_eq + d, u_eq), plant.derivative(x_eq - d, u_eq)
+        a[:, i] = (up - down) / (2 * h)
+        wide = (plant.derivative(x_eq + 2 * d, u_eq) - plant.derivative(x_eq - 2 * d, u_eq)) / (4 * h)
+        forward, backward = (up - f0) / h, (f0 - down) / h
+        tol = 1e-3 * (1 + np.abs(a[:, i]))
+        bad = (np.abs(wide - a[:, i]) > tol) | (np.abs(forward - backward) > tol)
+        if bad.any():
+            j = int(np.flatnonzero(bad)[0])
+            names = list(plant.state_names)
+            what = (f"d {names[j]}' / d {names[i]} is not defined at {names[i]} = {x_eq[i]:g}: the derivative jumps or "
+                    f"kinks there (central differences give {a[j, i]:.6g}, {wide[j]:.6g} at twice the step)")
+            way = ("a Coulomb or Stribeck friction's sign(velocity) jumps at zero velocity; linearise the frictionless "
+                   "model with friction='remove' (plant.without_friction()), use a smooth friction (tanh), or linearise "
+                   "about a point off the jump")
+            if friction == "remove":
+                raise DesignError("plant", f"{what}, even without friction")
+            raise DesignError("plant", f"{what}; {way}")
     b = (plant.derivative(x_eq, u_eq + h) - plant.derivative(x_eq, u_eq - h)) / (2 * h)
     return a, b.reshape(n, 1)
 
 
-def statespace(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6):
+def statespace(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6, *, friction: str = "refuse"):
     """The linearisation of a plant about (x_eq, u_eq) as a ``control.StateSpace``.
 
     A and B are `linearise`'s central differences of the plant's derivative (the disturbance
@@ -322,6 +366,10 @@ def statespace(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6):
         The point's input.
     h : float, default 1e-6
         `linearise`'s difference step.
+    friction : {"refuse", "remove"}, default "refuse"
+        `linearise`'s choice for a derivative that is not differentiable at the point (a
+        Coulomb or Stribeck friction at zero velocity): refuse, or linearise the frictionless
+        model.
 
     Returns
     -------
@@ -333,6 +381,9 @@ def statespace(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6):
     ------
     ImportError
         When python-control is not installed: the message names the extra ``adaptfuzz[control]``.
+    DesignError
+        As `linearise`: the paper's pendulum with its Stribeck friction at zero velocity is
+        refused unless ``friction="remove"``.
 
     Examples
     --------
@@ -343,7 +394,9 @@ def statespace(plant, x_eq=None, u_eq: float = 0.0, h: float = 1e-6):
     (15.78, ['u'], ['angle', 'angular_velocity'])
     """
     ct = require("control", "control")
-    a, b = linearise(plant, x_eq, u_eq, h)
+    if friction == "remove":
+        plant = plant.without_friction()
+    a, b = linearise(plant, x_eq, u_eq, h, friction=friction)
     n = a.shape[0]
     labels = [name.replace(" ", "_") for name in plant.state_names]
     return ct.ss(a, b, np.eye(n), np.zeros((n, 1)), inputs=["u"], states=labels, outputs=labels)
@@ -522,6 +575,7 @@ def error_dynamics(n: int, *, poles=None, lqr_q=None, lqr_r: float = 1.0, q=None
     >>> dyn.gains, dyn.e1_weights.round(4)
     (array([25., 10.]), array([2.  , 0.25]))
     """
+    n = check_order(n)
     # A study builds the same design for each of its runs: the scipy maths runs once per distinct input
     # (a few microseconds instead of half a millisecond) and each caller gets its own arrays.
     try:
@@ -539,6 +593,49 @@ def error_dynamics(n: int, *, poles=None, lqr_q=None, lqr_r: float = 1.0, q=None
 
 
 _DESIGNS: dict = {}
+
+#: The largest order of error dynamics designed (``ADAPTFUZZ_MAX_ORDER``): the design solves
+#: n x n Lyapunov and Riccati equations (n^3 work, seconds at n = 1000), and a companion form
+#: of a higher order has gains no double holds to any accuracy.
+MAX_ORDER = 100
+
+
+def check_order(n) -> int:
+    """The order ``n`` of an error dynamics, refused before any work when it is not a whole
+    number >= 1 or exceeds the order budget.
+
+    Parameters
+    ----------
+    n : int
+        The order (the number of tracked states).
+
+    Returns
+    -------
+    int
+        ``n``.
+
+    Raises
+    ------
+    DesignError
+        When ``n`` is a bool, not an integer, below 1, or above the budget (`MAX_ORDER`, or the
+        environment variable ``ADAPTFUZZ_MAX_ORDER``); the message says the budget and how to
+        raise it.
+    """
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
+        raise DesignError("n", f"must be a whole number >= 1 (the order), got {type(n).__name__} {n!r}"[:200])
+    if n < 1:
+        raise DesignError("n", f"must be >= 1 (the order), got {n}")
+    raw = os.environ.get("ADAPTFUZZ_MAX_ORDER", "").strip()
+    try:
+        most = int(float(raw)) if raw else MAX_ORDER
+    except ValueError:
+        raise DesignError("ADAPTFUZZ_MAX_ORDER", f"must be a whole number, got {raw!r}") from None
+    if n > most:
+        size = f"{n:.3g}" if n >= 10 ** 6 else str(n)
+        raise DesignError("n", f"an error dynamics of order {size} would solve {size} x {size} matrix equations "
+                               f"(about {float(n) ** 3:.2g} operations), over the order budget of {most}: "
+                               "use a lower order, or raise ADAPTFUZZ_MAX_ORDER")
+    return int(n)
 
 
 def _frozen(v):

@@ -12,7 +12,11 @@ process pool or a cluster intact.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
+
+#: The note the extension adds to an error raised while converting an argument.
+_ARGUMENT_NOTE = re.compile(r"while processing '(\w+)'")
 
 __all__ = ["AdaptfuzzError", "ConfigError", "ParameterError", "DesignError", "FormatError", "ExportError"]
 
@@ -65,6 +69,22 @@ class ParameterError(AdaptfuzzError):
         self.field = field or ""
         self.reason = message if reason is None else reason
         super().__init__(message)
+
+    def add_note(self, note: str) -> None:
+        """Add a note; the extension's note on which argument a refused value was given for
+        ("while processing 'mp'") names the field of an error that had none.
+
+        The core's conversions refuse a value (a bool, a string, a negative count) before they
+        know the argument's name; the extension then adds that note, and the error becomes
+        ``"mp: must be a number, got a bool (bool True)"`` with ``field = "mp"`` (an item of a list
+        argument: ``field = "tracked[0]"``).
+        """
+        m = _ARGUMENT_NOTE.fullmatch(note)
+        if m and (not self.field or self.field.startswith("[")):
+            self.field = m.group(1) + self.field
+            self.args = (f"{self.field}: {self.reason}",)
+            return
+        super().add_note(note)
 
     def __reduce__(self):
         return (type(self), (str(self), self.field, self.reason))

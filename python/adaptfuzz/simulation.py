@@ -17,7 +17,7 @@ from . import _core, metrics
 from .config import Experiment
 from .config.budgets import check_logs
 from .config.tables import Context
-from .errors import ConfigError
+from .errors import ConfigError, ParameterError
 
 
 @dataclass
@@ -261,10 +261,19 @@ def simulate(experiment: Experiment | str | Path | None = None, *, plant=None, c
         raise ConfigError("", f"simulate with core objects needs {', '.join(missing)}")
     if overrides:
         raise ConfigError("", f"dotted-key overrides ({', '.join(overrides)}) apply to an experiment, not to core objects")
+    for key, cls in _CORE_ARGUMENTS.items():
+        if key in given and not isinstance(given[key], cls):
+            reason = f"must be an adaptfuzz {cls.__name__}, got {type(given[key]).__name__} {given[key]!r}"[:200]
+            raise ParameterError(f"{key}: {reason}", key, reason)
     window = {"steady_from": given.pop("steady_from", 5.0), "settling_band": given.pop("settling_band", 0.01)}
     given.setdefault("x0", np.zeros(plant.dim))
     check_logs(settings, plant.dim, np.asarray(controller.theta).size, 0, None, Context(None))
     return _result(_core.simulate(**given), None, **window)
+
+
+#: The core class each core-object argument of `simulate` must be an instance of.
+_CORE_ARGUMENTS = {"plant": _core.Plant, "controller": _core.Controller, "reference": _core.Signal, "settings": _core.Settings,
+                   "disturbance": _core.Signal, "sensor": _core.Sensor, "actuator": _core.Actuator}
 
 
 def run_inputs(experiment: Experiment, *, thin: bool = False) -> tuple[dict, tuple]:

@@ -1,7 +1,7 @@
 //! The robust modifications of the gradient adaptation law (projection, leakage, dead zone),
 //! which every adaptive controller takes as its `modification` argument.
 
-use crate::convert::{array1, numbers};
+use crate::convert::{array1, numbers, real};
 use crate::errors::err;
 use crate::pickling::{equal, kwargs, reduce};
 use adaptfuzz_core::control::Modification;
@@ -45,7 +45,7 @@ impl PyModification {
     /// Projection onto the ball ||Theta-hat|| <= radius.
     #[staticmethod]
     #[pyo3(signature = (*, radius))]
-    fn ball_projection(radius: f64) -> PyResult<Self> {
+    fn ball_projection(#[pyo3(from_py_with = real)] radius: f64) -> PyResult<Self> {
         checked(Modification::BallProjection { radius })
     }
     /// Projection onto the box lower <= Theta-hat <= upper (numbers or one per parameter).
@@ -57,26 +57,26 @@ impl PyModification {
     /// Theta-hat' = -Gamma (Psi E1 + sigma Theta-hat).
     #[staticmethod]
     #[pyo3(signature = (*, sigma))]
-    fn sigma(sigma: f64) -> PyResult<Self> {
+    fn sigma(#[pyo3(from_py_with = real)] sigma: f64) -> PyResult<Self> {
         checked(Modification::Sigma { sigma })
     }
     /// sigma-modification switched on above ||Theta-hat|| = threshold, full from 2 threshold.
     #[staticmethod]
     #[pyo3(signature = (*, sigma, threshold))]
-    fn switching_sigma(sigma: f64, threshold: f64) -> PyResult<Self> {
+    fn switching_sigma(#[pyo3(from_py_with = real)] sigma: f64, #[pyo3(from_py_with = real)] threshold: f64) -> PyResult<Self> {
         checked(Modification::SwitchingSigma { sigma, threshold })
     }
     /// Theta-hat' = -Gamma (Psi E1 + nu |E1| Theta-hat).
     #[staticmethod]
     #[pyo3(signature = (*, nu))]
-    fn e_modification(nu: f64) -> PyResult<Self> {
+    fn e_modification(#[pyo3(from_py_with = real)] nu: f64) -> PyResult<Self> {
         checked(Modification::EModification { nu })
     }
     /// No adaptation while |E1| <= width (continuous dead zone); with tau_f > 0 (s) the zone and
     /// the update act on E1 low-pass filtered with time constant tau_f (sampled-data mode only).
     #[staticmethod]
     #[pyo3(signature = (*, width, tau_f = 0.0))]
-    fn dead_zone(width: f64, tau_f: f64) -> PyResult<Self> {
+    fn dead_zone(#[pyo3(from_py_with = real)] width: f64, #[pyo3(from_py_with = real)] tau_f: f64) -> PyResult<Self> {
         checked(Modification::DeadZone { width, tau_f })
     }
     /// The modification's name as an experiment file's `type` gives it ("none", "projection", "box",

@@ -3,7 +3,7 @@
 //! and the cart-pole swing-up. Constructors only; stepping and pickling are the base class's.
 
 use crate::controller::{snapshot, PyAdaptiveFuzzyController, PyController};
-use crate::convert::{array1, numbers, opt_vec1, rows, square, vec1};
+use crate::convert::{array1, count, instance, numbers, opt_counts, opt_vec1, real, rows, square, vec1};
 use crate::errors::err;
 use crate::pickling::kwargs;
 use crate::plant::{PyCartPole, PyPlant};
@@ -19,7 +19,7 @@ pub struct PyPid;
 impl PyPid {
     #[new]
     #[pyo3(signature = (*, kp, ki = 0.0, kd = 0.0, u_max = f64::INFINITY, tt = 0.1))]
-    fn new(py: Python<'_>, kp: f64, ki: f64, kd: f64, u_max: f64, tt: f64) -> PyResult<PyClassInitializer<Self>> {
+    fn new(py: Python<'_>, #[pyo3(from_py_with = real)] kp: f64, #[pyo3(from_py_with = real)] ki: f64, #[pyo3(from_py_with = real)] kd: f64, #[pyo3(from_py_with = real)] u_max: f64, #[pyo3(from_py_with = real)] tt: f64) -> PyResult<PyClassInitializer<Self>> {
         let c = Pid::new(kp, ki, kd, u_max, tt).map_err(err)?;
         let args = kwargs!(py, "kp" => c.kp, "ki" => c.ki, "kd" => c.kd, "u_max" => c.u_max, "tt" => c.tt);
         Ok(PyController::init(Box::new(c), args).add_subclass(Self))
@@ -37,7 +37,7 @@ pub struct PyLqr {
 impl PyLqr {
     #[new]
     #[pyo3(signature = (*, gains, setpoint = None, angles = None, u0 = 0.0, feedforward = None))]
-    fn new(py: Python<'_>, gains: &Bound<'_, PyAny>, setpoint: Option<&Bound<'_, PyAny>>, angles: Option<Vec<usize>>, u0: f64, feedforward: Option<&Bound<'_, PyAny>>) -> PyResult<PyClassInitializer<Self>> {
+    fn new(py: Python<'_>, gains: &Bound<'_, PyAny>, setpoint: Option<&Bound<'_, PyAny>>, #[pyo3(from_py_with = opt_counts)] angles: Option<Vec<usize>>, #[pyo3(from_py_with = real)] u0: f64, feedforward: Option<&Bound<'_, PyAny>>) -> PyResult<PyClassInitializer<Self>> {
         let (sp, ff, angles) = (opt_vec1(setpoint, "setpoint")?, opt_vec1(feedforward, "feedforward")?, angles.unwrap_or_default());
         let l = Lqr::new(vec1(gains, "gains")?, sp.clone(), angles.clone(), u0, ff.clone()).map_err(err)?;
         let args = kwargs!(py, "gains" => l.gains().to_vec(), "setpoint" => sp, "angles" => angles, "u0" => u0, "feedforward" => ff);
@@ -59,7 +59,7 @@ pub struct PySlidingMode;
 impl PySlidingMode {
     #[new]
     #[pyo3(signature = (*, lambda_, k, phi, b_hat = 1.0))]
-    fn new(py: Python<'_>, lambda_: &Bound<'_, PyAny>, k: f64, phi: f64, b_hat: f64) -> PyResult<PyClassInitializer<Self>> {
+    fn new(py: Python<'_>, lambda_: &Bound<'_, PyAny>, #[pyo3(from_py_with = real)] k: f64, #[pyo3(from_py_with = real)] phi: f64, #[pyo3(from_py_with = real)] b_hat: f64) -> PyResult<PyClassInitializer<Self>> {
         let lam = numbers(lambda_, "lambda")?;
         let c = SlidingMode::new(lam.clone(), k, phi, b_hat).map_err(err)?;
         let args = kwargs!(py, "lambda_" => lam, "k" => k, "phi" => phi, "b_hat" => b_hat);
@@ -76,10 +76,10 @@ pub struct PyFeedbackLinearization;
 impl PyFeedbackLinearization {
     #[new]
     #[pyo3(signature = (*, model, gains, state = 1, b_min = 1e-6))]
-    fn new(model: &Bound<'_, PyPlant>, gains: &Bound<'_, PyAny>, state: usize, b_min: f64) -> PyResult<PyClassInitializer<Self>> {
+    fn new(#[pyo3(from_py_with = instance)] model: Bound<'_, PyPlant>, gains: &Bound<'_, PyAny>, #[pyo3(from_py_with = count)] state: usize, #[pyo3(from_py_with = real)] b_min: f64) -> PyResult<PyClassInitializer<Self>> {
         let gains = vec1(gains, "gains")?;
         let c = FeedbackLinearization::new(model.get().inner.box_clone(), gains.clone(), state, b_min).map_err(err)?;
-        let args = kwargs!(model.py(), "model" => model, "gains" => gains, "state" => state, "b_min" => b_min);
+        let args = kwargs!(model.py(), "model" => &model, "gains" => gains, "state" => state, "b_min" => b_min);
         Ok(PyController::init(Box::new(c), args).add_subclass(Self))
     }
 }
@@ -101,11 +101,11 @@ impl PyWangController {
         widths: &Bound<'_, PyAny>,
         p: &Bound<'_, PyAny>,
         gains: &Bound<'_, PyAny>,
-        gamma: f64,
-        radius: f64,
-        f_upper: f64,
-        b_lower: f64,
-        v_bar: f64,
+        #[pyo3(from_py_with = real)] gamma: f64,
+        #[pyo3(from_py_with = real)] radius: f64,
+        #[pyo3(from_py_with = real)] f_upper: f64,
+        #[pyo3(from_py_with = real)] b_lower: f64,
+        #[pyo3(from_py_with = real)] v_bar: f64,
         theta0: &Bound<'_, PyAny>,
         on_error: bool,
     ) -> PyResult<PyClassInitializer<Self>> {
@@ -131,7 +131,7 @@ pub struct PyHybrid;
 impl PyHybrid {
     #[new]
     #[pyo3(signature = (*, adaptive, linear))]
-    fn new(adaptive: &Bound<'_, PyAdaptiveFuzzyController>, linear: &Bound<'_, PyLqr>) -> PyResult<PyClassInitializer<Self>> {
+    fn new(#[pyo3(from_py_with = instance)] adaptive: Bound<'_, PyAdaptiveFuzzyController>, #[pyo3(from_py_with = instance)] linear: Bound<'_, PyLqr>) -> PyResult<PyClassInitializer<Self>> {
         let c = Hybrid::new(adaptive.borrow().core(), linear.borrow().inner.clone());
         let args = kwargs!(adaptive.py(), "adaptive" => snapshot(adaptive.as_any())?, "linear" => snapshot(linear.as_any())?);
         Ok(PyController::init(Box::new(c), args).add_subclass(Self))
@@ -148,9 +148,9 @@ impl PySwingUp {
     #[new]
     #[pyo3(signature = (*, model, balance, k_energy = 30.0, a_max = 6.0, kx = 3.0, kv = 3.0, switch_angle = 0.5, release_angle = 0.8))]
     #[allow(clippy::too_many_arguments)]
-    fn new(model: &Bound<'_, PyCartPole>, balance: &Bound<'_, PyController>, k_energy: f64, a_max: f64, kx: f64, kv: f64, switch_angle: f64, release_angle: f64) -> PyResult<PyClassInitializer<Self>> {
+    fn new(#[pyo3(from_py_with = instance)] model: Bound<'_, PyCartPole>, #[pyo3(from_py_with = instance)] balance: Bound<'_, PyController>, #[pyo3(from_py_with = real)] k_energy: f64, #[pyo3(from_py_with = real)] a_max: f64, #[pyo3(from_py_with = real)] kx: f64, #[pyo3(from_py_with = real)] kv: f64, #[pyo3(from_py_with = real)] switch_angle: f64, #[pyo3(from_py_with = real)] release_angle: f64) -> PyResult<PyClassInitializer<Self>> {
         let c = SwingUp::new(model.get().inner.clone(), k_energy, a_max, kx, kv, switch_angle, release_angle, balance.borrow().clone_inner()).map_err(err)?;
-        let args = kwargs!(model.py(), "model" => model, "balance" => snapshot(balance.as_any())?, "k_energy" => k_energy, "a_max" => a_max, "kx" => kx, "kv" => kv,
+        let args = kwargs!(model.py(), "model" => &model, "balance" => snapshot(balance.as_any())?, "k_energy" => k_energy, "a_max" => a_max, "kx" => kx, "kv" => kv,
             "switch_angle" => switch_angle, "release_angle" => release_angle);
         Ok(PyController::init(Box::new(c), args).add_subclass(Self))
     }

@@ -4,7 +4,7 @@
 
 use crate::adaptation::PyModification;
 use crate::estimator::PyEstimator;
-use crate::convert::{array1, array2, numbers, rows, square, vec1};
+use crate::convert::{array1, array2, copy_of, instance, numbers, opt_copy_of, real, rows, square, texts, vec1};
 use crate::errors::{err, value_error};
 use crate::fis::PyFuzzySystem;
 use crate::fuzzy::PyGridFls;
@@ -62,7 +62,7 @@ impl PyController {
     /// One sampled-data control step on tracking error `e` (Algorithm 1, steps 3-6): returns u
     /// and advances Theta-hat by Ts times the adaptation law.
     #[pyo3(signature = (e, *, ts, t = 0.0, y = None, reference = None))]
-    fn step(&self, e: &Bound<'_, PyAny>, ts: f64, t: f64, y: Option<&Bound<'_, PyAny>>, reference: Option<&Bound<'_, PyAny>>) -> PyResult<f64> {
+    fn step(&self, e: &Bound<'_, PyAny>, #[pyo3(from_py_with = real)] ts: f64, #[pyo3(from_py_with = real)] t: f64, y: Option<&Bound<'_, PyAny>>, reference: Option<&Bound<'_, PyAny>>) -> PyResult<f64> {
         let e = vec1(e, "e")?;
         let y = match y {
             Some(v) => vec1(v, "y")?,
@@ -76,7 +76,9 @@ impl PyController {
             return Err(value_error("reference", format!("must have {} values (x*_1..x*_n and x*_n'), got {}", e.len() + 1, r.len())));
         }
         let input = StepInput { t, y: &y, reference: &r, e: &e };
-        self.lock().step(&input, ts).map_err(err)
+        let mut c = self.lock();
+        c.check_step(&input, ts).map_err(err)?;
+        c.step(&input, ts).map_err(err)
     }
 
     /// E1 = B^T P E at the last step.
@@ -145,7 +147,7 @@ impl PyAdaptiveFuzzyController {
 impl PyAdaptiveFuzzyController {
     /// This controller as a python-control discrete-time system of period `ts` (inputs e_1..e_n,
     /// output u, states Theta-hat): `adaptfuzz.interop.control.controller_system(self, ts)`.
-    fn to_nlsys<'py>(slf: &Bound<'py, Self>, ts: f64) -> PyResult<Bound<'py, PyAny>> {
+    fn to_nlsys<'py>(slf: &Bound<'py, Self>, #[pyo3(from_py_with = real)] ts: f64) -> PyResult<Bound<'py, PyAny>> {
         nlsys(slf.as_any(), ts)
     }
 
@@ -154,13 +156,13 @@ impl PyAdaptiveFuzzyController {
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
-        fls: PyGridFls,
+        #[pyo3(from_py_with = copy_of)] fls: PyGridFls,
         p: &Bound<'_, PyAny>,
-        b_hat: f64,
+        #[pyo3(from_py_with = real)] b_hat: f64,
         gamma: &Bound<'_, PyAny>,
         theta0: &Bound<'_, PyAny>,
-        modification: Option<PyModification>,
-        estimator: Option<PyEstimator>,
+        #[pyo3(from_py_with = opt_copy_of)] modification: Option<PyModification>,
+        #[pyo3(from_py_with = opt_copy_of)] estimator: Option<PyEstimator>,
     ) -> PyResult<PyClassInitializer<Self>> {
         let (pv, _) = square(p, "p")?;
         let mut c = AdaptiveFuzzyController::new(fls.inner, pv, b_hat, numbers(gamma, "gamma")?, vec1(theta0, "theta0")?).map_err(err)?;
@@ -230,7 +232,7 @@ impl PyRegressorAdaptiveController {
     /// This controller as a python-control discrete-time system of period `ts` (inputs e_1..e_n
     /// and the reference x*_1..x*_n, x*_n'; output u; states Theta-hat):
     /// `adaptfuzz.interop.control.controller_system(self, ts)`.
-    fn to_nlsys<'py>(slf: &Bound<'py, Self>, ts: f64) -> PyResult<Bound<'py, PyAny>> {
+    fn to_nlsys<'py>(slf: &Bound<'py, Self>, #[pyo3(from_py_with = real)] ts: f64) -> PyResult<Bound<'py, PyAny>> {
         nlsys(slf.as_any(), ts)
     }
 
@@ -239,13 +241,13 @@ impl PyRegressorAdaptiveController {
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
-        functions: Vec<String>,
+        #[pyo3(from_py_with = texts)] functions: Vec<String>,
         gains: &Bound<'_, PyAny>,
         p: &Bound<'_, PyAny>,
-        b_hat: f64,
+        #[pyo3(from_py_with = real)] b_hat: f64,
         gamma: &Bound<'_, PyAny>,
         theta0: &Bound<'_, PyAny>,
-        modification: Option<PyModification>,
+        #[pyo3(from_py_with = opt_copy_of)] modification: Option<PyModification>,
         true_parameters: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         let f = functions
@@ -317,7 +319,7 @@ pub struct PyAdaptiveGeneralController {
 impl PyAdaptiveGeneralController {
     /// This controller as a python-control discrete-time system of period `ts` (inputs e_1..e_n,
     /// output u, states Theta-hat): `adaptfuzz.interop.control.controller_system(self, ts)`.
-    fn to_nlsys<'py>(slf: &Bound<'py, Self>, ts: f64) -> PyResult<Bound<'py, PyAny>> {
+    fn to_nlsys<'py>(slf: &Bound<'py, Self>, #[pyo3(from_py_with = real)] ts: f64) -> PyResult<Bound<'py, PyAny>> {
         nlsys(slf.as_any(), ts)
     }
 
@@ -325,13 +327,13 @@ impl PyAdaptiveGeneralController {
     #[new]
     #[pyo3(signature = (*, system, p, b_hat, gamma, theta0 = None, modification = None, estimator = None))]
     fn new(
-        system: &Bound<'_, PyFuzzySystem>,
+        #[pyo3(from_py_with = instance)] system: Bound<'_, PyFuzzySystem>,
         p: &Bound<'_, PyAny>,
-        b_hat: f64,
+        #[pyo3(from_py_with = real)] b_hat: f64,
         gamma: &Bound<'_, PyAny>,
         theta0: Option<&Bound<'_, PyAny>>,
-        modification: Option<PyModification>,
-        estimator: Option<PyEstimator>,
+        #[pyo3(from_py_with = opt_copy_of)] modification: Option<PyModification>,
+        #[pyo3(from_py_with = opt_copy_of)] estimator: Option<PyEstimator>,
     ) -> PyResult<PyClassInitializer<Self>> {
         let (pv, n) = square(p, "p")?;
         let theta0 = match theta0 {

@@ -1,7 +1,7 @@
 //! Position-only measurement: the estimators of the tracking error's derivatives that an
 //! adaptive controller takes as its `estimator` argument.
 
-use crate::convert::{array1, numbers};
+use crate::convert::{array1, numbers, real};
 use crate::errors::err;
 use crate::pickling::{equal, kwargs, reduce};
 use adaptfuzz_core::control::Estimator;
@@ -30,7 +30,7 @@ impl PyEstimator {
     /// Filtered backward differences, low-pass time constant tau (s; 0: the raw difference).
     #[staticmethod]
     #[pyo3(signature = (*, tau))]
-    fn difference(tau: f64) -> PyResult<Self> {
+    fn difference(#[pyo3(from_py_with = real)] tau: f64) -> PyResult<Self> {
         let inner = Estimator::Difference { tau };
         inner.validate().map_err(err)?;
         Ok(Self { inner })
@@ -38,7 +38,7 @@ impl PyEstimator {
     /// High-gain observer of parameter epsilon (s) and coefficients alpha (empty: (s + 1)^n).
     #[staticmethod]
     #[pyo3(signature = (*, epsilon, alpha = None))]
-    fn high_gain(epsilon: f64, alpha: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+    fn high_gain(#[pyo3(from_py_with = real)] epsilon: f64, alpha: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
         let alpha = match alpha {
             Some(a) if !a.is_none() => numbers(a, "alpha")?,
             _ => Vec::new(),

@@ -11,7 +11,7 @@
 //!                   "implication", "activation": "General", "rules": [str]}]}
 //! ```
 
-use crate::convert::{array1, array2, mat2, vec1};
+use crate::convert::{array1, array2, flag, is_vector, mat2, opt_text, real_of, reals, text, texts, vec1};
 use crate::errors::{err, value_error};
 use crate::fuzzy::PyGridFls;
 use crate::pickling::{equal, kwargs, reduce, same};
@@ -208,7 +208,7 @@ pub struct PyVariable {
 impl PyVariable {
     #[new]
     #[pyo3(signature = (name, range, terms))]
-    fn new(name: String, range: (f64, f64), terms: Vec<String>) -> Self {
+    fn new(#[pyo3(from_py_with = text)] name: String, range: (f64, f64), #[pyo3(from_py_with = texts)] terms: Vec<String>) -> Self {
         Self { name, range, terms }
     }
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
@@ -278,7 +278,7 @@ impl PyFuzzySystem {
     /// 1-D X of length inputs is one row -> (outputs,). With `detail`, a dict of how each row's
     /// outputs came about (see `detail_rows`).
     #[pyo3(signature = (x, detail = false))]
-    fn evaluate<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>, detail: bool) -> PyResult<Bound<'py, PyAny>> {
+    fn evaluate<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>, #[pyo3(from_py_with = flag)] detail: bool) -> PyResult<Bound<'py, PyAny>> {
         let (ni, no) = (self.inner.n_inputs(), self.inner.n_outputs());
         if detail {
             return self.detail_rows(py, x).map(|d| d.into_any());
@@ -339,7 +339,7 @@ impl PyFuzzySystem {
 
     /// Firing strength (weight x antecedent) of each rule at one input, 0 below the firing
     /// threshold (before any activation method other than General).
-    fn firing<'py>(&self, py: Python<'py>, x: Vec<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn firing<'py>(&self, py: Python<'py>, #[pyo3(from_py_with = reals)] x: Vec<f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let mut ws = self.ws.lock().map_err(|_| value_error("system", "workspace poisoned"))?;
         let mut d = vec![0.0; self.inner.n_rules()];
         self.inner.firing(&x, &mut ws, &mut d).map_err(err)?;
@@ -347,7 +347,7 @@ impl PyFuzzySystem {
     }
 
     /// Membership of term `term` of variable `variable` at each x (for plots).
-    fn membership<'py>(&self, py: Python<'py>, variable: &str, term: &str, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn membership<'py>(&self, py: Python<'py>, #[pyo3(from_py_with = text)] variable: String, #[pyo3(from_py_with = text)] term: String, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let xs = vec1(x, "x")?;
         let s = self.inner.spec();
         let (terms, var_index) = if let Some(i) = s.inputs.iter().position(|v| v.name == variable) {
@@ -400,11 +400,15 @@ impl PyFuzzySystem {
     /// A copy whose outputs (or the output named `output`) take `policy` when no rule
     /// activates them: "midpoint", "nan", "previous" or a number (the default value).
     #[pyo3(signature = (policy, output = None))]
-    fn with_no_rule_fired(&self, policy: &Bound<'_, PyAny>, output: Option<&str>) -> PyResult<Self> {
-        let p = match policy.extract::<f64>() {
-            Ok(v) if v.is_nan() => NoRuleFired::Nan,
-            Ok(v) => NoRuleFired::Default(v),
-            Err(_) => NoRuleFired::parse(&policy.extract::<String>().map_err(|_| value_error("no_rule_fired", "must be 'midpoint', 'nan', 'previous' or a number"))?).map_err(err)?,
+    fn with_no_rule_fired(&self, policy: &Bound<'_, PyAny>, #[pyo3(from_py_with = opt_text)] output: Option<String>) -> PyResult<Self> {
+        let output = output.as_deref();
+        let p = match policy.extract::<String>() {
+            Ok(name) => NoRuleFired::parse(&name).map_err(err)?,
+            Err(_) => match real_of(policy, "policy") {
+                Ok(v) if v.is_nan() => NoRuleFired::Nan,
+                Ok(v) => NoRuleFired::Default(v),
+                Err(_) => return Err(value_error("no_rule_fired", "must be 'midpoint', 'nan', 'previous' or a number")),
+            },
         };
         let mut spec = self.inner.spec().clone();
         if let Some(name) = output {
@@ -458,7 +462,7 @@ impl PyFuzzySystem {
     /// checked only with `check_row`: the core checks it otherwise).
     fn input_rows(&self, x: &Bound<'_, PyAny>, check_row: bool) -> PyResult<(Vec<f64>, usize, bool)> {
         let ni = self.inner.n_inputs();
-        if x.extract::<PyReadonlyArray1<'_, f64>>().is_ok() || x.extract::<Vec<f64>>().is_ok() {
+        if is_vector(x) {
             let v = vec1(x, "X")?;
             if check_row && v.len() != ni {
                 return Err(value_error("X", format!("must have {ni} values (one per input), got {}", v.len())));
@@ -578,8 +582,8 @@ impl PyFuzzySystem {
 /// Rule texts of a 2-input grid from a table like the paper's Table 1.
 #[pyfunction]
 #[pyo3(signature = (table, output))]
-fn table_rules(table: &str, output: &str) -> PyResult<Vec<String>> {
-    adaptfuzz_core::fuzzy::rule::table_rules(table, output).map_err(err)
+fn table_rules(#[pyo3(from_py_with = text)] table: String, #[pyo3(from_py_with = text)] output: String) -> PyResult<Vec<String>> {
+    adaptfuzz_core::fuzzy::rule::table_rules(&table, &output).map_err(err)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

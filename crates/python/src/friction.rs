@@ -1,7 +1,7 @@
 //! Friction models: Stribeck (eq. 25), its tanh-smoothed form and LuGre, and the conversion of
 //! any of them to and from the core's `Friction` enum (a plant's friction argument).
 
-use crate::convert::{array1, vec1};
+use crate::convert::{array1, real, vec1};
 use crate::errors::{err, value_error};
 use crate::pickling::{equal, reduce};
 use adaptfuzz_core::plant::{Friction, LuGreFriction, StribeckFriction, TanhFriction};
@@ -30,7 +30,7 @@ pub struct PyStribeckFriction {
 impl PyStribeckFriction {
     #[new]
     #[pyo3(signature = (*, fc, fv, fs, vs))]
-    fn new(fc: f64, fv: f64, fs: f64, vs: f64) -> PyResult<Self> {
+    fn new(#[pyo3(from_py_with = real)] fc: f64, #[pyo3(from_py_with = real)] fv: f64, #[pyo3(from_py_with = real)] fs: f64, #[pyo3(from_py_with = real)] vs: f64) -> PyResult<Self> {
         Ok(Self { inner: StribeckFriction::new(fc, fv, fs, vs).map_err(err)? })
     }
     #[getter]
@@ -81,7 +81,7 @@ pub struct PyTanhFriction {
 impl PyTanhFriction {
     #[new]
     #[pyo3(signature = (*, fc, fv, fs, vs, eps))]
-    fn new(fc: f64, fv: f64, fs: f64, vs: f64, eps: f64) -> PyResult<Self> {
+    fn new(#[pyo3(from_py_with = real)] fc: f64, #[pyo3(from_py_with = real)] fv: f64, #[pyo3(from_py_with = real)] fs: f64, #[pyo3(from_py_with = real)] vs: f64, #[pyo3(from_py_with = real)] eps: f64) -> PyResult<Self> {
         let s = StribeckFriction::new(fc, fv, fs, vs).map_err(err)?;
         Ok(Self { inner: TanhFriction::new(s, eps).map_err(err)? })
     }
@@ -128,7 +128,7 @@ pub struct PyLuGreFriction {
 impl PyLuGreFriction {
     #[new]
     #[pyo3(signature = (*, fc, fv, fs, vs, sigma0, sigma1 = 0.0))]
-    fn new(fc: f64, fv: f64, fs: f64, vs: f64, sigma0: f64, sigma1: f64) -> PyResult<Self> {
+    fn new(#[pyo3(from_py_with = real)] fc: f64, #[pyo3(from_py_with = real)] fv: f64, #[pyo3(from_py_with = real)] fs: f64, #[pyo3(from_py_with = real)] vs: f64, #[pyo3(from_py_with = real)] sigma0: f64, #[pyo3(from_py_with = real)] sigma1: f64) -> PyResult<Self> {
         let s = StribeckFriction::new(fc, fv, fs, vs).map_err(err)?;
         Ok(Self { inner: LuGreFriction::new(s, sigma0, sigma1).map_err(err)? })
     }
@@ -149,7 +149,7 @@ impl PyLuGreFriction {
         Ok(array1(py, vec1(v, "v")?.iter().map(|&x| self.inner.force(x, self.inner.z_steady(x))).collect()))
     }
     /// Force at velocity `v` and bristle state `z`.
-    fn force_at(&self, v: f64, z: f64) -> f64 {
+    fn force_at(&self, #[pyo3(from_py_with = real)] v: f64, #[pyo3(from_py_with = real)] z: f64) -> f64 {
         self.inner.force(v, z)
     }
     /// The constructor's keyword arguments.

@@ -1,6 +1,6 @@
 //! The grid fuzzy system of the paper (eq. 11-13) and its triangular partitions.
 
-use crate::convert::{array1, array2, mat2, vec1};
+use crate::convert::{array1, array2, count, list_of, mat2, real, text, vec1};
 use crate::errors::{err, value_error};
 use crate::pickling::{equal, kwargs, reduce};
 use adaptfuzz_core::fuzzy::{GridFls, TNorm, TriangularPartition};
@@ -27,7 +27,7 @@ impl PyTriangularPartition {
     /// `sets` sets evenly spaced on [-span, span].
     #[staticmethod]
     #[pyo3(signature = (sets, span))]
-    fn uniform(sets: usize, span: f64) -> PyResult<Self> {
+    fn uniform(#[pyo3(from_py_with = count)] sets: usize, #[pyo3(from_py_with = real)] span: f64) -> PyResult<Self> {
         Ok(Self { inner: TriangularPartition::uniform(sets, span).map_err(err)? })
     }
 
@@ -48,7 +48,7 @@ impl PyTriangularPartition {
     }
 
     /// Membership of set `j` at each x (array in, array out).
-    fn membership<'py>(&self, py: Python<'py>, j: usize, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn membership<'py>(&self, py: Python<'py>, #[pyo3(from_py_with = count)] j: usize, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         if j >= self.inner.len() {
             return Err(value_error("j", format!("set index {j} out of range for {} sets", self.inner.len())));
         }
@@ -84,9 +84,9 @@ pub struct PyGridFls {
 #[pymethods]
 impl PyGridFls {
     #[new]
-    #[pyo3(signature = (partitions, tnorm = "product"))]
-    fn new(partitions: Vec<PyTriangularPartition>, tnorm: &str) -> PyResult<Self> {
-        let t = TNorm::parse(tnorm).map_err(err)?;
+    #[pyo3(signature = (partitions, tnorm = "product".to_string()))]
+    fn new(#[pyo3(from_py_with = list_of)] partitions: Vec<PyTriangularPartition>, #[pyo3(from_py_with = text)] tnorm: String) -> PyResult<Self> {
+        let t = TNorm::parse(&tnorm).map_err(err)?;
         Ok(Self { inner: GridFls::new(partitions.into_iter().map(|p| p.inner).collect(), t).map_err(err)? })
     }
 

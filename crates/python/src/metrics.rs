@@ -1,7 +1,7 @@
 //! The metrics of a run (`adaptfuzz.metrics.compute` calls this): time, tracking error and
 //! applied input in, the eleven numbers of `adaptfuzz_core::metrics::KEYS` out.
 
-use crate::convert::{mat2, vec1};
+use crate::convert::{mat2, real, vec1};
 use crate::errors::value_error;
 use adaptfuzz_core::metrics::{compute, Window};
 use pyo3::prelude::*;
@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 /// Returns the metrics in the order of `adaptfuzz_core::metrics::KEYS`.
 #[pyfunction]
 #[pyo3(signature = (t, e, u, *, steady_from = 5.0, settling_band = 0.01))]
-fn metrics(t: &Bound<'_, PyAny>, e: &Bound<'_, PyAny>, u: &Bound<'_, PyAny>, steady_from: f64, settling_band: f64) -> PyResult<Vec<f64>> {
+fn metrics(t: &Bound<'_, PyAny>, e: &Bound<'_, PyAny>, u: &Bound<'_, PyAny>, #[pyo3(from_py_with = real)] steady_from: f64, #[pyo3(from_py_with = real)] settling_band: f64) -> PyResult<Vec<f64>> {
     let t = vec1(t, "t")?;
     let u = vec1(u, "u")?;
     let (e, rows, n) = mat2(e, "e")?;

@@ -2,11 +2,11 @@
 //! one subclass per model (pendulum, cart-pole, DC motor, companion form) and `PythonPlant`, a
 //! model written in Python that the same loop integrates through a callback.
 
-use crate::convert::{array1, type_name, vec1};
+use crate::convert::{array1, count, counts, opt_counts, opt_texts, pairs, real, text, texts, type_name, vec1};
 use crate::errors::{err, value_error};
 use crate::friction::{friction_arg, friction_to_py};
 use crate::pickling::{copied, equal, kwargs, reduce};
-use adaptfuzz_core::plant::{CartPole, CompanionPlant, DcMotor, Nonlinearity, Pendulum, Plant};
+use adaptfuzz_core::plant::{MAX_DIM, CartPole, CompanionPlant, DcMotor, Nonlinearity, Pendulum, Plant};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -67,7 +67,7 @@ impl PyPlant {
 
     /// x' at state `x` under force `u`, time `t` and disturbance `d`.
     #[pyo3(signature = (x, u, t = 0.0, d = 0.0))]
-    fn derivative<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>, u: f64, t: f64, d: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn derivative<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>, #[pyo3(from_py_with = real)] u: f64, #[pyo3(from_py_with = real)] t: f64, #[pyo3(from_py_with = real)] d: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let xs = vec1(x, "x")?;
         if xs.len() != self.inner.dim() {
             return Err(value_error("x", format!("must have {} values, got {}", self.inner.dim(), xs.len())));
@@ -156,7 +156,7 @@ pub struct PyPendulum {
 impl PyPendulum {
     #[new]
     #[pyo3(signature = (*, mc = 1.0, mp = 0.1, l = 0.5, g = 9.8, friction = None))]
-    fn new(py: Python<'_>, mc: f64, mp: f64, l: f64, g: f64, friction: Option<&Bound<'_, PyAny>>) -> PyResult<PyClassInitializer<Self>> {
+    fn new(py: Python<'_>, #[pyo3(from_py_with = real)] mc: f64, #[pyo3(from_py_with = real)] mp: f64, #[pyo3(from_py_with = real)] l: f64, #[pyo3(from_py_with = real)] g: f64, friction: Option<&Bound<'_, PyAny>>) -> PyResult<PyClassInitializer<Self>> {
         let p = Pendulum::new(mc, mp, l, g, friction_arg(friction, "friction")?).map_err(err)?;
         let args = kwargs!(py, "mc" => p.mc, "mp" => p.mp, "l" => p.l, "g" => p.g, "friction" => friction_to_py(py, p.friction)?);
         Ok(PyPlant::init(Box::new(p.clone()), args).add_subclass(Self { inner: p }))
@@ -205,7 +205,7 @@ impl PyCartPole {
     #[new]
     #[pyo3(signature = (*, mc = 1.0, mp = 0.1, l = 0.5, g = 9.8, wheel_friction = None, hinge_friction = None, track = 2.4))]
     #[allow(clippy::too_many_arguments)]
-    fn new(py: Python<'_>, mc: f64, mp: f64, l: f64, g: f64, wheel_friction: Option<&Bound<'_, PyAny>>, hinge_friction: Option<&Bound<'_, PyAny>>, track: f64) -> PyResult<PyClassInitializer<Self>> {
+    fn new(py: Python<'_>, #[pyo3(from_py_with = real)] mc: f64, #[pyo3(from_py_with = real)] mp: f64, #[pyo3(from_py_with = real)] l: f64, #[pyo3(from_py_with = real)] g: f64, wheel_friction: Option<&Bound<'_, PyAny>>, hinge_friction: Option<&Bound<'_, PyAny>>, #[pyo3(from_py_with = real)] track: f64) -> PyResult<PyClassInitializer<Self>> {
         let w = friction_arg(wheel_friction, "wheel_friction")?;
         let h = friction_arg(hinge_friction, "hinge_friction")?;
         let p = CartPole::new(mc, mp, l, g, w, h, track).map_err(err)?;
@@ -246,7 +246,7 @@ impl PyCartPole {
         self.inner.bounds()
     }
     /// The pole's energy relative to upright rest (J).
-    fn pole_energy(&self, theta: f64, omega: f64) -> f64 {
+    fn pole_energy(&self, #[pyo3(from_py_with = real)] theta: f64, #[pyo3(from_py_with = real)] omega: f64) -> f64 {
         self.inner.pole_energy(theta, omega)
     }
     fn __repr__(&self) -> String {
@@ -267,7 +267,7 @@ impl PyDcMotor {
     #[new]
     #[pyo3(signature = (*, j = 0.01, b = 0.001, kt = 0.05, ke = 0.05, r = 1.0, la = 5e-4, mgl = 0.0, load_torque = 0.0, friction = None))]
     #[allow(clippy::too_many_arguments)]
-    fn new(py: Python<'_>, j: f64, b: f64, kt: f64, ke: f64, r: f64, la: f64, mgl: f64, load_torque: f64, friction: Option<&Bound<'_, PyAny>>) -> PyResult<PyClassInitializer<Self>> {
+    fn new(py: Python<'_>, #[pyo3(from_py_with = real)] j: f64, #[pyo3(from_py_with = real)] b: f64, #[pyo3(from_py_with = real)] kt: f64, #[pyo3(from_py_with = real)] ke: f64, #[pyo3(from_py_with = real)] r: f64, #[pyo3(from_py_with = real)] la: f64, #[pyo3(from_py_with = real)] mgl: f64, #[pyo3(from_py_with = real)] load_torque: f64, friction: Option<&Bound<'_, PyAny>>) -> PyResult<PyClassInitializer<Self>> {
         let f = friction_arg(friction, "friction")?;
         let p = DcMotor::new(j, b, kt, ke, r, la, mgl, load_torque, f).map_err(err)?;
         let args = kwargs!(py, "j" => p.j, "b" => p.b, "kt" => p.kt, "ke" => p.ke, "r" => p.r, "la" => p.la, "mgl" => p.mgl,
@@ -295,7 +295,7 @@ pub struct PyCompanionPlant {
 impl PyCompanionPlant {
     #[new]
     #[pyo3(signature = (*, a, functions, b))]
-    fn new(py: Python<'_>, a: &Bound<'_, PyAny>, functions: Vec<String>, b: f64) -> PyResult<PyClassInitializer<Self>> {
+    fn new(py: Python<'_>, a: &Bound<'_, PyAny>, #[pyo3(from_py_with = texts)] functions: Vec<String>, #[pyo3(from_py_with = real)] b: f64) -> PyResult<PyClassInitializer<Self>> {
         let a = vec1(a, "a")?;
         let p = CompanionPlant::from_names(a, &functions, b).map_err(err)?;
         let names: Vec<&str> = p.functions().iter().map(|f| f.name()).collect();
@@ -478,14 +478,14 @@ impl PyPythonPlant {
     fn new(
         py: Python<'_>,
         f: &Bound<'_, PyAny>,
-        dim: usize,
-        state_names: Option<Vec<String>>,
-        state_units: Option<Vec<String>>,
-        input_name: String,
-        input_unit: String,
-        tracked: Option<Vec<usize>>,
-        bounds: Vec<(usize, f64)>,
-        wrapped: Vec<usize>,
+        #[pyo3(from_py_with = count)] dim: usize,
+        #[pyo3(from_py_with = opt_texts)] state_names: Option<Vec<String>>,
+        #[pyo3(from_py_with = opt_texts)] state_units: Option<Vec<String>>,
+        #[pyo3(from_py_with = text)] input_name: String,
+        #[pyo3(from_py_with = text)] input_unit: String,
+        #[pyo3(from_py_with = opt_counts)] tracked: Option<Vec<usize>>,
+        #[pyo3(from_py_with = pairs)] bounds: Vec<(usize, f64)>,
+        #[pyo3(from_py_with = counts)] wrapped: Vec<usize>,
         advance: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         if !f.is_callable() {
@@ -497,6 +497,9 @@ impl PyPythonPlant {
         }
         if dim == 0 {
             return Err(value_error("dim", "must be >= 1, got 0"));
+        }
+        if dim > MAX_DIM {
+            return Err(value_error("dim", format!("{dim} states are over the budget of {MAX_DIM}: the loop holds about 10 vectors of dim values per run (here {:.0} MB) before its logs", dim as f64 * 80e-6)));
         }
         let tracked = indices(tracked.unwrap_or_else(|| (0..dim.min(2)).collect()), "tracked", dim)?;
         if tracked.is_empty() {

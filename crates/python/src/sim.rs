@@ -2,7 +2,7 @@
 //! batch in parallel). A Python plant's exception ends its run and is raised here, once.
 
 use crate::controller::PyController;
-use crate::convert::{array1, array2, vec1};
+use crate::convert::{array1, array2, copy_of, count, counts, instance, list_of, opt_copy_of, opt_counts, opt_pairs, opt_real, opt_reals, real, seed, text, vec1};
 use crate::errors::{err, value_error};
 use crate::pickling::{equal, kwargs, reduce};
 use crate::plant::{take_failure, Failure, PyPlant};
@@ -23,14 +23,14 @@ pub struct PySignal {
 #[pymethods]
 impl PySignal {
     #[staticmethod]
-    fn constant(value: f64) -> PyResult<Self> {
+    fn constant(#[pyo3(from_py_with = real)] value: f64) -> PyResult<Self> {
         adaptfuzz_core::error::check::finite("value", value).map_err(err)?;
         Ok(Self { inner: Signal::Constant(value) })
     }
     /// offset + amplitude sin(omega t + phase).
     #[staticmethod]
     #[pyo3(signature = (*, amplitude, omega = 1.0, phase = 0.0, offset = 0.0))]
-    fn sine(amplitude: f64, omega: f64, phase: f64, offset: f64) -> PyResult<Self> {
+    fn sine(#[pyo3(from_py_with = real)] amplitude: f64, #[pyo3(from_py_with = real)] omega: f64, #[pyo3(from_py_with = real)] phase: f64, #[pyo3(from_py_with = real)] offset: f64) -> PyResult<Self> {
         for (k, v) in [("amplitude", amplitude), ("omega", omega), ("phase", phase), ("offset", offset)] {
             adaptfuzz_core::error::check::finite(k, v).map_err(err)?;
         }
@@ -39,7 +39,7 @@ impl PySignal {
     /// `before` until `time`, then `after`.
     #[staticmethod]
     #[pyo3(signature = (*, time, after, before = 0.0))]
-    fn step(time: f64, after: f64, before: f64) -> PyResult<Self> {
+    fn step(#[pyo3(from_py_with = real)] time: f64, #[pyo3(from_py_with = real)] after: f64, #[pyo3(from_py_with = real)] before: f64) -> PyResult<Self> {
         for (k, v) in [("time", time), ("after", after), ("before", before)] {
             adaptfuzz_core::error::check::finite(k, v).map_err(err)?;
         }
@@ -47,7 +47,7 @@ impl PySignal {
     }
     /// The sum of `parts`.
     #[staticmethod]
-    fn sum(parts: Vec<PySignal>) -> Self {
+    fn sum(#[pyo3(from_py_with = list_of)] parts: Vec<PySignal>) -> Self {
         Self { inner: Signal::Sum(parts.into_iter().map(|p| p.inner).collect()) }
     }
     fn __add__(&self, other: PySignal) -> Self {
@@ -58,7 +58,7 @@ impl PySignal {
         self.derivative(py, t, 0)
     }
     /// `order`-th derivative at times `t`.
-    fn derivative<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>, order: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn derivative<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>, #[pyo3(from_py_with = count)] order: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let ts = match t.extract::<f64>() {
             Ok(v) => vec![v],
             Err(_) => vec1(t, "t")?,
@@ -95,12 +95,12 @@ pub struct PySettings {
 #[pymethods]
 impl PySettings {
     #[new]
-    #[pyo3(signature = (*, ts, t_end, tracked, substeps = 1, bounds = None, mode = "sampled", theta_every = 1, wrap = None, log_every = 1))]
+    #[pyo3(signature = (*, ts, t_end, tracked, substeps = 1, bounds = None, mode = "sampled".to_string(), theta_every = 1, wrap = None, log_every = 1))]
     #[allow(clippy::too_many_arguments)]
-    fn new(ts: f64, t_end: f64, tracked: Vec<usize>, substeps: usize, bounds: Option<Vec<(usize, f64)>>, mode: &str, theta_every: usize, wrap: Option<Vec<usize>>, log_every: usize) -> PyResult<Self> {
+    fn new(#[pyo3(from_py_with = real)] ts: f64, #[pyo3(from_py_with = real)] t_end: f64, #[pyo3(from_py_with = counts)] tracked: Vec<usize>, #[pyo3(from_py_with = count)] substeps: usize, #[pyo3(from_py_with = opt_pairs)] bounds: Option<Vec<(usize, f64)>>, #[pyo3(from_py_with = text)] mode: String, #[pyo3(from_py_with = count)] theta_every: usize, #[pyo3(from_py_with = opt_counts)] wrap: Option<Vec<usize>>, #[pyo3(from_py_with = count)] log_every: usize) -> PyResult<Self> {
         let mut s = Settings::new(ts, substeps, t_end, tracked).map_err(err)?;
         s.wrap = wrap.unwrap_or_default();
-        s.mode = match mode {
+        s.mode = match mode.as_str() {
             "sampled" => TimeMode::SampledData,
             "continuous" => TimeMode::Continuous,
             other => return Err(value_error("mode", format!("must be \"sampled\" or \"continuous\", got {other:?}"))),
@@ -173,7 +173,7 @@ impl PySettings {
     /// Bytes of a run's logs for `nx` plant states, `n_theta` consequents and a regressor of
     /// `n_psi` values (8 bytes a value; Theta-hat every `theta_every` rows).
     #[pyo3(signature = (nx, n_theta, n_psi = 0))]
-    fn log_bytes(&self, nx: usize, n_theta: usize, n_psi: usize) -> u128 {
+    fn log_bytes(&self, #[pyo3(from_py_with = count)] nx: usize, #[pyo3(from_py_with = count)] n_theta: usize, #[pyo3(from_py_with = count)] n_psi: usize) -> u128 {
         self.inner.log_bytes(nx, n_theta, n_psi).unwrap_or(u128::MAX)
     }
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
@@ -192,23 +192,33 @@ impl PySettings {
 #[pyclass(name = "Sensor", module = "adaptfuzz._core", frozen, from_py_object)]
 pub struct PySensor {
     pub inner: Sensor,
-    /// The noise generator of `measure` (a copy starts at the seed).
-    noise: Mutex<SensorNoise>,
+    /// The noise generator of `measure` and the number of measurements it has drawn for (a
+    /// clone starts at the seed; a copy or a pickle replays the draws, see `__setstate__`).
+    noise: Mutex<(SensorNoise, u64)>,
 }
 
 impl Clone for PySensor {
     fn clone(&self) -> Self {
-        Self { noise: Mutex::new(self.inner.generator()), inner: self.inner.clone() }
+        Self { noise: Mutex::new((self.inner.generator(), 0)), inner: self.inner.clone() }
     }
 }
+
+impl PySensor {
+    fn noise(&self) -> std::sync::MutexGuard<'_, (SensorNoise, u64)> {
+        self.noise.lock().unwrap_or_else(|p| p.into_inner())
+    }
+}
+
+/// The most measurements a pickled sensor's state may replay (a day of 1 kHz measurement).
+const MAX_MEASUREMENTS: u64 = 100_000_000;
 
 #[pymethods]
 impl PySensor {
     #[new]
     #[pyo3(signature = (*, noise_std = None, quantum = None, seed = 0))]
-    fn new(noise_std: Option<Vec<f64>>, quantum: Option<Vec<f64>>, seed: u64) -> PyResult<Self> {
+    fn new(#[pyo3(from_py_with = opt_reals)] noise_std: Option<Vec<f64>>, #[pyo3(from_py_with = opt_reals)] quantum: Option<Vec<f64>>, #[pyo3(from_py_with = seed)] seed: u64) -> PyResult<Self> {
         let inner = Sensor::new(noise_std.unwrap_or_default(), quantum.unwrap_or_default(), seed).map_err(err)?;
-        Ok(Self { noise: Mutex::new(inner.generator()), inner })
+        Ok(Self { noise: Mutex::new((inner.generator(), 0)), inner })
     }
     /// One measurement of the state `x`: quantise(x + noise), the noise drawn from this sensor's
     /// generator in the loop's order (the n-th call gives the n-th control period's sample).
@@ -220,12 +230,20 @@ impl PySensor {
             }
         }
         let mut noise = vec![0.0; x.len()];
-        self.inner.sample_noise(&mut self.noise.lock().unwrap_or_else(|p| p.into_inner()), &mut noise);
+        let mut gen = self.noise();
+        self.inner.sample_noise(&mut gen.0, &mut noise);
+        gen.1 += 1;
+        drop(gen);
         Ok(array1(py, x.iter().zip(&noise).enumerate().map(|(i, (v, w))| self.inner.quantise(v + w, i)).collect()))
     }
     /// The noise generator back to its seed.
     fn reset(&self) {
-        *self.noise.lock().unwrap_or_else(|p| p.into_inner()) = self.inner.generator();
+        *self.noise() = (self.inner.generator(), 0);
+    }
+    /// The number of measurements taken since the seed (the noise generator's position).
+    #[getter]
+    fn measurements(&self) -> u64 {
+        self.noise().1
     }
     #[getter]
     fn noise_std(&self) -> Vec<f64> {
@@ -241,7 +259,29 @@ impl PySensor {
     }
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let s = slf.get();
-        reduce(slf.get_type().as_any(), &kwargs!(slf.py(), "noise_std" => s.noise_std(), "quantum" => s.quantum(), "seed" => s.seed()), None)
+        let state = kwargs!(slf.py(), "measurements" => s.measurements());
+        reduce(slf.get_type().as_any(), &kwargs!(slf.py(), "noise_std" => s.noise_std(), "quantum" => s.quantum(), "seed" => s.seed()), Some(state.into_any()))
+    }
+    /// Restore the generator's position saved by `__reduce__`: the noise of that many
+    /// measurements drawn again from the seed (the generator's state is not readable, its
+    /// sequence is), so that a copy measures on exactly as the original.
+    fn __setstate__(&self, state: &Bound<'_, PyDict>) -> PyResult<()> {
+        let n = match state.get_item("measurements")? {
+            Some(v) => seed(&v).map_err(|_| value_error("measurements", "must be a whole number >= 0"))?,
+            None => return Err(value_error("state", "must hold \"measurements\"")),
+        };
+        if n > MAX_MEASUREMENTS {
+            return Err(value_error("measurements", format!("{n} measurements to replay are over the budget of {MAX_MEASUREMENTS}")));
+        }
+        let mut gen = self.inner.generator();
+        if !self.inner.noise_std.is_empty() {
+            let mut scratch = vec![0.0; self.inner.noise_std.len()];
+            for _ in 0..n {
+                self.inner.sample_noise(&mut gen, &mut scratch);
+            }
+        }
+        *self.noise() = (gen, n);
+        Ok(())
     }
     fn __eq__(slf: &Bound<'_, Self>, other: &Bound<'_, PyAny>) -> PyResult<bool> {
         equal(slf.as_any(), other)
@@ -267,14 +307,14 @@ impl Clone for PyActuator {
 impl PyActuator {
     #[new]
     #[pyo3(signature = (*, saturation = f64::INFINITY, rate_limit = f64::INFINITY, delay = 0))]
-    fn new(saturation: f64, rate_limit: f64, delay: usize) -> PyResult<Self> {
+    fn new(#[pyo3(from_py_with = real)] saturation: f64, #[pyo3(from_py_with = real)] rate_limit: f64, #[pyo3(from_py_with = count)] delay: usize) -> PyResult<Self> {
         let inner = Actuator::new(saturation, rate_limit, delay).map_err(err)?;
         Ok(Self { state: Mutex::new(inner.rest()), inner })
     }
     /// One control period: the command `u` through the delay line, the rate limit over `ts`
     /// (needed only when the rate is limited) and the saturation; returns the applied input.
     #[pyo3(signature = (u, *, ts = None))]
-    fn apply(&self, u: f64, ts: Option<f64>) -> PyResult<f64> {
+    fn apply(&self, #[pyo3(from_py_with = real)] u: f64, #[pyo3(from_py_with = opt_real)] ts: Option<f64>) -> PyResult<f64> {
         let ts = match ts {
             Some(v) if v.is_finite() && v > 0.0 => v,
             Some(v) => return Err(value_error("ts", format!("must be > 0, got {v}"))),
@@ -304,7 +344,19 @@ impl PyActuator {
     }
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let a = slf.get();
-        reduce(slf.get_type().as_any(), &kwargs!(slf.py(), "saturation" => a.saturation(), "rate_limit" => a.rate_limit(), "delay" => a.delay()), None)
+        let state = a.state.lock().unwrap_or_else(|p| p.into_inner()).to_vec();
+        let state = kwargs!(slf.py(), "memory" => state);
+        reduce(slf.get_type().as_any(), &kwargs!(slf.py(), "saturation" => a.saturation(), "rate_limit" => a.rate_limit(), "delay" => a.delay()), Some(state.into_any()))
+    }
+    /// Restore the memory saved by `__reduce__` (the delay line, the period count, the last
+    /// applied input), so that a copy applies on exactly as the original.
+    fn __setstate__(&self, state: &Bound<'_, PyDict>) -> PyResult<()> {
+        let memory = match state.get_item("memory")? {
+            Some(v) => vec1(&v, "memory")?,
+            None => return Err(value_error("state", "must hold \"memory\"")),
+        };
+        *self.state.lock().unwrap_or_else(|p| p.into_inner()) = ActuatorState::from_slice(&self.inner, &memory).map_err(err)?;
+        Ok(())
     }
     fn __eq__(slf: &Bound<'_, Self>, other: &Bound<'_, PyAny>) -> PyResult<bool> {
         equal(slf.as_any(), other)
@@ -384,16 +436,16 @@ fn set_status(d: &Bound<'_, PyDict>, status: Status) -> PyResult<()> {
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
-    plant: PyRef<'py, PyPlant>,
-    controller: PyRef<'py, PyController>,
-    reference: PySignal,
+    #[pyo3(from_py_with = instance)] plant: Bound<'py, PyPlant>,
+    #[pyo3(from_py_with = instance)] controller: Bound<'py, PyController>,
+    #[pyo3(from_py_with = copy_of)] reference: PySignal,
     x0: &Bound<'py, PyAny>,
-    settings: PySettings,
-    disturbance: Option<PySignal>,
-    sensor: Option<PySensor>,
-    actuator: Option<PyActuator>,
+    #[pyo3(from_py_with = copy_of)] settings: PySettings,
+    #[pyo3(from_py_with = opt_copy_of)] disturbance: Option<PySignal>,
+    #[pyo3(from_py_with = opt_copy_of)] sensor: Option<PySensor>,
+    #[pyo3(from_py_with = opt_copy_of)] actuator: Option<PyActuator>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (mut j, failure) = job(&plant, &controller, reference, x0, settings, disturbance, sensor, actuator)?;
+    let (mut j, failure) = job(plant.get(), &controller.borrow(), reference, x0, settings, disturbance, sensor, actuator)?;
     let out = py.detach(|| sim::simulate(j.plant.as_ref(), j.controller.as_mut(), &j.reference, &j.disturbance, &j.x0, &j.settings, &j.sensor, &j.actuator));
     if let Some(e) = take_failure(&failure) {
         return Err(e);

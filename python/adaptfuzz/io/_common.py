@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 import re
 from pathlib import Path
 
@@ -121,6 +122,10 @@ def with_no_rule_fired(system, policy):
     return system.with_no_rule_fired(policy)
 
 
+#: The largest fuzzy-system file read (bytes; ``ADAPTFUZZ_MAX_FILE_BYTES``).
+MAX_FILE_BYTES = 64 * 2 ** 20
+
+
 def read_text(path: str | Path) -> tuple[Path, str]:
     """The text of a fuzzy-system file, which must be UTF-8.
 
@@ -139,10 +144,24 @@ def read_text(path: str | Path) -> tuple[Path, str]:
     Raises
     ------
     FormatError
-        When the file is not UTF-8 (line 1, with the byte).
+        When the file is not UTF-8 (line 1, with the byte), or larger than the file budget
+        (``ADAPTFUZZ_MAX_FILE_BYTES``, 64 MiB by default): at most that many bytes and one are
+        read, so an endless file (a pipe, a device) is refused too.
     """
     path = Path(path)
+    raw = os.environ.get("ADAPTFUZZ_MAX_FILE_BYTES", "").strip()
     try:
-        return path, path.read_text(encoding="utf-8")
+        most = int(float(raw)) if raw else MAX_FILE_BYTES
+    except ValueError:
+        raise FormatError(path, 1, f"ADAPTFUZZ_MAX_FILE_BYTES must be a number of bytes, got {raw!r}") from None
+    with open(path, "rb") as f:
+        data = f.read(most + 1)
+    if len(data) > most:
+        raise FormatError(path, 1, f"the file is larger than the budget of {most:,} bytes (a fuzzy system is a few kB): "
+                                   "is it the right file? Raise ADAPTFUZZ_MAX_FILE_BYTES to read it")
+    try:
+        text = data.decode("utf-8")
     except UnicodeDecodeError as e:
         raise FormatError(path, 1, f"not UTF-8 text ({e.reason} at byte {e.start})") from None
+    # the newlines as a text-mode read gives them (universal newlines)
+    return path, text.replace("\r\n", "\n").replace("\r", "\n")

@@ -116,6 +116,9 @@ impl AdaptiveFuzzyController {
 }
 
 impl Controller for AdaptiveFuzzyController {
+    fn order(&self) -> Option<usize> {
+        Some(self.law.filter().order())
+    }
     fn params(&self) -> &[f64] {
         self.law.theta()
     }

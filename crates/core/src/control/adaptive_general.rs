@@ -112,6 +112,9 @@ impl AdaptiveGeneralController {
 }
 
 impl Controller for AdaptiveGeneralController {
+    fn order(&self) -> Option<usize> {
+        Some(self.law.filter().order())
+    }
     fn params(&self) -> &[f64] {
         self.law.theta()
     }

@@ -54,6 +54,25 @@ pub trait Controller: Send + ControllerClone {
     /// controller that fell back on [`evaluate`](Controller::evaluate) would never adapt. A
     /// controller without parameters returns its output.
     fn step(&mut self, input: &StepInput<'_>, ts: f64) -> crate::Result<f64>;
+    /// The number of tracking errors the controller takes (the order n of its error dynamics),
+    /// or None when it reads only the first few and takes any number beyond them (PID, LQR).
+    fn order(&self) -> Option<usize> {
+        None
+    }
+    /// Check one step's input and period before the step: the period finite and > 0, the error
+    /// of the controller's order and the reference of that order plus one. A step of the wrong
+    /// length would otherwise index past the controller's matrices; a NaN, infinite, zero or
+    /// negative period would silently corrupt Theta-hat.
+    fn check_step(&self, input: &StepInput<'_>, ts: f64) -> crate::Result<()> {
+        if !(ts.is_finite() && ts > 0.0) {
+            return Err(crate::Error::new("ts", alloc::format!("must be a finite period > 0 s, got {ts}")));
+        }
+        if let Some(n) = self.order() {
+            crate::error::check::len_of("e", input.e.len(), n, "one per tracked state of the controller's order")?;
+            crate::error::check::len_of("reference", input.reference.len(), n + 1, "x*_1..x*_n and x*_n'")?;
+        }
+        Ok(())
+    }
     /// E1 = B^T P E at the last evaluation (0, the default, for controllers without one).
     fn e1(&self) -> f64 {
         0.0

@@ -44,6 +44,10 @@ impl RegressorAdaptiveController {
         }
         check::len_of("gains", gains.len(), n, "one per state")?;
         check::all_finite("gains", &gains)?;
+        // P is n x n before the residual indexes it
+        if p.len() != n * n {
+            return Err(Error::new("p", format!("must be {n}x{n} ({} values), got {}", n * n, p.len())));
+        }
         let q = lyapunov_residual(&gains, &p);
         if check_spd("p", &q, n).is_err() {
             return Err(Error::new("p", "does not solve eq. (8) for the gains: -(A^T P + P A) must be positive definite (P = solve_continuous_lyapunov(A.T, -Q))"));
@@ -163,6 +167,9 @@ pub fn lyapunov_residual(gains: &[f64], p: &[f64]) -> Vec<f64> {
 }
 
 impl Controller for RegressorAdaptiveController {
+    fn order(&self) -> Option<usize> {
+        Some(self.law.filter().order())
+    }
     fn params(&self) -> &[f64] {
         self.law.theta()
     }

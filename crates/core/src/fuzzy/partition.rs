@@ -27,6 +27,9 @@ impl TriangularPartition {
             return Err(Error::new("sets", format!("must be at most {}, got {sets}", super::grid::MAX_RULES)));
         }
         check::positive("span", span)?;
+        if !(2.0 * span).is_finite() {
+            return Err(Error::new("span", format!("the width 2 span = {} overflows a double: at most {:e}", 2.0 * span, f64::MAX / 2.0)));
+        }
         let dx = 2.0 * span / (sets - 1) as f64;
         let mut breakpoints: Vec<f64> = (0..sets).map(|i| -span + dx * i as f64).collect();
         breakpoints[sets - 1] = span;
@@ -44,6 +47,9 @@ impl TriangularPartition {
                 "breakpoints",
                 format!("must be strictly increasing, but element {} ({}) <= element {} ({})", i + 1, breakpoints[i + 1], i, breakpoints[i]),
             ));
+        }
+        if let Some(i) = breakpoints.windows(2).position(|w| !(w[1] - w[0]).is_finite()) {
+            return Err(Error::new("breakpoints", format!("the cell from element {i} to element {} is wider than a double holds ({} - {} overflows)", i + 1, breakpoints[i + 1], breakpoints[i])));
         }
         Ok(TriangularPartition { breakpoints, uniform: None })
     }

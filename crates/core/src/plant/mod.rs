@@ -15,6 +15,11 @@ pub use pendulum::Pendulum;
 
 use alloc::{boxed::Box, format, string::String, vec::Vec};
 
+/// The largest state dimension of a plant defined outside the core (a Python callable, an FMU):
+/// a run holds about ten vectors of the state per RK4 step and one row of it per log row, sized
+/// before the run, so a larger dimension is refused when the plant is built.
+pub const MAX_DIM: usize = 100_000;
+
 /// A continuous-time plant driven by one control input, with the facts that the loop, the plots
 /// and the comparisons need about it (names, units, tracked states, bounds, angles).
 ///

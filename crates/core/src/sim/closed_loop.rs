@@ -189,6 +189,10 @@ impl Actuator {
         if !(rate_limit > 0.0) {
             return Err(Error::new("rate_limit", format!("must be > 0, got {rate_limit}")));
         }
+        if delay > MAX_DELAY {
+            return Err(Error::new("delay", format!("a delay line of {delay} control periods would take {:.0} MB, over the budget of {MAX_DELAY} periods ({} MB)",
+                (delay as f64 + 1.0) * 8e-6, (MAX_DELAY + 1) * 8 / 1_000_000)));
+        }
         Ok(Actuator { saturation, rate_limit, delay })
     }
 
@@ -231,6 +235,10 @@ fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
     }
 }
 
+/// The longest transport delay an actuator takes, in control periods: its delay line is sized
+/// when the actuator is built (8 bytes a period), so a larger one is refused before any allocation.
+pub const MAX_DELAY: usize = 10_000_000;
+
 /// An actuator's memory between control periods: the delay line, the period count and the last
 /// applied input (the rate limit's reference).
 #[derive(Clone, Debug, PartialEq)]
@@ -238,6 +246,28 @@ pub struct ActuatorState {
     line: Vec<f64>,
     k: usize,
     u_prev: f64,
+}
+
+impl ActuatorState {
+    /// The memory as numbers, for a copy or a pickle: the delay line, then the period count and
+    /// the last applied input.
+    pub fn to_vec(&self) -> Vec<f64> {
+        let mut v = self.line.clone();
+        v.extend([self.k as f64, self.u_prev]);
+        v
+    }
+    /// The memory of `actuator` from [`to_vec`](ActuatorState::to_vec)'s numbers.
+    pub fn from_slice(actuator: &Actuator, v: &[f64]) -> crate::Result<Self> {
+        let d = actuator.delay + 1;
+        if v.len() != d + 2 {
+            return Err(Error::new("state", format!("must have {} values (a delay line of {d}, the period count, the last input), got {}", d + 2, v.len())));
+        }
+        let k = v[d];
+        if !(k >= 0.0 && k.fract() == 0.0 && k < 9.0e15) {
+            return Err(Error::new("state", format!("the period count must be a whole number >= 0, got {k}")));
+        }
+        Ok(ActuatorState { line: v[..d].to_vec(), k: k as usize, u_prev: v[d + 1] })
+    }
 }
 
 /// How a run ended.
@@ -323,6 +353,9 @@ pub fn simulate(
     check::all_finite("x0", x0)?;
     if let Some(&i) = settings.tracked.iter().find(|&&i| i >= nx) {
         return Err(Error::new("tracked", format!("state index {i} is out of range for a plant of dimension {nx}")));
+    }
+    if let Some(order) = controller.order().filter(|&o| o != n) {
+        return Err(Error::new("tracked", format!("{n} tracked states, but the controller is of order {order} (one tracked state per error)")));
     }
     if let Some(&j) = settings.wrap.iter().find(|&&j| j >= n) {
         return Err(Error::new("wrap", format!("tracked position {j} is out of range for {n} tracked states")));

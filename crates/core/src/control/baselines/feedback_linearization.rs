@@ -78,6 +78,9 @@ impl FeedbackLinearization {
 }
 
 impl Controller for FeedbackLinearization {
+    fn order(&self) -> Option<usize> {
+        Some(self.gains.len())
+    }
     fn params(&self) -> &[f64] {
         &[]
     }

@@ -28,6 +28,9 @@ impl Hybrid {
 }
 
 impl Controller for Hybrid {
+    fn order(&self) -> Option<usize> {
+        self.fls.order()
+    }
     fn params(&self) -> &[f64] {
         self.fls.params()
     }

@@ -67,6 +67,9 @@ impl SlidingMode {
 }
 
 impl Controller for SlidingMode {
+    fn order(&self) -> Option<usize> {
+        Some(self.lambda.len() + 1)
+    }
     fn params(&self) -> &[f64] {
         &[]
     }

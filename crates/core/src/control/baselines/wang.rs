@@ -215,6 +215,9 @@ impl WangController {
 }
 
 impl Controller for WangController {
+    fn order(&self) -> Option<usize> {
+        Some(self.gains.len())
+    }
     fn params(&self) -> &[f64] {
         &self.theta
     }

@@ -227,6 +227,12 @@ fn check_defuzzifier(f: &str, v: &OutputSpec, d: Defuzzifier, terms: &[Term]) ->
         if !(v.min.is_finite() && v.max.is_finite() && v.min < v.max) {
             return Err(Error::new(f, format!("{} needs a finite range with min < max, got [{}, {}]", d.name(), v.min, v.max)));
         }
+        // its sums (areas, moments x mu) over r samples must stay finite: |x| <= MAX / (2 r)
+        let r = d.resolution().unwrap_or(1).max(1) as f64;
+        let most = f64::MAX / (2.0 * r);
+        if v.min.abs().max(v.max.abs()) > most {
+            return Err(Error::new(f, format!("{} sums {r} samples of the range [{:e}, {:e}], which overflows a double: use a range within +-{most:.3e}", d.name(), v.min, v.max)));
+        }
         if let Some(t) = terms.iter().find(|t| t.is_crisp() && t.kind() != "Function") {
             return Err(Error::new(&format!("{f} term {:?}", t.name), format!("{} needs membership functions, not {} terms (use WeightedAverage)", d.name(), t.kind())));
         }
