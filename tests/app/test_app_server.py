@@ -55,3 +55,29 @@ def test_taken_port_and_bad_experiment_are_clean_errors(tmp_path, unused_port):
     r = subprocess.run([sys.executable, "-m", "adaptfuzz", "app", str(tmp_path / "missing.toml"), "--no-browser"],
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "no packaged experiment or file named" in r.stderr and "Traceback" not in r.stderr
+
+
+class _NoRuns:
+    """An executor that fails the test if a run is submitted."""
+
+    def submit(self, *args, **kwargs):
+        raise AssertionError("a request that never showed its page started a run")
+
+
+def test_a_request_costs_a_placeholder_and_a_page_past_the_cap_says_so():
+    from bokeh.document import Document
+
+    from adaptfuzz import Experiment
+    from adaptfuzz.app.server import Pages
+    views = {}
+    pages = Pages(Experiment.load("paper"), _NoRuns(), views, cap=0)
+    docs = [Document() for _ in range(50)]
+    for doc in docs:                        # requests whose browser never shows the page
+        pages.placeholder(doc)
+    assert views == {} and all([r.name for r in d.roots] == ["placeholder"] for d in docs)
+    assert docs[0].title == "adaptfuzz app: paper"
+    pages.open(docs[0])                     # shown, but the cap (0 here) is reached
+    assert [r.name for r in docs[0].roots] == ["busy"] and pages.refused == 1 and views == {}
+    assert "The app serves 0 pages at once, its limit" in docs[0].roots[0].text
+    pages.open(docs[0])                     # a second ready event of the same page changes nothing
+    assert pages.refused == 1

@@ -10,7 +10,8 @@ is allocated. Each budget has a default, an environment variable and, for the lo
 - rules of a grid fuzzy system: 1,000,000, ``ADAPTFUZZ_MAX_RULES``;
 - points of a figure's sample grid: 1,000,000, ``ADAPTFUZZ_MAX_GRID_POINTS``;
 - runs of a study whose list of runs is built up front (a sweep): 100,000, ``ADAPTFUZZ_MAX_RUNS``
-  (a Monte Carlo study streams its runs and has no such limit).
+  (a Monte Carlo study streams its runs and has no such limit);
+- sessions (browser tabs) the app serves at once: 32, ``ADAPTFUZZ_MAX_SESSIONS``.
 
 A budget is a number, or a number with a unit: ``4e9``, ``"4 GiB"``, ``"500 MB"``.
 """
@@ -28,7 +29,7 @@ if TYPE_CHECKING:
     from .tables import Context
 
 __all__ = ["MAX_STEPS", "MAX_LOG_BYTES", "MAX_RULES", "MAX_GRID_POINTS", "size", "human", "limit", "check_logs", "check_rules",
-           "check_grid", "MAX_RUNS", "check_runs"]
+           "check_grid", "MAX_RUNS", "check_runs", "MAX_SESSIONS"]
 
 #: Default budgets: log bytes of one run, rules of a grid fuzzy system, points of a figure's grid.
 MAX_LOG_BYTES = 2 * 2 ** 30
@@ -36,6 +37,7 @@ MAX_STEPS = 10 ** 9
 MAX_RULES = 1_000_000
 MAX_GRID_POINTS = 1_000_000
 MAX_RUNS = 100_000
+MAX_SESSIONS = 32
 
 _UNITS = {"": 1, "b": 1, "kb": 10 ** 3, "mb": 10 ** 6, "gb": 10 ** 9, "tb": 10 ** 12,
           "kib": 2 ** 10, "mib": 2 ** 20, "gib": 2 ** 30, "tib": 2 ** 40}
