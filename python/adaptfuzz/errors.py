@@ -78,6 +78,11 @@ class ParameterError(AdaptfuzzError):
         know the argument's name; the extension then adds that note, and the error becomes
         ``"mp: must be a number, got a bool (bool True)"`` with ``field = "mp"`` (an item of a list
         argument: ``field = "tracked[0]"``).
+
+        Parameters
+        ----------
+        note : str
+            The note; any other note is added as `BaseException.add_note` adds it.
         """
         m = _ARGUMENT_NOTE.fullmatch(note)
         if m and (not self.field or self.field.startswith("[")):

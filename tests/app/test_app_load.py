@@ -94,6 +94,7 @@ def test_a_new_page_loads_and_resimulates_within_5_s_under_300_concurrent_reques
     with sync_api.sync_playwright() as pw:
         ctx = _browser(pw, tmp_path, "profile")
         try:
+            _open_and_resimulate(ctx, app.url, 400)           # the browser warmed up, not measured
             quiet = _open_and_resimulate(ctx, app.url, 500)
             flood.start()
             assert started.wait(60), "the flood did not start"

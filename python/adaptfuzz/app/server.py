@@ -62,13 +62,26 @@ class Pages:
         self.refused = 0
 
     def placeholder(self, doc) -> None:
-        """The document of a new request: a line of text, and the page built when it is shown."""
+        """The document of a new session: a line of text, and the page built when it is shown.
+
+        Parameters
+        ----------
+        doc : bokeh.document.Document
+            The session's document.
+        """
         doc.title = f"adaptfuzz app: {self.experiment.name}"
         doc.add_root(Div(text="loading the app…", name="placeholder"))
         doc.on_event(DocumentReady, lambda event: self.open(doc))
 
     def open(self, doc) -> None:
-        """Build the page in ``doc``, or say that the server serves its most pages already."""
+        """Build the page in ``doc``, or say that the server serves its most pages already.
+
+        Parameters
+        ----------
+        doc : bokeh.document.Document
+            A document made by `placeholder`, whose browser has shown it (a second call for the
+            same document changes nothing).
+        """
         if doc.select_one({"name": "placeholder"}) is None:
             return  # built already (a reload of the same session)
         doc.clear()
@@ -95,8 +108,21 @@ class _PageHandler(RequestHandler):
 
 
 def page_html(title: str, app_url: str) -> str:
-    """The HTML of the app's page: its title and the script that embeds the application at
-    ``app_url`` (Bokeh's ``server_document``)."""
+    """The HTML of the app's page: its title and the script that embeds the application.
+
+    Parameters
+    ----------
+    title : str
+        The page's title.
+    app_url : str
+        The Bokeh application's URL (``http://127.0.0.1:PORT/app``), embedded by Bokeh's
+        ``server_document``.
+
+    Returns
+    -------
+    str
+        The page, the same for every request.
+    """
     return (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{html.escape(title)}</title></head>"
             f"<body>{server_document(app_url)}</body></html>\n")
 
