@@ -37,11 +37,13 @@ def test_measure_reproduces_the_loops_sensor():
     np.testing.assert_array_equal(sen.measure(r.x[0]), measured[0])
 
 
-def test_copies_start_fresh_and_errors_name_the_argument():
+def test_copies_keep_the_state_and_errors_name_the_argument():
     act = Actuator(delay=1)
     assert act.apply(1.0) == 0.0
     import copy
-    assert copy.copy(act).apply(2.0) == 0.0
+    assert copy.copy(act).apply(2.0) == 1.0        # the copy's delay line holds the 1.0 (tests/simulation/test_effect_state.py)
+    act.reset()
+    assert copy.copy(act).apply(2.0) == 0.0        # a reset actuator is at rest, and so is its copy
     with pytest.raises(ParameterError, match="ts: needed: the actuator has a rate limit"):
         Actuator(rate_limit=1.0).apply(1.0)
     with pytest.raises(ParameterError, match="u: must be finite, got NaN"):
