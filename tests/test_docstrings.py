@@ -80,7 +80,7 @@ TARGETS = _targets()
 
 def test_the_walk_finds_the_public_api():
     for name in ("adaptfuzz.simulation.simulate", "adaptfuzz.config.experiment.Experiment.load",
-                 "adaptfuzz.studies.montecarlo.run", "adaptfuzz.export.c.export_c", "adaptfuzz.io.fis.read_fis",
+                 "adaptfuzz.studies.montecarlo.driver.run", "adaptfuzz.export.c.export_c", "adaptfuzz.io.fis.read_fis",
                  "adaptfuzz.plotting.fuzzy.plot_system", "adaptfuzz.analysis.excitation.excitation"):
         assert name in TARGETS
     assert len(TARGETS) > 100

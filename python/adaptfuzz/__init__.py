@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from . import analysis, controllers, design, fuzzy, io, metrics, plants, signals
     from .config import Experiment, build_controller
     from .simulation import Result, simulate, simulate_many
-    from .studies.tune import tune
+    from .reports import tune
 
 __all__ = ["Experiment", "build_controller", "simulate", "simulate_many", "Result", "AdaptfuzzError", "ConfigError", "ParameterError",
            "DesignError", "FormatError", "ExportError", "FuzzySystem", "plants", "controllers", "signals", "fuzzy", "io",
@@ -35,7 +35,7 @@ _MODULES = frozenset({"plants", "controllers", "signals", "fuzzy", "io", "design
 
 #: The public names defined in a module of the package, imported from it on first access.
 _NAMES = {"Experiment": "config", "build_controller": "config", "Result": "simulation", "simulate": "simulation",
-          "simulate_many": "simulation", "tune": "studies.tune"}
+          "simulate_many": "simulation", "tune": "reports"}
 
 
 def __getattr__(name: str):

@@ -40,10 +40,11 @@ def test_swing_up_fig6_labels_the_pole_and_wraps_its_angle(figures, tmp_path):
 
 
 def test_overlays_show_the_saturation_and_units(figures, tmp_path):
-    from adaptfuzz.studies.compare import compare, write_figures
+    from adaptfuzz.reports import compare_figures
+    from adaptfuzz.studies.compare import compare
 
     _, results = compare("paper", ["adaptive-fuzzy", "pid"], ["saturation"])
-    write_figures(results, tmp_path)
+    compare_figures(results, tmp_path)
     ax = figures[0].axes
     assert ax[0].get_ylabel() == "tracking error e₁ [rad]" and ax[1].get_ylabel() == "applied input u [N]"
     texts = [t.get_text() for t in ax[1].texts]

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ..config import ConfigError, Experiment
 from ..config.paths import folder
-from ..studies.compare import SCENARIOS, compare, inapplicable, write_figures, write_table
+from ..studies.compare import SCENARIOS, compare, inapplicable, write_table
 
 __all__ = ["add_parser"]
 
@@ -30,7 +30,9 @@ def cmd_compare(args) -> int:
     rows, results = compare(exp, controllers, scenarios)
     files = write_table(rows, out)
     if not args.no_figures:
-        files += write_figures(results, out)
+        from ..reports import compare_figures
+
+        files += compare_figures(results, out)
     print((out / "metrics.md").read_text())
     print(f"wrote {len(files)} files to {out}/")
     return 0

@@ -14,7 +14,7 @@ __all__ = ["add_parser"]
 def cmd_show(args) -> int:
     from importlib import resources
 
-    from ..studies.montecarlo import packaged_studies
+    from ..config.studyfile import packaged_studies
 
     name = args.experiment
     if name in packaged_experiments():

@@ -80,7 +80,9 @@ def cmd_montecarlo(args) -> int:
     if not args.no_figures:
         _, rows = montecarlo.read_rows(db, runs=mc.runs, max_rows=FIGURE_ROWS)
         title = mc.name if len(rows) >= s["runs"] else f"{mc.name} (every {-(-s['runs'] // len(rows))}th run)"
-        files += montecarlo.write_figures(rows, out, title=title, log_keys=mc.log_keys)
+        from ..reports import montecarlo_figures
+
+        files += montecarlo_figures(rows, out, title=title, log_keys=mc.log_keys)
     p = out / "summary.json"
     p.write_text(montecarlo.summary_json(s))
     files.append(p)

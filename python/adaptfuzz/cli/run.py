@@ -124,9 +124,10 @@ def cmd_run(args) -> int:
         files = write_outputs(result, out, figures=not args.no_figures, trajectory=args.trajectory, drawing=drawing)
     print_metrics(result)
     if exp.config.get("compare"):
+        from ..reports import theta_norms
         from ..studies.variants import write_variants
 
-        written, rows = write_variants(exp, out, figures=not args.no_figures)
+        written, rows = write_variants(exp, out, figure=None if args.no_figures else theta_norms)
         files += written
         for row in rows:
             rms = "lost" if row["rms_e1_steady"] is None else f"{row['rms_e1_steady']:.3e}"

@@ -29,7 +29,9 @@ def cmd_gamma(args) -> int:
     gammas = np.geomspace(args.min, args.max, args.points)
     out = folder(Path(args.out), "--out")
     study = gamma.gamma_sweep(exp, gammas, theta0=args.theta0, progress=not args.quiet, csv_path=out / "gamma_sweep.csv")
-    files = gamma.write_gamma_study(study, out)
+    from ..reports import gamma_figure
+
+    files = gamma.write_gamma_study(study, out, figure=gamma_figure)
     print(f"smallest gamma that holds the pendulum (theta0 = {args.theta0}): {study['gamma_min']}")
     for f in [out / "gamma_sweep.csv", *files]:
         print(f"  {f}")

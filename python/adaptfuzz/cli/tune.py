@@ -41,7 +41,9 @@ def cmd_tune(args) -> int:
             if bar is not None:
                 bar.close()
         tune.evaluate_held_out(res, executor=executor)
-    files = tune.write_outputs(res, out)
+    from ..reports import TUNE_FIGURES
+
+    files = tune.write_outputs(res, out, TUNE_FIGURES)
     s = res.summary()
     b, st = s["tuned"], s["start"]
     print(f"{tn.name}: {res.evaluations} simulations, {res.generations} generations, {s['restarts']} restarts")

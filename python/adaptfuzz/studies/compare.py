@@ -277,32 +277,3 @@ def write_table(rows, out: Path) -> list[Path]:
              + ("\n\nFailed:\n" + "\n".join(failed) if failed else ""))
     p_md.write_text("\n".join(lines) + notes + "\n\ncontrol_energy: integral of u^2 dt (N^2 s); steady metrics over t >= steady_from.\n")
     return [p_csv, p_md]
-
-
-def write_figures(results, out: Path) -> list[Path]:
-    """One overlay figure per scenario and, for a cart-pole, a strip of frames of each nominal run.
-
-    Parameters
-    ----------
-    results : dict of (str, str) to Result
-        The runs of `compare`.
-    out : Path
-        The folder (it must exist).
-
-    Returns
-    -------
-    list of Path
-        The files written.
-    """
-    from ..plotting.compare import overlay
-    from ..plotting.swingup import swingup_strip
-
-    files = []
-    scenarios = list(dict.fromkeys(k[0] for k in results))
-    for sc in scenarios:
-        runs = {name: r for (s, name), r in results.items() if s == sc}
-        files.append(overlay(runs, out / f"overlay_{sc.replace('%', 'pct').replace('+', 'plus')}.png", title=sc))
-        for name, r in runs.items():
-            if sc == "nominal" and r.experiment.built.plant.has_cart:
-                files.append(swingup_strip(r, out / f"frames_{name}.png"))
-    return files

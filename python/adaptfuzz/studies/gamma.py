@@ -83,8 +83,8 @@ def gamma_sweep(experiment: Experiment, gammas, *, theta0: str = "zeros", progre
     return {"experiment": experiment.name, "theta0": theta0, "rows": rows, "gamma_min": gamma_min}
 
 
-def write_gamma_study(study: dict, out: Path, figures: bool = True) -> list[Path]:
-    """Write a sweep as gamma_sweep.json and, with ``figures``, gamma_sweep.png.
+def write_gamma_study(study: dict, out: Path, figure=None) -> list[Path]:
+    """Write a sweep as gamma_sweep.json and, with ``figure``, gamma_sweep.png.
 
     Parameters
     ----------
@@ -92,8 +92,9 @@ def write_gamma_study(study: dict, out: Path, figures: bool = True) -> list[Path
         The result of `gamma_sweep`.
     out : Path
         The folder (created if absent).
-    figures : bool, default True
-        Draw the figure too.
+    figure : callable, optional
+        Draws the figure: called with the sweep and the file's path, returns the path
+        (`adaptfuzz.reports.gamma_figure`); without it no figure is drawn.
 
     Returns
     -------
@@ -102,9 +103,7 @@ def write_gamma_study(study: dict, out: Path, figures: bool = True) -> list[Path
     """
     out.mkdir(parents=True, exist_ok=True)
     written = []
-    if figures:
-        from ..plotting.gamma import gamma_sweep as figure
-
+    if figure is not None:
         written.append(figure(study, out / "gamma_sweep.png"))
     p = out / "gamma_sweep.json"
     clean = [{k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in r.items()} for r in study["rows"]]

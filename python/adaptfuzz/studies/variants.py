@@ -91,8 +91,8 @@ def run_variants(experiment: Experiment) -> tuple[list, list[dict]]:
     return runs, rows
 
 
-def write_variants(experiment: Experiment, out: Path, figures: bool = True) -> tuple[list[Path], list[dict]]:
-    """Run the variants and write compare.json and, with ``figures``, theta_norms.png.
+def write_variants(experiment: Experiment, out: Path, figure=None) -> tuple[list[Path], list[dict]]:
+    """Run the variants and write compare.json and, with ``figure``, theta_norms.png.
 
     Parameters
     ----------
@@ -100,8 +100,9 @@ def write_variants(experiment: Experiment, out: Path, figures: bool = True) -> t
         An experiment with ``[[compare]]`` tables.
     out : Path
         The folder (created if absent).
-    figures : bool, default True
-        Draw the figure too.
+    figure : callable, optional
+        Draws the figure: called with the runs (label -> Result) and the file's path, returns the
+        path (`adaptfuzz.reports.theta_norms`); without it no figure is drawn.
 
     Returns
     -------
@@ -116,8 +117,6 @@ def write_variants(experiment: Experiment, out: Path, figures: bool = True) -> t
     p = out / "compare.json"
     p.write_text(json.dumps(rows, indent=2) + "\n")
     written = [p]
-    if figures:
-        from ..plotting.stability import theta_norms
-
-        written.append(theta_norms(runs, out / "theta_norms.png"))
+    if figure is not None:
+        written.append(figure(runs, out / "theta_norms.png"))
     return written, rows
