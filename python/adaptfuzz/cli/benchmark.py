@@ -34,7 +34,12 @@ def cmd_benchmark(args) -> int:
                   f"rms e1 {row['rms_e1_steady']:.3g}", file=sys.stderr)
 
     rows = benchmark.run(suite, out, on_cell=report)
-    figures = [] if args.no_figures else benchmark.write_figures(rows, out)
+    if args.no_figures:
+        figures = []
+    else:
+        from ..plotting.benchmark import write_figures
+
+        figures = write_figures(rows, out)
     print(f"{suite.name}: {len(rows)} cells x {suite.runs} runs in {time.perf_counter() - t0:.1f} s -> {out / 'table.csv'}"
           + (f", {', '.join(f.name for f in figures)}" if figures else ""))
     return 0
