@@ -19,6 +19,7 @@
 //!   depends on E1 up to the previous sample only: z_{k+1} = z_k + (1 - exp(-Ts/tau_f)) (E1_k - z_k),
 //!   update with sign(z_k) max(|z_k| - e0, 0). No sample's noise enters both Psi_k and z_k.
 
+use super::real::{norm2, sum, Real};
 use crate::error::check;
 use crate::Error;
 use alloc::{format, vec::Vec};
@@ -176,6 +177,12 @@ impl Adaptation {
         Ok(())
     }
 
+    /// Set z without the check (a value the law computed itself).
+    #[inline(always)]
+    pub(crate) fn set_e1_filtered_unchecked(&mut self, z: f64) {
+        self.e1_filtered = z;
+    }
+
     /// The continuous-time mode takes memoryless laws only: the filtered dead zone (a filter with
     /// its own dynamics, not integrated with the plant) is sampled-data only.
     pub fn check_continuous(&self) -> crate::Result<()> {
@@ -201,9 +208,9 @@ impl Adaptation {
     /// E1 itself otherwise. (The filtered dead zone is sampled-data only, see
     /// [`sampled_gradient_e1`](Self::sampled_gradient_e1); here it is the plain one.)
     #[inline]
-    pub fn gradient_e1(&self, e1: f64) -> f64 {
+    pub fn gradient_e1<T: Real>(&self, e1: T) -> T {
         match self.modification {
-            Modification::DeadZone { width, .. } => dead_zone(e1, width),
+            Modification::DeadZone { width, .. } => dead_zone(e1, T::splat(width)),
             _ => e1,
         }
     }
@@ -213,68 +220,79 @@ impl Adaptation {
     /// z_k, which holds E1 up to the previous sample, then advances z by `ts` with this E1.
     #[inline]
     pub fn sampled_gradient_e1(&mut self, e1: f64, ts: f64) -> f64 {
+        let mut z = self.e1_filtered;
+        let g = self.sampled_gradient_e1_at(&mut z, e1, ts);
+        self.e1_filtered = z;
+        g
+    }
+
+    /// [`sampled_gradient_e1`](Self::sampled_gradient_e1) with the filtered dead zone's state
+    /// `z` held by the caller (one per lane of an ensemble).
+    #[inline]
+    pub fn sampled_gradient_e1_at<T: Real>(&self, z: &mut T, e1: T, ts: f64) -> T {
         match self.modification {
             Modification::DeadZone { width, tau_f } if tau_f > 0.0 => {
-                let g = dead_zone(self.e1_filtered, width);
+                let g = dead_zone(*z, T::splat(width));
                 // tau_f z' = E1 - z, exact for E1 held over the period
                 let a = -(-ts / tau_f).exp_m1();
-                self.e1_filtered += a * (e1 - self.e1_filtered);
+                *z = *z + T::splat(a) * (e1 - *z);
                 g
             }
             _ => self.gradient_e1(e1),
         }
     }
 
-    /// The leakage coefficient at `theta` (the factor of -Gamma Theta-hat), 0 without leakage.
+    /// The leakage coefficient at `theta` (the factor of -Gamma Theta-hat), 0 without leakage;
+    /// None when the modification has no leakage at all.
     #[inline]
-    fn leakage(&self, theta: &[f64], e1: f64) -> f64 {
+    fn leakage<T: Real>(&self, theta: &[T], e1: T) -> Option<T> {
         match self.modification {
-            Modification::Sigma { sigma } => sigma,
+            Modification::Sigma { sigma } => Some(T::splat(sigma)),
             Modification::SwitchingSigma { sigma, threshold } => {
-                let r = norm2(theta).sqrt() / threshold;
-                if r <= 1.0 {
-                    0.0
-                } else if r <= 2.0 {
-                    sigma * (r - 1.0)
-                } else {
-                    sigma
-                }
+                let r = norm2(theta).sqrt() / T::splat(threshold);
+                let (one, two, sigma) = (T::splat(1.0), T::splat(2.0), T::splat(sigma));
+                Some(T::select(r.le(one), T::splat(0.0), T::select(r.le(two), sigma * (r - one), sigma)))
             }
-            Modification::EModification { nu } => nu * e1.abs(),
-            _ => 0.0,
+            Modification::EModification { nu } => Some(T::splat(nu) * e1.abs()),
+            _ => None,
         }
     }
 
     /// Continuous-time law: `rate` holds the gradient term -Gamma Psi gradient_e1(E1); add the
     /// leakage or apply the projection operator, in place.
-    pub fn modify_rate(&self, theta: &[f64], gamma: &[f64], e1: f64, rate: &mut [f64]) {
+    pub fn modify_rate<T: Real>(&self, theta: &[T], gamma: &[T], e1: T, rate: &mut [T]) {
         match &self.modification {
             Modification::None | Modification::DeadZone { .. } => {}
             Modification::BallProjection { radius } => {
                 let n2 = norm2(theta);
-                if n2 >= radius * radius {
-                    let dot: f64 = theta.iter().zip(rate.iter()).map(|(a, b)| a * b).sum();
-                    if dot > 0.0 {
-                        let tgt: f64 = theta.iter().zip(gamma).map(|(t, g)| g * t * t).sum();
+                let on = n2.ge(T::splat(radius * radius));
+                if T::any(on) {
+                    let dot = sum(theta.iter().zip(rate.iter()).map(|(&a, &b)| a * b));
+                    let out = T::and(on, dot.gt(T::splat(0.0)));
+                    if T::any(out) {
+                        let tgt = sum(theta.iter().zip(gamma).map(|(&t, &g)| g * t * t));
                         let c = dot / tgt;
                         for i in 0..rate.len() {
-                            rate[i] -= c * gamma[i] * theta[i];
+                            rate[i] = T::select(out, rate[i] - c * gamma[i] * theta[i], rate[i]);
                         }
                     }
                 }
             }
             Modification::BoxProjection { lower, upper } => {
+                let zero = T::splat(0.0);
                 for i in 0..rate.len() {
-                    if (theta[i] >= upper[i] && rate[i] > 0.0) || (theta[i] <= lower[i] && rate[i] < 0.0) {
-                        rate[i] = 0.0;
-                    }
+                    let up = T::and(theta[i].ge(T::splat(upper[i])), rate[i].gt(zero));
+                    let down = T::and(theta[i].le(T::splat(lower[i])), rate[i].lt(zero));
+                    rate[i] = T::select(T::or(up, down), zero, rate[i]);
                 }
             }
             _ => {
-                let s = self.leakage(theta, e1);
-                if s != 0.0 {
-                    for i in 0..rate.len() {
-                        rate[i] -= s * gamma[i] * theta[i];
+                if let Some(s) = self.leakage(theta, e1) {
+                    let on = s.ne(T::splat(0.0));
+                    if T::any(on) {
+                        for i in 0..rate.len() {
+                            rate[i] = T::select(on, rate[i] - s * gamma[i] * theta[i], rate[i]);
+                        }
                     }
                 }
             }
@@ -283,56 +301,45 @@ impl Adaptation {
 
     /// Sampled-data law, first half: the leakage part of Theta-hat += Ts Theta-hat', evaluated at
     /// the current Theta-hat (call before adding Ts times the gradient term).
-    pub fn leak(&self, theta: &mut [f64], gamma: &[f64], e1: f64, ts: f64) {
-        let s = self.leakage(theta, e1);
-        if s != 0.0 {
-            let c = s * ts;
-            for i in 0..theta.len() {
-                theta[i] -= c * gamma[i] * theta[i];
+    pub fn leak<T: Real>(&self, theta: &mut [T], gamma: &[T], e1: T, ts: f64) {
+        if let Some(s) = self.leakage(theta, e1) {
+            let on = s.ne(T::splat(0.0));
+            if T::any(on) {
+                let c = s * T::splat(ts);
+                for i in 0..theta.len() {
+                    theta[i] = T::select(on, theta[i] - c * gamma[i] * theta[i], theta[i]);
+                }
             }
         }
     }
 
     /// Sampled-data law, second half: after the Euler step, back onto the projection set.
-    pub fn project(&self, theta: &mut [f64]) {
+    pub fn project<T: Real>(&self, theta: &mut [T]) {
         match &self.modification {
             Modification::BallProjection { radius } => {
                 let n = norm2(theta).sqrt();
-                if n > *radius {
-                    let c = radius / n;
-                    theta.iter_mut().for_each(|v| *v *= c);
+                let r = T::splat(*radius);
+                let out = n.gt(r);
+                if T::any(out) {
+                    let c = r / n;
+                    theta.iter_mut().for_each(|v| *v = T::select(out, *v * c, *v));
                 }
             }
             Modification::BoxProjection { lower, upper } => {
                 for i in 0..theta.len() {
-                    theta[i] = theta[i].clamp(lower[i], upper[i]);
+                    theta[i] = theta[i].clamp_to(T::splat(lower[i]), T::splat(upper[i]));
                 }
             }
             _ => {}
         }
     }
-
-    /// One sampled-data update Theta-hat <- P(Theta-hat + Ts Theta-hat') from the dense
-    /// gradient term `gradient` = -Gamma Psi sampled_gradient_e1(E1).
-    pub fn euler_step(&self, theta: &mut [f64], gradient: &[f64], gamma: &[f64], e1: f64, ts: f64) {
-        self.leak(theta, gamma, e1, ts);
-        for i in 0..theta.len() {
-            theta[i] += ts * gradient[i];
-        }
-        self.project(theta);
-    }
 }
 
 /// The continuous dead zone sign(x) max(|x| - width, 0).
 #[inline]
-fn dead_zone(x: f64, width: f64) -> f64 {
+fn dead_zone<T: Real>(x: T, width: T) -> T {
     let a = x.abs() - width;
-    if a > 0.0 { a.copysign(x) } else { 0.0 }
-}
-
-#[inline]
-fn norm2(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum()
+    T::select(a.gt(T::splat(0.0)), a.copysign(x), T::splat(0.0))
 }
 
 /// Validate Gamma: one value for every parameter or one per parameter, each > 0.
@@ -352,6 +359,15 @@ pub fn check_gamma(gamma: Vec<f64>, n_params: usize, what: &str) -> crate::Resul
 mod tests {
     use super::*;
     use alloc::{string::ToString, vec};
+
+    /// Theta-hat <- P(Theta-hat + Ts gradient) after the leakage, as the law's update does it.
+    fn euler(a: &Adaptation, theta: &mut [f64], gradient: &[f64], gamma: &[f64], e1: f64, ts: f64) {
+        a.leak(theta, gamma, e1, ts);
+        for i in 0..theta.len() {
+            theta[i] += ts * gradient[i];
+        }
+        a.project(theta);
+    }
 
     fn ad(m: Modification) -> Adaptation {
         Adaptation::new(m, 3, &[0.0; 3]).unwrap()
@@ -399,7 +415,7 @@ mod tests {
         assert_eq!(rate, [-1.0, -1.0, 0.5]);
         // discrete: radial scaling
         let mut th = [0.6, 0.8, 0.0];
-        a.euler_step(&mut th, &[3.0, 4.0, 0.0], &gamma, 0.0, 1.0);
+        euler(&a, &mut th, &[3.0, 4.0, 0.0], &gamma, 0.0, 1.0);
         assert!((norm2(&th) - 1.0).abs() < 1e-15);
     }
 
@@ -410,7 +426,7 @@ mod tests {
         a.modify_rate(&[1.0, 1.0, -1.0], &[1.0; 3], 0.0, &mut rate);
         assert_eq!(rate, [0.0, 1.0, 0.0]);
         let mut th = [0.9, 0.0, 0.0];
-        a.euler_step(&mut th, &[1.0, 5.0, -5.0], &[1.0; 3], 0.0, 1.0);
+        euler(&a, &mut th, &[1.0, 5.0, -5.0], &[1.0; 3], 0.0, 1.0);
         assert_eq!(th, [1.0, 2.0, -1.0]);
 
         let gamma = [2.0, 1.0, 1.0];
@@ -436,18 +452,18 @@ mod tests {
         assert!((rate[0] + 0.4 * 3.0).abs() < 1e-15);
         // sampled-data leakage uses the current theta
         let mut th = [1.0, -2.0, 0.5];
-        ad(Modification::Sigma { sigma: 0.1 }).euler_step(&mut th, &[1.0, 0.0, 0.0], &gamma, 0.0, 0.5);
+        euler(&ad(Modification::Sigma { sigma: 0.1 }), &mut th, &[1.0, 0.0, 0.0], &gamma, 0.0, 0.5);
         assert_eq!(th, [1.0 - 0.5 * 0.2 + 0.5, -2.0 + 0.5 * 0.2, 0.5 - 0.5 * 0.05]);
     }
 
     #[test]
     fn dead_zone_is_continuous() {
         let a = ad(Modification::DeadZone { width: 0.5, tau_f: 0.0 });
-        assert_eq!(a.gradient_e1(0.3), 0.0);
-        assert_eq!(a.gradient_e1(-0.5), 0.0);
-        assert!((a.gradient_e1(0.75) - 0.25).abs() < 1e-15);
-        assert!((a.gradient_e1(-2.0) + 1.5).abs() < 1e-15);
-        assert_eq!(Adaptation::pure().gradient_e1(0.3), 0.3);
+        assert_eq!(a.gradient_e1(0.3f64), 0.0);
+        assert_eq!(a.gradient_e1(-0.5f64), 0.0);
+        assert!((a.gradient_e1(0.75f64) - 0.25).abs() < 1e-15);
+        assert!((a.gradient_e1(-2.0f64) + 1.5).abs() < 1e-15);
+        assert_eq!(Adaptation::pure().gradient_e1(0.3f64), 0.3);
         // tau_f = 0: the sampled law is the plain dead zone, no state
         let mut a = ad(Modification::DeadZone { width: 0.5, tau_f: 0.0 });
         assert_eq!(a.sampled_gradient_e1(0.75, 1e-3), 0.25);

@@ -66,6 +66,10 @@ impl AdaptiveFuzzyController {
     pub fn law(&self) -> &AdaptiveLaw {
         &self.law
     }
+    /// The adaptive law, for an ensemble that stepped this controller's run in a lane.
+    pub(crate) fn law_mut(&mut self) -> &mut AdaptiveLaw {
+        &mut self.law
+    }
     pub fn fls(&self) -> &GridFls {
         &self.fls
     }
@@ -108,7 +112,7 @@ impl AdaptiveFuzzyController {
             // the paper's case: the four firing rules in fixed-size arrays, no scratch
             let (idx, w) = self.fls.bilinear(e)?;
             let e1 = self.law.observe_with_error_energy(e);
-            return Ok(self.law.output_and_step_fixed(&idx, &w, e1, ts));
+            return Ok(self.law.output_and_step(&idx, &w, e1, ts));
         }
         let e1 = self.fire(e)?;
         Ok(self.law.output_and_step(&self.idx, &self.w, e1, ts))

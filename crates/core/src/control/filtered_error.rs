@@ -2,6 +2,7 @@
 //! B = [0 .. 0 b_hat]^T and P the solution of A^T P + P A = -Q (eq. 8).
 
 use super::linalg::{check_spd, quad_form};
+use super::real::{sum, Real};
 use crate::error::check;
 use crate::Error;
 use alloc::vec::Vec;
@@ -32,7 +33,13 @@ impl FilteredError {
     /// E1 = B^T P E.
     #[inline]
     pub fn e1(&self, e: &[f64]) -> f64 {
-        self.weights.iter().zip(e).map(|(a, b)| a * b).sum()
+        self.e1_of(e)
+    }
+
+    /// E1 = B^T P E for any number type (the lanes of an ensemble: one E1 per run).
+    #[inline(always)]
+    pub fn e1_of<T: Real>(&self, e: &[T]) -> T {
+        sum(self.weights.iter().zip(e).map(|(&a, &b)| T::splat(a) * b))
     }
 
     /// E^T P E, the error part of the Lyapunov functions (eq. 9, 17).
@@ -41,20 +48,28 @@ impl FilteredError {
         quad_form(&self.p, e)
     }
 
-    /// E1 = B^T P E and E^T P E together, unrolled for two errors (the second-order plants):
-    /// the same products and sums, in the same order, as [`e1`](Self::e1) and
-    /// [`energy`](Self::energy).
+    /// E1 = B^T P E and E^T P E together.
     #[inline(always)]
     pub fn e1_and_energy(&self, e: &[f64]) -> (f64, f64) {
+        self.e1_and_energy_of(e)
+    }
+
+    /// E1 = B^T P E and E^T P E together for any number type, unrolled for two errors (the
+    /// second-order plants): the same products and sums, in the same order, as
+    /// [`e1`](Self::e1) and [`energy`](Self::energy).
+    #[inline(always)]
+    pub fn e1_and_energy_of<T: Real>(&self, e: &[T]) -> (T, T) {
         if let ([w0, w1], [p00, p01, p10, p11], [x0, x1, ..]) = (self.weights.as_slice(), self.p.as_slice(), e) {
+            let s = T::splat;
+            let (x0, x1) = (*x0, *x1);
             // a float sum starts from -0.0, which adds nothing to the first term
-            let e1 = w0 * x0 + w1 * x1;
-            let r0 = 0.0 + p00 * x0 + p01 * x1;
-            let r1 = 0.0 + p10 * x0 + p11 * x1;
-            let v = 0.0 + x0 * r0 + x1 * r1;
+            let e1 = s(*w0) * x0 + s(*w1) * x1;
+            let r0 = s(0.0) + s(*p00) * x0 + s(*p01) * x1;
+            let r1 = s(0.0) + s(*p10) * x0 + s(*p11) * x1;
+            let v = s(0.0) + x0 * r0 + x1 * r1;
             return (e1, v);
         }
-        (self.e1(e), self.energy(e))
+        (self.e1_of(e), quad_form(&self.p, e))
     }
 
     pub fn p(&self) -> &[f64] {

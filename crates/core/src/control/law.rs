@@ -10,18 +10,122 @@
 
 use super::adaptation::{check_gamma, Adaptation, Modification};
 use super::filtered_error::FilteredError;
+use super::real::Real;
 use crate::error::check;
 use alloc::vec::Vec;
 
 /// Which entries of Psi a regressor gives: every one (dense), or only the firing rules of a
-/// grid system (sparse: indices with their weights; the other entries are 0).
+/// grid system (sparse: indices with their weights; the other entries are 0). `T` is the number
+/// type of the law ([`Real`]): `f64` for a run alone, the lanes of an ensemble, whose sparse
+/// indices are one per lane.
 #[derive(Clone, Copy, Debug)]
-pub enum Regressor<'a> {
+pub enum Regressor<'a, T: Real = f64> {
     /// Psi itself, one entry per parameter.
-    Dense(&'a [f64]),
+    Dense(&'a [T]),
     /// The nonzero entries of Psi: `Psi_{index[k]} = weight[k]`. The indices are distinct, or a
-    /// repeated one carries weight 0.
-    Sparse { index: &'a [usize], weight: &'a [f64] },
+    /// repeated one carries weight 0 (in each lane).
+    Sparse { index: &'a [T::Index], weight: &'a [T] },
+}
+
+/// The adaptive law itself, written once for every number type: the continuous-time rate, the
+/// sampled-data update and the grid controllers' output-and-update, on Theta-hat `theta`, Gamma
+/// `gamma` and the modification `adaptation` (its filtered dead zone's state in `z`). The scalar
+/// [`AdaptiveLaw`] and every lane of an ensemble run these functions, so a run in a lane takes
+/// the floating-point operations of the same run alone.
+pub mod kernel {
+    use super::{Adaptation, Real, Regressor};
+
+    /// One parameter's gradient step: theta + gamma w s (s = -g Ts).
+    #[inline(always)]
+    fn moved<T: Real>(theta: T, gamma: T, w: T, s: T) -> T {
+        theta + gamma * w * s
+    }
+
+    /// The dense gradient term -Gamma Psi `g` into `out`.
+    #[inline]
+    pub fn gradient<T: Real>(gamma: &[T], psi: &[T], g: T, out: &mut [T]) {
+        for (i, o) in out.iter_mut().enumerate().take(psi.len()) {
+            *o = -gamma[i] * psi[i] * g;
+        }
+    }
+
+    /// Continuous-time law: Theta-hat' at `theta` into `theta_dot`: the gradient term
+    /// -Gamma Psi E1 with the modification's E1, then the leakage or the projection operator.
+    #[inline]
+    pub fn rate<T: Real>(adaptation: &Adaptation, theta: &[T], gamma: &[T], psi: Regressor<'_, T>, e1: T, theta_dot: &mut [T]) {
+        let g = adaptation.gradient_e1(e1);
+        match psi {
+            Regressor::Dense(psi) => gradient(gamma, psi, g, theta_dot),
+            Regressor::Sparse { index, weight } => {
+                theta_dot.iter_mut().for_each(|v| *v = T::splat(0.0));
+                for (&l, &w) in index.iter().zip(weight) {
+                    let d = T::gather(theta_dot, l) - T::gather(gamma, l) * w * g;
+                    T::scatter(theta_dot, l, d);
+                }
+            }
+        }
+        if !adaptation.is_pure() {
+            adaptation.modify_rate(theta, gamma, e1, theta_dot);
+        }
+    }
+
+    /// One sampled-data update of period `ts` (Algorithm 1, step 6): the leakage at the current
+    /// Theta-hat, Theta-hat += Gamma Psi (-g Ts) with g the modification's sampled E1, then back
+    /// onto the projection set.
+    #[inline(always)]
+    pub fn step<T: Real>(adaptation: &Adaptation, theta: &mut [T], gamma: &[T], z: &mut T, psi: Regressor<'_, T>, e1: T, ts: f64) {
+        // The pure law (the paper's) skips the no-op leakage, dead zone and projection: the same
+        // operations on Theta-hat, fewer branches in the loop's hottest call.
+        let s = if adaptation.is_pure() {
+            -e1 * T::splat(ts)
+        } else {
+            adaptation.leak(theta, gamma, e1, ts);
+            -adaptation.sampled_gradient_e1_at(z, e1, ts) * T::splat(ts)
+        };
+        match psi {
+            Regressor::Dense(psi) => {
+                for (l, th) in theta.iter_mut().enumerate() {
+                    *th = moved(*th, gamma[l], psi[l], s);
+                }
+            }
+            Regressor::Sparse { index, weight } => {
+                for (&l, &w) in index.iter().zip(weight) {
+                    let th = moved(T::gather(theta, l), T::gather(gamma, l), w, s);
+                    T::scatter(theta, l, th);
+                }
+            }
+        }
+        if !adaptation.is_pure() {
+            adaptation.project(theta);
+        }
+    }
+
+    /// The output u = Psi^T Theta-hat of a sparse regressor at the current Theta-hat, then the
+    /// sampled-data update of [`step`]: what a grid controller does once per period. The pure
+    /// law does both in one pass over the firing rules, each consequent entering u and then
+    /// moving; the indices are distinct cells (a repeated one carries weight 0), so u sees every
+    /// consequent before its update, and u and Theta-hat are those of the two passes, in the
+    /// same floating-point operations.
+    #[inline(always)]
+    pub fn output_and_step<T: Real>(adaptation: &Adaptation, theta: &mut [T], gamma: &[T], z: &mut T, index: &[T::Index], weight: &[T], e1: T, ts: f64) -> T {
+        let mut u = T::splat(0.0);
+        if adaptation.is_pure() {
+            let s = -e1 * T::splat(ts);
+            // Gamma as long as Theta-hat (one rate per consequent)
+            let gamma = &gamma[..theta.len()];
+            for (&l, &w) in index.iter().zip(weight) {
+                let th = T::gather(theta, l);
+                u = u + w * th;
+                T::scatter(theta, l, moved(th, T::gather(gamma, l), w, s));
+            }
+        } else {
+            for (&l, &w) in index.iter().zip(weight) {
+                u = u + w * T::gather(theta, l);
+            }
+            step(adaptation, theta, gamma, z, Regressor::Sparse { index, weight }, e1, ts);
+        }
+        u
+    }
 }
 
 /// Theta-hat, Theta-hat(0), Gamma = diag(gamma), the modification with its state, E1 = B^T P E
@@ -165,27 +269,14 @@ impl AdaptiveLaw {
     /// ([`gradient_e1`](Self::gradient_e1) or [`sampled_gradient_e1`](Self::sampled_gradient_e1)).
     #[inline]
     pub fn gradient(&self, psi: &[f64], g: f64, out: &mut [f64]) {
-        for (i, o) in out.iter_mut().enumerate().take(psi.len()) {
-            *o = -self.gamma[i] * psi[i] * g;
-        }
+        kernel::gradient(&self.gamma, psi, g, out);
     }
 
     /// Continuous-time law: Theta-hat' at the current Theta-hat into `theta_dot` (length
-    /// n_params), for the regressor `psi` and E1 = `e1`: the gradient term -Gamma Psi E1 with
-    /// the modification's E1, then the leakage or the projection operator.
+    /// n_params), for the regressor `psi` and E1 = `e1` ([`kernel::rate`]).
     #[inline]
     pub fn rate(&self, psi: Regressor<'_>, e1: f64, theta_dot: &mut [f64]) {
-        let g = self.adaptation.gradient_e1(e1);
-        match psi {
-            Regressor::Dense(psi) => self.gradient(psi, g, theta_dot),
-            Regressor::Sparse { index, weight } => {
-                theta_dot.iter_mut().for_each(|v| *v = 0.0);
-                for (&l, &w) in index.iter().zip(weight) {
-                    theta_dot[l] -= self.gamma[l] * w * g;
-                }
-            }
-        }
-        self.modify_rate(e1, theta_dot);
+        kernel::rate(&self.adaptation, &self.theta, &self.gamma, psi, e1, theta_dot);
     }
 
     /// Apply the modification to a rate that holds the gradient term: add the leakage or apply
@@ -197,89 +288,24 @@ impl AdaptiveLaw {
         }
     }
 
-    /// One sampled-data update of period `ts` for the regressor `psi` and E1 = `e1` (Algorithm 1,
-    /// step 6): the leakage at the current Theta-hat, Theta-hat += Gamma Psi (-g Ts) with g the
-    /// modification's sampled E1, then back onto the projection set. Call after the output.
+    /// One sampled-data update of period `ts` for the regressor `psi` and E1 = `e1`
+    /// ([`kernel::step`]). Call after the output.
     #[inline]
     pub fn step(&mut self, psi: Regressor<'_>, e1: f64, ts: f64) {
-        // The pure law (the paper's) skips the no-op leakage, dead zone and projection: the same
-        // operations on Theta-hat, fewer branches in the loop's hottest call.
-        let s = if self.adaptation.is_pure() {
-            -e1 * ts
-        } else {
-            self.adaptation.leak(&mut self.theta, &self.gamma, e1, ts);
-            -self.adaptation.sampled_gradient_e1(e1, ts) * ts
-        };
-        match psi {
-            Regressor::Dense(psi) => {
-                for (l, th) in self.theta.iter_mut().enumerate() {
-                    *th += self.gamma[l] * psi[l] * s;
-                }
-            }
-            Regressor::Sparse { index, weight } => {
-                for (&l, &w) in index.iter().zip(weight) {
-                    self.theta[l] += self.gamma[l] * w * s;
-                }
-            }
-        }
-        if !self.adaptation.is_pure() {
-            self.adaptation.project(&mut self.theta);
-        }
+        let mut z = self.adaptation.e1_filtered();
+        kernel::step(&self.adaptation, &mut self.theta, &self.gamma, &mut z, psi, e1, ts);
+        self.adaptation.set_e1_filtered_unchecked(z);
     }
 
     /// The output u = Psi^T Theta-hat of a sparse regressor at the current Theta-hat, then the
-    /// sampled-data update of [`step`](Self::step): what a grid controller does once per period.
-    /// The pure law does both in one pass over the firing rules, each consequent entering u and
-    /// then moving; the indices are distinct cells (a repeated one carries weight 0), so u sees
-    /// every consequent before its update, and u and Theta-hat are those of the two passes, in
-    /// the same floating-point operations.
-    #[inline]
-    pub fn output_and_step(&mut self, index: &[usize], weight: &[f64], e1: f64, ts: f64) -> f64 {
-        let mut u = 0.0;
-        if self.adaptation.is_pure() {
-            let s = -e1 * ts;
-            for (&l, &w) in index.iter().zip(weight) {
-                let th = self.theta[l];
-                u += w * th;
-                self.theta[l] = th + self.gamma[l] * w * s;
-            }
-        } else {
-            for (&l, &w) in index.iter().zip(weight) {
-                u += w * self.theta[l];
-            }
-            self.step(Regressor::Sparse { index, weight }, e1, ts);
-        }
-        u
-    }
-
-    /// [`output_and_step`](Self::output_and_step) for a fixed number of firing rules (the four
-    /// of a two-input grid): the same operations, unrolled.
+    /// sampled-data update ([`kernel::output_and_step`]): what a grid controller does once per
+    /// period.
     #[inline(always)]
-    pub fn output_and_step_fixed<const N: usize>(&mut self, index: &[usize; N], weight: &[f64; N], e1: f64, ts: f64) -> f64 {
-        if !self.adaptation.is_pure() {
-            return self.output_and_step(index, weight, e1, ts);
-        }
-        let s = -e1 * ts;
-        let mut u = 0.0;
-        // Gamma as long as Theta-hat (one rate per consequent), so that theta[l]'s bounds check
-        // also covers gamma[l]
-        let theta = &mut self.theta[..];
-        let gamma = &self.gamma[..theta.len()];
-        for c in 0..N {
-            let (l, w) = (index[c], weight[c]);
-            let th = theta[l];
-            u += w * th;
-            theta[l] = th + gamma[l] * w * s;
-        }
+    pub fn output_and_step(&mut self, index: &[usize], weight: &[f64], e1: f64, ts: f64) -> f64 {
+        let mut z = self.adaptation.e1_filtered();
+        let u = kernel::output_and_step(&self.adaptation, &mut self.theta, &self.gamma, &mut z, index, weight, e1, ts);
+        self.adaptation.set_e1_filtered_unchecked(z);
         u
-    }
-
-    /// One sampled-data update from a gradient term computed beforehand: `gradient` =
-    /// -Gamma Psi g with g from [`sampled_gradient_e1`](Self::sampled_gradient_e1) (see
-    /// [`gradient`](Self::gradient)); the leakage, Theta-hat += Ts gradient, the projection.
-    #[inline]
-    pub fn euler_step(&mut self, gradient: &[f64], e1: f64, ts: f64) {
-        self.adaptation.euler_step(&mut self.theta, gradient, &self.gamma, e1, ts);
     }
 
     /// Continuous mode: back onto the modification's constraint set after an integration step
@@ -305,6 +331,14 @@ impl AdaptiveLaw {
     pub fn set_state(&mut self, state: &[f64]) -> crate::Result<()> {
         check::len("state", state, 1)?;
         self.adaptation.set_e1_filtered(state[0])
+    }
+
+    /// The filtered dead zone's state `z` and the monitors E1 and V as a run in an ensemble's
+    /// lane left them (the values the law computed, unchecked).
+    pub(crate) fn set_run_state(&mut self, z: f64, e1: f64, v: f64) {
+        self.adaptation.set_e1_filtered_unchecked(z);
+        self.last_e1 = e1;
+        self.last_v = v;
     }
 
     /// Back to Theta-hat(0), the modification's initial state and zero monitors.

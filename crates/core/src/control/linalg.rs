@@ -1,5 +1,6 @@
 //! Small dense helpers for the n x n matrices of the error dynamics (n <= a handful).
 
+use super::real::Real;
 use crate::Error;
 use alloc::{format, vec::Vec};
 #[cfg(not(feature = "std"))]
@@ -42,17 +43,17 @@ pub fn check_spd(field: &str, p: &[f64], n: usize) -> crate::Result<()> {
     Ok(())
 }
 
-/// x^T P x for row-major n x n `p`.
+/// x^T P x for row-major n x n `p`, for any number type (one value per lane of an ensemble).
 #[inline]
-pub fn quad_form(p: &[f64], x: &[f64]) -> f64 {
+pub fn quad_form<T: Real>(p: &[f64], x: &[T]) -> T {
     let n = x.len();
-    let mut s = 0.0;
+    let mut s = T::splat(0.0);
     for i in 0..n {
-        let mut r = 0.0;
+        let mut r = T::splat(0.0);
         for j in 0..n {
-            r += p[i * n + j] * x[j];
+            r = r + T::splat(p[i * n + j]) * x[j];
         }
-        s += x[i] * r;
+        s = s + x[i] * r;
     }
     s
 }

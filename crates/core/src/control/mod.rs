@@ -11,6 +11,7 @@ pub mod estimator;
 pub mod filtered_error;
 pub mod law;
 pub mod linalg;
+pub mod real;
 pub mod regressor_adaptive;
 
 pub use adaptation::{Adaptation, Modification};
@@ -19,6 +20,7 @@ pub use adaptive_general::AdaptiveGeneralController;
 pub use estimator::{ErrorEstimator, Estimator};
 pub use filtered_error::FilteredError;
 pub use law::{AdaptiveLaw, Regressor};
+pub use real::Real;
 pub use regressor_adaptive::RegressorAdaptiveController;
 
 use alloc::{boxed::Box, vec::Vec};

@@ -11,7 +11,7 @@
 
 use super::adaptation::Modification;
 use super::filtered_error::FilteredError;
-use super::law::AdaptiveLaw;
+use super::law::{AdaptiveLaw, Regressor};
 use super::linalg::check_spd;
 use super::{Controller, StepInput};
 use crate::error::check;
@@ -29,7 +29,6 @@ pub struct RegressorAdaptiveController {
     /// The true Theta for the monitor, and |b| / |b-hat|.
     truth: Option<(Vec<f64>, f64)>,
     psi: Vec<f64>,
-    scratch: Vec<f64>,
 }
 
 impl RegressorAdaptiveController {
@@ -53,7 +52,7 @@ impl RegressorAdaptiveController {
         }
         let filter = FilteredError::new(p, n, b_hat)?;
         let law = AdaptiveLaw::new(filter, n + 1, gamma, "parameter", theta0, Some("h = 1/b, then h a_1 .. h a_n"))?;
-        Ok(RegressorAdaptiveController { functions, gains, law, truth: None, psi: alloc::vec![0.0; n + 1], scratch: alloc::vec![0.0; n + 1] })
+        Ok(RegressorAdaptiveController { functions, gains, law, truth: None, psi: alloc::vec![0.0; n + 1] })
     }
 
     /// A robust modification of the law (validated against Theta-hat(0)).
@@ -105,12 +104,11 @@ impl RegressorAdaptiveController {
         self.law.modification()
     }
 
-    /// Regressor Psi (eq. 3), output u = Psi^T Theta-hat (eq. 4) at the current Theta-hat, E1 and
-    /// the monitor V of eq. (9); the gradient term -Gamma Psi E1' into `grad`, E1' the
-    /// modification's: of the continuous-time law without `ts`, of one sampled-data update of
-    /// period `ts` with it.
+    /// Regressor Psi (eq. 3), output u = Psi^T Theta-hat (eq. 4) at the current Theta-hat, E1
+    /// (returned with u) and the monitor V of eq. (9); the adaptive law then updates or rates
+    /// Theta-hat from Psi and E1.
     #[inline]
-    fn core(&mut self, input: &StepInput<'_>, grad: &mut [f64], ts: Option<f64>) -> crate::Result<f64> {
+    fn core(&mut self, input: &StepInput<'_>) -> crate::Result<(f64, f64)> {
         let n = self.functions.len();
         if input.e.len() != n || input.reference.len() < n + 1 {
             return Err(Error::new("tracked", format!("the controller has order {n}, but the loop tracks {} states", input.e.len())));
@@ -125,17 +123,12 @@ impl RegressorAdaptiveController {
         self.psi[0] = v;
         let e1 = self.law.observe(e);
         let u: f64 = self.psi.iter().zip(self.law.theta()).map(|(a, b)| a * b).sum();
-        let g = match ts {
-            Some(ts) => self.law.sampled_gradient_e1(e1, ts),
-            None => self.law.gradient_e1(e1),
-        };
-        self.law.gradient(&self.psi, g, grad);
         let mut vl = self.law.filter().energy(e);
         if let Some((truth, scale)) = &self.truth {
             vl += scale * self.law.parameter_energy(truth);
         }
         self.law.record_lyapunov(vl);
-        Ok(u)
+        Ok((u, e1))
     }
 }
 
@@ -171,19 +164,15 @@ impl Controller for RegressorAdaptiveController {
     }
 
     fn evaluate(&mut self, input: &StepInput<'_>, theta_dot: &mut [f64]) -> crate::Result<f64> {
-        let u = self.core(input, theta_dot, None)?;
-        self.law.modify_rate(self.law.e1(), theta_dot);
+        let (u, e1) = self.core(input)?;
+        self.law.rate(Regressor::Dense(&self.psi), e1, theta_dot);
         Ok(u)
     }
 
     fn step(&mut self, input: &StepInput<'_>, ts: f64) -> crate::Result<f64> {
-        let mut grad = core::mem::take(&mut self.scratch);
-        let res = self.core(input, &mut grad, Some(ts));
-        if res.is_ok() {
-            self.law.euler_step(&grad, self.law.e1(), ts);
-        }
-        self.scratch = grad;
-        res
+        let (u, e1) = self.core(input)?;
+        self.law.step(Regressor::Dense(&self.psi), e1, ts);
+        Ok(u)
     }
 
     fn e1(&self) -> f64 {

@@ -3,8 +3,9 @@
 //! its supervisory control and the projection that keeps Theta-hat in a ball (the
 //! [`Modification::BallProjection`] of the adaptive law).
 
-use crate::control::adaptation::{Adaptation, Modification};
-use crate::control::linalg::{check_spd, quad_form};
+use crate::control::adaptation::Modification;
+use crate::control::filtered_error::FilteredError;
+use crate::control::law::{AdaptiveLaw, Regressor};
 use crate::control::{Controller, StepInput};
 use crate::error::check;
 use crate::Error;
@@ -37,22 +38,15 @@ pub struct WangController {
     widths: Vec<f64>,
     strides: Vec<usize>,
     on_error: bool,
-    p: Vec<f64>,
     gains: Vec<f64>,
-    gamma: f64,
-    /// gamma for every rule, for the projection operator (Gamma = gamma I).
-    gammas: Vec<f64>,
-    /// The ball projection of radius M.
-    projection: Adaptation,
+    /// The adaptive law: Theta-hat, Theta-hat(0), Gamma = gamma I, E1 = p_n^T e (b_hat = 1),
+    /// V_e = e^T P e / 2 and the ball projection of radius M.
+    law: AdaptiveLaw,
     f_upper: f64,
     b_lower: f64,
     v_bar: f64,
-    theta0: Vec<f64>,
-    theta: Vec<f64>,
     xi: Vec<f64>,
     mu: Vec<f64>,
-    last_e1: f64,
-    last_v: f64,
     supervising: bool,
 }
 
@@ -92,7 +86,7 @@ impl WangController {
         if n == 0 {
             return Err(Error::new("gains", "must have at least one value"));
         }
-        check_spd("p", &p, n)?;
+        let filter = FilteredError::new(p, n, 1.0)?;
         check::all_finite("gains", &gains)?;
         let mut strides = alloc::vec![1usize; ni];
         for j in (0..ni - 1).rev() {
@@ -106,34 +100,27 @@ impl WangController {
         if norm0 > radius {
             return Err(Error::new("theta0", format!("|theta0| = {norm0} exceeds the projection radius {radius}")));
         }
-        let projection = Adaptation::new(Modification::BallProjection { radius }, rules, &theta0)?;
         let gamma = check::positive("gamma", gamma)?;
+        let law = AdaptiveLaw::new(filter, rules, alloc::vec![gamma], "rule", theta0, None)?.with_modification(Modification::BallProjection { radius })?;
         let n_mu = centres.iter().map(Vec::len).sum();
         Ok(WangController {
             centres,
             widths,
             strides,
             on_error,
-            p,
             gains,
-            gamma,
-            gammas: alloc::vec![gamma; rules],
-            projection,
+            law,
             f_upper: check::non_negative("f_upper", f_upper)?,
             b_lower: check::positive("b_lower", b_lower)?,
             v_bar: check::positive("v_bar", v_bar)?,
-            theta: theta0.clone(),
-            theta0,
             xi: alloc::vec![0.0; rules],
             mu: alloc::vec![0.0; n_mu],
-            last_e1: 0.0,
-            last_v: 0.0,
             supervising: false,
         })
     }
 
     pub fn n_rules(&self) -> usize {
-        self.theta.len()
+        self.law.n_params()
     }
 
     /// Whether the supervisory term acted at the last evaluation.
@@ -175,8 +162,8 @@ impl WangController {
         Ok(())
     }
 
-    /// u and the unprojected adaptation rate's scale (-gamma E1).
-    fn law(&mut self, input: &StepInput<'_>) -> crate::Result<(f64, f64)> {
+    /// u and E1 (the basis xi, E1 and V_e recorded).
+    fn output(&mut self, input: &StepInput<'_>) -> crate::Result<(f64, f64)> {
         let n = self.gains.len();
         let ni = self.centres.len();
         super::need_errors("wang", input.e, n)?;
@@ -186,11 +173,9 @@ impl WangController {
         }
         self.basis(src)?;
         let e = &input.e[..n];
-        let e1: f64 = (0..n).map(|j| self.p[(n - 1) * n + j] * e[j]).sum();
-        let v = 0.5 * quad_form(&self.p, e);
-        self.last_e1 = e1;
-        self.last_v = v;
-        let uc: f64 = self.xi.iter().zip(&self.theta).map(|(a, b)| a * b).sum();
+        let e1 = self.law.observe_with_error_energy(e);
+        let v = self.law.lyapunov();
+        let uc: f64 = self.xi.iter().zip(self.law.theta()).map(|(a, b)| a * b).sum();
         self.supervising = v > self.v_bar;
         let us = if self.supervising {
             let ke: f64 = self.gains.iter().zip(e).map(|(k, e)| k * e).sum();
@@ -205,57 +190,49 @@ impl WangController {
         } else {
             0.0
         };
-        Ok((uc + us, -self.gamma * e1))
+        Ok((uc + us, e1))
     }
 
     #[cfg(test)]
     fn norm(&self) -> f64 {
-        self.theta.iter().map(|v| v * v).sum::<f64>().sqrt()
+        self.law.theta().iter().map(|v| v * v).sum::<f64>().sqrt()
     }
 }
 
 impl Controller for WangController {
     fn params(&self) -> &[f64] {
-        &self.theta
+        self.law.theta()
     }
     fn params_mut(&mut self) -> &mut [f64] {
-        &mut self.theta
+        self.law.theta_mut()
     }
 
     fn evaluate(&mut self, input: &StepInput<'_>, theta_dot: &mut [f64]) -> crate::Result<f64> {
-        let (u, s) = self.law(input)?;
-        for (d, x) in theta_dot.iter_mut().zip(&self.xi) {
-            *d = s * x;
-        }
-        self.projection.modify_rate(&self.theta, &self.gammas, 0.0, theta_dot);
+        let (u, e1) = self.output(input)?;
+        self.law.rate(Regressor::Dense(&self.xi), e1, theta_dot);
         Ok(u)
     }
 
     fn step(&mut self, input: &StepInput<'_>, ts: f64) -> crate::Result<f64> {
-        let (u, s) = self.law(input)?;
-        for (t, x) in self.theta.iter_mut().zip(&self.xi) {
-            *t += ts * s * x;
-        }
-        self.projection.project(&mut self.theta);
+        let (u, e1) = self.output(input)?;
+        self.law.step(Regressor::Dense(&self.xi), e1, ts);
         Ok(u)
     }
 
     fn constrain(&self, theta: &mut [f64]) {
-        self.projection.project(theta);
+        self.law.constrain(theta);
     }
     fn check_continuous(&self) -> crate::Result<()> {
         Ok(())
     }
     fn e1(&self) -> f64 {
-        self.last_e1
+        self.law.e1()
     }
     fn lyapunov(&self) -> f64 {
-        self.last_v
+        self.law.lyapunov()
     }
     fn reset(&mut self) {
-        self.theta.copy_from_slice(&self.theta0);
-        self.last_e1 = 0.0;
-        self.last_v = 0.0;
+        self.law.reset();
         self.supervising = false;
     }
     /// None beyond Theta-hat: the supervisor's switch is decided anew at every evaluation.
