@@ -22,6 +22,7 @@ nav:
   - Embedded C: export.md
   - Monte Carlo: montecarlo.md
   - Studies at scale: scale.md
+  - Many runs at once: ensemble.md
   - Interop: interop.md
   - Tuning: tuning.md
   - Live app: app.md

@@ -1741,8 +1741,13 @@ def metrics(t: ArrayLike, e: ArrayLike, u: ArrayLike, *, steady_from: float = 5.
         When t, e and u do not have as many rows.
     """
 def simulate_batch(runs: Sequence[dict[str, Any]], windows: Sequence[tuple[float, float]] | None = None,
-                   logs: bool = False) -> list[dict[str, Any]]:
-    """Run many closed loops in parallel (rayon, GIL released).
+                   logs: bool = False, thin: int = 1, lanes: bool = False) -> list[dict[str, Any]]:
+    """Run many closed loops in parallel (rayon, GIL released), with ``lanes`` in SIMD lanes.
+
+    With ``lanes``, runs that share a shape (the same core plant model, the adaptive fuzzy controller on the same
+    two-input grid, P, b_hat and modification, the sampled-data mode with the same Ts and substeps)
+    are stepped together in the lanes of the core's ensemble, each bit-identical to the same run
+    alone; the others run alone.
 
     Parameters
     ----------
@@ -1753,6 +1758,11 @@ def simulate_batch(runs: Sequence[dict[str, Any]], windows: Sequence[tuple[float
         core (`metrics`), in the thread that ran it, and its logs dropped there unless ``logs``.
     logs : bool, default False
         With ``windows``, keep the logs too.
+    thin : int, default 1
+        With ``windows`` and ``logs``, keep every ``thin``-th row of the logs (and the last), the
+        metrics still computed from the full logs.
+    lanes : bool, default False
+        Step the runs that share a shape in the core's ensemble (the same results, bit for bit).
 
     Returns
     -------

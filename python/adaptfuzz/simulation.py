@@ -330,7 +330,25 @@ def summary(result: Result) -> dict:
             "metrics": result.metrics, "verdict": getattr(result, "verdict", None)}
 
 
-def run_chunk(runs: list[dict], windows: list[tuple], full: bool = False) -> tuple[str, list]:
+#: The environment variable that sends the batches of the core to its ensemble (SIMD lanes) when
+#: it is "1": every run the same bits either way; off by default while the lanes are slower than
+#: the scalar loop on the paper study (docs/ensemble.md, benchmarks/RESULTS.md).
+ENSEMBLE_VARIABLE = "ADAPTFUZZ_ENSEMBLE"
+
+
+def use_ensemble() -> bool:
+    """Whether the core's batches step runs of one shape in SIMD lanes (``ADAPTFUZZ_ENSEMBLE=1``).
+
+    Returns
+    -------
+    bool
+        True when the environment variable `ENSEMBLE_VARIABLE` is "1". Read in the process that
+        runs the chunk (an executor's worker reads its own environment).
+    """
+    return os.environ.get(ENSEMBLE_VARIABLE, "0").strip() == "1"
+
+
+def run_chunk(runs: list[dict], windows: list[tuple], full: bool = False, thin: int = 1) -> tuple[str, list]:
     """Run one chunk of closed loops in the core: the task that an executor's worker executes.
 
     The inputs are core objects (they pickle by value) and plain numbers, so the task travels to
@@ -346,6 +364,9 @@ def run_chunk(runs: list[dict], windows: list[tuple], full: bool = False) -> tup
     full : bool, default False
         Return the logs (dicts of arrays, with the metrics the core computed over each window)
         instead of the summaries of `summary`.
+    thin : int, default 1
+        With ``full``, keep every ``thin``-th row of each run's logs (and the last); the metrics are
+        computed from the full logs first.
 
     Returns
     -------
@@ -357,8 +378,9 @@ def run_chunk(runs: list[dict], windows: list[tuple], full: bool = False) -> tup
     from .version import __version__
 
     if full:
-        return __version__, _core.simulate_batch(runs, windows=[(w[0], w[1]) for w in windows], logs=True)
-    outs = _core.simulate_batch(runs, windows=[(w[0], w[1]) for w in windows])
+        return __version__, _core.simulate_batch(runs, windows=[(w[0], w[1]) for w in windows], logs=True, thin=thin,
+                                                 lanes=use_ensemble())
+    outs = _core.simulate_batch(runs, windows=[(w[0], w[1]) for w in windows], lanes=use_ensemble())
     found = []
     for out, (_, _, criteria) in zip(outs, windows):
         m, verdict, _ = _judge(out, dict(zip(metrics.KEYS, out["metrics"])), criteria)
@@ -390,7 +412,7 @@ def default_chunk(executor=None) -> int:
     return 16 * (os.cpu_count() or 1)
 
 
-def map_chunks(chunks, *, executor=None, full: bool = False, in_flight: int | None = None):
+def map_chunks(chunks, *, executor=None, full: bool = False, in_flight: int | None = None, thin: int = 1):
     """Run chunks of runs, locally in the core or as tasks of an executor, yielding them as they finish.
 
     Parameters
@@ -404,6 +426,8 @@ def map_chunks(chunks, *, executor=None, full: bool = False, in_flight: int | No
         of this process that overlaps the preparation of the next chunk.
     full : bool, default False
         Return logs rather than summaries (`run_chunk`).
+    thin : int, default 1
+        With ``full``, keep every ``thin``-th row of the logs (`run_chunk`).
     in_flight : int, optional
         With an executor, how many chunks are submitted ahead (default 4 plus twice the workers the
         executor reports, else 8): the driver holds that many chunks at most.
@@ -433,7 +457,7 @@ def map_chunks(chunks, *, executor=None, full: bool = False, in_flight: int | No
         # one thread runs the chunks (the core releases the GIL and uses every core) while this one
         # builds the next chunk and stores the last: the serial Python work overlaps the core's
         with ThreadPoolExecutor(max_workers=1, thread_name_prefix="adaptfuzz-batch") as local:
-            yield from map_chunks(chunks, executor=local, full=full, in_flight=2)
+            yield from map_chunks(chunks, executor=local, full=full, in_flight=2, thin=thin)
         return
 
     if in_flight is None:
@@ -448,7 +472,7 @@ def map_chunks(chunks, *, executor=None, full: bool = False, in_flight: int | No
                     key, runs, windows = next(it)
                 except StopIteration:
                     break
-                pending[executor.submit(run_chunk, runs, windows, full)] = key
+                pending[executor.submit(run_chunk, runs, windows, full, thin)] = key
             if not pending:
                 return
             done, _ = wait(list(pending), return_when=FIRST_COMPLETED)
@@ -470,7 +494,15 @@ def map_chunks(chunks, *, executor=None, full: bool = False, in_flight: int | No
             f.cancel()
 
 
-def simulate_many(experiments, *, chunk: int | None = None, on_result=None, keep: bool = True, executor=None) -> list[Result]:
+#: From this many runs on, `simulate_many` keeps thinned logs by default (``full_logs=None``):
+#: 1,024 full paper runs hold 6 GB of logs, thinned ones 0.2 GB.
+THIN_FROM = 1024
+#: The rows a thinned Result keeps: every this many control periods, and the last.
+THIN_EVERY = 10
+
+
+def simulate_many(experiments, *, chunk: int | None = None, on_result=None, keep: bool = True, executor=None,
+                  full_logs: bool | None = None) -> list[Result]:
     """Run several experiments in parallel in the core (one thread per core, GIL released), or on an executor.
 
     Results come in the order of ``experiments`` and equal what `simulate` gives for each, whatever
@@ -494,6 +526,10 @@ def simulate_many(experiments, *, chunk: int | None = None, on_result=None, keep
         Run the chunks as tasks of this executor (a process pool, a Dask client's
         ``get_executor()``, mpi4py's ``MPIPoolExecutor``); the experiments are built here and their
         core objects sent.
+    full_logs : bool, optional
+        True: every Result holds every row of its run. False: each holds every `THIN_EVERY`-th row
+        and the last (Theta-hat likewise), its metrics and verdict still computed from the full
+        logs in the core. None (default): full logs below `THIN_FROM` runs, thinned from there on.
 
     Returns
     -------
@@ -520,13 +556,16 @@ def simulate_many(experiments, *, chunk: int | None = None, on_result=None, keep
         chunk = default_chunk(executor) if executor is not None else FULL_CHUNK_PER_CORE * (os.cpu_count() or 1)
     if not isinstance(chunk, int) or isinstance(chunk, bool) or chunk < 1:
         raise ConfigError("chunk", f"must be >= 1, got {chunk!r}")
+    if full_logs is not None and not isinstance(full_logs, bool):
+        raise ConfigError("full_logs", f"must be True, False or None, got {full_logs!r}")
+    thin = 1 if (full_logs if full_logs is not None else len(exps) < THIN_FROM) else THIN_EVERY
     chunks = ((start, [_run_args(e) for e in exps[start:start + chunk]],
                [(e.built.steady_from, e.built.settling_band, None) for e in exps[start:start + chunk]])
               for start in range(0, len(exps), chunk))
     results: list[Result] = []
     ready: dict[int, list] = {}
     nxt = 0
-    for start, outs in map_chunks(chunks, executor=executor, full=True):
+    for start, outs in map_chunks(chunks, executor=executor, full=True, thin=thin):
         ready[start] = outs
         del outs  # the chunk's logs are freed as soon as its runs are handed over, not at the next chunk
         while nxt in ready:  # hand the runs over in order, whatever order the chunks finish in

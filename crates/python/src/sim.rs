@@ -411,10 +411,15 @@ fn simulate<'py>(
 /// `status`, `diverged_at`, `reason` and `metrics` (the list of the core's metrics, in the
 /// order of `adaptfuzz.metrics.KEYS`), computed in the core: no log reaches Python. With
 /// `windows` and `logs`, each dict holds the logs as well, the metrics still computed in the
-/// core's threads.
+/// core's threads; with `thin` > 1 as well, from the full logs, which are then thinned to every
+/// `thin`-th row and the last. With `lanes`, runs of one shape are stepped together in SIMD lanes
+/// (the core's ensemble), each bit-identical to the same run alone.
 #[pyfunction]
-#[pyo3(signature = (runs, windows = None, logs = false))]
-fn simulate_batch<'py>(py: Python<'py>, runs: Vec<Bound<'py, PyDict>>, windows: Option<Vec<(f64, f64)>>, logs: bool) -> PyResult<Vec<Bound<'py, PyDict>>> {
+#[pyo3(signature = (runs, windows = None, logs = false, thin = 1, lanes = false))]
+fn simulate_batch<'py>(py: Python<'py>, runs: Vec<Bound<'py, PyDict>>, windows: Option<Vec<(f64, f64)>>, logs: bool, thin: usize, lanes: bool) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    if thin == 0 {
+        return Err(value_error("thin", "must be >= 1, got 0"));
+    }
     if let Some(w) = &windows {
         if w.len() != runs.len() {
             return Err(value_error("windows", format!("must have one window per run, got {} for {} runs", w.len(), runs.len())));
@@ -459,7 +464,7 @@ fn simulate_batch<'py>(py: Python<'py>, runs: Vec<Bound<'py, PyDict>>, windows: 
         windows.map(|w| w.into_iter().map(|(steady_from, settling_band)| Window { steady_from, settling_band }).collect());
     let failed = |i: usize, e: adaptfuzz_core::Error| value_error(&format!("runs[{i}].{}", e.field), e.message);
     if let (Some(w), false) = (&windows, logs) {
-        let outs = py.detach(|| sim::simulate_batch_metrics(&mut jobs, w));
+        let outs = py.detach(|| sim::simulate_batch_metrics(&mut jobs, w, lanes));
         if let Some(e) = failures.iter().find_map(take_failure) {
             return Err(e);
         }
@@ -474,8 +479,9 @@ fn simulate_batch<'py>(py: Python<'py>, runs: Vec<Bound<'py, PyDict>>, windows: 
         return Ok(dicts);
     }
     let outs: Vec<_> = py.detach(|| match &windows {
-        Some(w) => sim::simulate_batch_with_metrics(&mut jobs, w).into_iter().map(|r| r.map(|(l, s, m)| (l, s, Some(m)))).collect(),
-        None => sim::simulate_batch(&mut jobs).into_iter().map(|r| r.map(|(l, s)| (l, s, None))).collect(),
+        Some(w) if thin > 1 => sim::simulate_batch_thinned(&mut jobs, w, thin, lanes).into_iter().map(|r| r.map(|(l, s, m)| (l, s, Some(m)))).collect(),
+        Some(w) => sim::simulate_batch_with_metrics(&mut jobs, w, lanes).into_iter().map(|r| r.map(|(l, s, m)| (l, s, Some(m)))).collect(),
+        None => sim::simulate_batch(&mut jobs, lanes).into_iter().map(|r| r.map(|(l, s)| (l, s, None))).collect(),
     });
     if let Some(e) = failures.iter().find_map(take_failure) {
         return Err(e);

@@ -107,6 +107,7 @@ pub mod kernel {
     /// consequent before its update, and u and Theta-hat are those of the two passes, in the
     /// same floating-point operations.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     pub fn output_and_step<T: Real>(adaptation: &Adaptation, theta: &mut [T], gamma: &[T], z: &mut T, index: &[T::Index], weight: &[T], e1: T, ts: f64) -> T {
         let mut u = T::splat(0.0);
         if adaptation.is_pure() {

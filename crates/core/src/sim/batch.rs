@@ -1,11 +1,13 @@
-//! Many independent closed-loop runs (sweeps, Monte Carlo), in parallel over runs with rayon.
+//! Many independent closed-loop runs (sweeps, Monte Carlo), in parallel over runs with rayon;
+//! the runs that share a shape are stepped together in the lanes of an ensemble
+//! ([`simulate_jobs`](super::ensemble::simulate_jobs)), each bit-identical to the same run alone.
 
-use super::{simulate, Actuator, Logs, Sensor, Settings, Signal, Status};
+use super::ensemble::simulate_jobs;
+use super::{Actuator, Logs, Sensor, Settings, Signal, Status};
 use crate::control::Controller;
 use crate::metrics::{self, Window};
 use crate::plant::Plant;
 use alloc::{boxed::Box, vec::Vec};
-use rayon::prelude::*;
 
 /// One run of a batch: everything [`simulate`] takes, owned.
 pub struct Job {
@@ -19,48 +21,47 @@ pub struct Job {
     pub actuator: Actuator,
 }
 
-impl Job {
-    /// Run the job as [`simulate`] does (its controller advanced in place).
-    fn run(&mut self) -> crate::Result<(Logs, Status)> {
-        simulate(self.plant.as_ref(), self.controller.as_mut(), &self.reference, &self.disturbance, &self.x0, &self.settings, &self.sensor, &self.actuator)
-    }
-
-    /// Run the job and compute its metrics over `window` right after, in the same thread.
-    fn run_with_metrics(&mut self, window: Window) -> crate::Result<(Logs, Status, [f64; 11])> {
-        let (logs, status) = self.run()?;
-        let m = metrics::compute(&logs.t, &logs.e, logs.n, &logs.u, window);
-        Ok((logs, status, m))
-    }
-}
-
-/// Run every job, in parallel over jobs; results in the order of `jobs`, each as [`simulate`]
-/// returns it. Each job's controller is advanced in place (its final Theta-hat stays in it).
-pub fn simulate_batch(jobs: &mut [Job]) -> Vec<crate::Result<(Logs, Status)>> {
-    jobs.par_iter_mut().with_max_len(1).map(Job::run).collect()
+/// Run every job, in parallel over jobs (with `lanes`, runs of one shape in the lanes of an
+/// ensemble); results in the order of `jobs`, each as [`simulate`] returns it, with or without
+/// `lanes`. Each job's controller is advanced in place (its final Theta-hat stays in it).
+pub fn simulate_batch(jobs: &mut [Job], lanes: bool) -> Vec<crate::Result<(Logs, Status)>> {
+    simulate_jobs(jobs, lanes, &|_, logs, status| (logs, status))
 }
 
 /// Run every job as [`simulate_batch`] does, keeping of each run its status and its metrics
 /// ([`metrics::compute`] over `windows[k]`, in the order of [`metrics::KEYS`]) only: the logs are
-/// dropped as soon as a run's metrics are taken, so a batch holds one run's logs per thread.
-pub fn simulate_batch_metrics(jobs: &mut [Job], windows: &[Window]) -> Vec<crate::Result<([f64; 11], Status)>> {
+/// dropped as soon as a run's metrics are taken, so a batch holds the logs of the runs in flight
+/// only.
+pub fn simulate_batch_metrics(jobs: &mut [Job], windows: &[Window], lanes: bool) -> Vec<crate::Result<([f64; 11], Status)>> {
     debug_assert_eq!(jobs.len(), windows.len());
-    jobs.par_iter_mut()
-        .zip(windows.par_iter())
-        .with_max_len(1)
-        .map(|(j, w)| j.run_with_metrics(*w).map(|(_, status, m)| (m, status)))
-        .collect()
+    simulate_jobs(jobs, lanes, &|k, logs: Logs, status| (metrics::compute(&logs.t, &logs.e, logs.n, &logs.u, windows[k]), status))
 }
 
 /// Run every job as [`simulate_batch`] does, keeping each run's logs and computing its metrics
 /// ([`metrics::compute`] over `windows[k]`) in the thread that ran it, right after the run.
-pub fn simulate_batch_with_metrics(jobs: &mut [Job], windows: &[Window]) -> Vec<crate::Result<(Logs, Status, [f64; 11])>> {
+pub fn simulate_batch_with_metrics(jobs: &mut [Job], windows: &[Window], lanes: bool) -> Vec<crate::Result<(Logs, Status, [f64; 11])>> {
     debug_assert_eq!(jobs.len(), windows.len());
-    jobs.par_iter_mut().zip(windows.par_iter()).with_max_len(1).map(|(j, w)| j.run_with_metrics(*w)).collect()
+    simulate_jobs(jobs, lanes, &|k, logs: Logs, status| {
+        let m = metrics::compute(&logs.t, &logs.e, logs.n, &logs.u, windows[k]);
+        (logs, status, m)
+    })
+}
+
+/// Run every job as [`simulate_batch_with_metrics`] does, the metrics computed from each run's
+/// full logs and the logs then thinned to every `every`-th row ([`Logs::thinned`]): a large batch
+/// keeps a sketch of each run, in the thread that ran it, right after the run.
+pub fn simulate_batch_thinned(jobs: &mut [Job], windows: &[Window], every: usize, lanes: bool) -> Vec<crate::Result<(Logs, Status, [f64; 11])>> {
+    debug_assert_eq!(jobs.len(), windows.len());
+    simulate_jobs(jobs, lanes, &|k, logs: Logs, status| {
+        let m = metrics::compute(&logs.t, &logs.e, logs.n, &logs.u, windows[k]);
+        (logs.thinned(every), status, m)
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::simulate;
     use crate::control::AdaptiveFuzzyController;
     use crate::fuzzy::{GridFls, TNorm, TriangularPartition};
     use crate::plant::Pendulum;
@@ -87,7 +88,7 @@ mod tests {
     fn batch_equals_one_by_one_in_order() {
         let gammas = [1.0, 300.0, 3000.0, 10.0, 1000.0];
         let mut jobs: Vec<Job> = gammas.iter().map(|&g| job(g)).collect();
-        let out = simulate_batch(&mut jobs);
+        let out = simulate_batch(&mut jobs, true);
         for (k, &g) in gammas.iter().enumerate() {
             let mut j = job(g);
             let (logs, status) = simulate(j.plant.as_ref(), j.controller.as_mut(), &j.reference, &j.disturbance, &j.x0, &j.settings, &j.sensor, &j.actuator).unwrap();
@@ -105,9 +106,9 @@ mod tests {
         let gammas = [1.0, 3000.0, 1e9];
         let windows: Vec<Window> = gammas.iter().map(|_| Window { steady_from: 1.0, settling_band: 0.02 }).collect();
         let mut jobs: Vec<Job> = gammas.iter().map(|&g| job(g)).collect();
-        let only = simulate_batch_metrics(&mut jobs, &windows);
+        let only = simulate_batch_metrics(&mut jobs, &windows, true);
         let mut jobs: Vec<Job> = gammas.iter().map(|&g| job(g)).collect();
-        let kept = simulate_batch_with_metrics(&mut jobs, &windows);
+        let kept = simulate_batch_with_metrics(&mut jobs, &windows, false);
         for (k, &g) in gammas.iter().enumerate() {
             let mut j = job(g);
             let (logs, status) = simulate(j.plant.as_ref(), j.controller.as_mut(), &j.reference, &j.disturbance, &j.x0, &j.settings, &j.sensor, &j.actuator).unwrap();

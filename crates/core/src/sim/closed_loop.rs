@@ -11,7 +11,8 @@ use crate::control::baselines::wrap_angle;
 use crate::control::{AdaptiveFuzzyController, Controller, StepInput};
 use crate::error::check;
 use crate::plant::{CartPole, CompanionPlant, DcMotor, Pendulum, Plant};
-use crate::sim::Signal;
+use crate::sim::logs::append;
+use crate::sim::{Logs, Signal};
 use crate::Error;
 use alloc::{format, string::String, vec, vec::Vec};
 #[cfg(not(feature = "std"))]
@@ -103,14 +104,6 @@ impl Settings {
         let theta = self.theta_rows() as u128 * (1 + n_theta as u128);
         rows.checked_mul(per_row)?.checked_add(theta)?.checked_mul(8)
     }
-}
-
-/// A vector of `n` reserved elements, or an error naming the log when the memory is not there.
-fn reserved(name: &str, n: usize) -> crate::Result<Vec<f64>> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(n)
-        .map_err(|_| Error::new("log_every", format!("cannot allocate the {name} log ({n} values): thin the logs (log_every) or shorten t_end")))?;
-    Ok(v)
 }
 
 /// Measurement effects per plant state: additive Gaussian noise and quantisation. The default
@@ -248,39 +241,31 @@ pub enum Status {
     Diverged { t: f64, reason: String },
 }
 
-/// Logs of one run, row-major, one row per control instant t_k = k Ts (k = 0 ..= n_steps, or up
-/// to the last finite row of a diverged run). Row k holds the state at t_k and the command
-/// computed there (applied over [t_k, t_k+1)).
-#[derive(Clone, Debug, Default)]
-pub struct Logs {
-    pub rows: usize,
-    pub nx: usize,
-    pub n: usize,
-    pub n_theta: usize,
-    pub t: Vec<f64>,
-    /// True plant state (rows x nx).
-    pub x: Vec<f64>,
-    /// Reference on the tracked states (rows x n).
-    pub x_ref: Vec<f64>,
-    /// True tracking error e = x - x* on the tracked states (rows x n).
-    pub e: Vec<f64>,
-    /// Controller output before the actuator.
-    pub u_cmd: Vec<f64>,
-    /// Force applied to the plant.
-    pub u: Vec<f64>,
-    /// Theta-hat as used at t_k, before that period's update, every `theta_every` rows
-    /// (theta_rows x n_theta).
-    pub theta: Vec<f64>,
-    pub theta_t: Vec<f64>,
-    /// E1 = B^T P E as the controller saw it.
-    pub e1: Vec<f64>,
-    /// The controller's Lyapunov monitor.
-    pub v: Vec<f64>,
-    /// Length of the controller's exposed regressor (0: none logged).
-    pub n_psi: usize,
-    /// The controller's regressor Psi at each row (rows x n_psi), for the persistent-excitation
-    /// measure of Remark 1.
-    pub regressor: Vec<f64>,
+/// Why a state `z` (plant state, then Theta-hat in the continuous mode) ends its run after a
+/// period: a value that is not finite, or a state past its bound; None while the run is sound.
+/// One pass over the state and the bounds; the reason is formatted only on failure.
+#[inline(always)]
+pub(crate) fn unsound(z: &[f64], nx: usize, bounds: &[(usize, f64)]) -> Option<String> {
+    let mut sound = true;
+    for v in z {
+        sound &= v.is_finite();
+    }
+    for &(i, b) in bounds {
+        sound &= z[i].abs() <= b;
+    }
+    if sound {
+        return None;
+    }
+    if let Some(i) = z.iter().position(|v| !v.is_finite()) {
+        Some(if i < nx { format!("state {i} is not finite") } else { format!("theta[{}] is not finite", i - nx) })
+    } else {
+        settings_bound(z, bounds)
+    }
+}
+
+#[cold]
+fn settings_bound(z: &[f64], bounds: &[(usize, f64)]) -> Option<String> {
+    bounds.iter().find(|&&(i, b)| z[i].abs() > b).map(|&(i, b)| format!("|x[{i}]| = {:.6} exceeds its bound {b:.6}", z[i].abs()))
 }
 
 #[derive(Clone, Debug)]
@@ -304,19 +289,10 @@ impl Noise {
     }
 }
 
-/// Run one closed-loop experiment from `x0`. The controller is advanced in place (its final
-/// Theta-hat stays in it). Errors are configuration mismatches found before the first step.
-#[allow(clippy::too_many_arguments)]
-pub fn simulate(
-    plant: &dyn Plant,
-    controller: &mut dyn Controller,
-    reference: &Signal,
-    disturbance: &Signal,
-    x0: &[f64],
-    settings: &Settings,
-    sensor: &Sensor,
-    actuator: &Actuator,
-) -> crate::Result<(Logs, Status)> {
+/// The checks of a run before its first step (the lengths and indices of the settings, sensor
+/// and actuator against the plant, the time mode against the controller): what [`simulate`]
+/// refuses, as it refuses it.
+pub(crate) fn check_run(plant: &dyn Plant, controller: &dyn Controller, x0: &[f64], settings: &Settings, sensor: &Sensor, actuator: &Actuator) -> crate::Result<()> {
     let nx = plant.dim();
     let n = settings.tracked.len();
     check::len("x0", x0, nx)?;
@@ -341,6 +317,23 @@ pub fn simulate(
     if settings.mode == TimeMode::Continuous {
         controller.check_continuous()?;
     }
+    Ok(())
+}
+
+/// Run one closed-loop experiment from `x0`. The controller is advanced in place (its final
+/// Theta-hat stays in it). Errors are configuration mismatches found before the first step.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate(
+    plant: &dyn Plant,
+    controller: &mut dyn Controller,
+    reference: &Signal,
+    disturbance: &Signal,
+    x0: &[f64],
+    settings: &Settings,
+    sensor: &Sensor,
+    actuator: &Actuator,
+) -> crate::Result<(Logs, Status)> {
+    check_run(plant, controller, x0, settings, sensor, actuator)?;
     // the core's models run through a loop compiled for each (the derivative inlined into the
     // RK4 stages), any other plant through its trait object
     // the adaptive FLS controller, too, is compiled into the loop; any other through its trait object
@@ -386,27 +379,7 @@ fn run<P: Plant + ?Sized, C: Controller + ?Sized>(plant: &P, job: Run<'_, C>) ->
 
     let n_steps = settings.n_steps();
     let log_every = settings.log_every.max(1);
-    let rows = settings.log_rows();
-    let theta_rows = settings.theta_rows();
-    let size = |a: usize, b: usize| a.checked_mul(b).ok_or_else(|| Error::new("t_end", "the logs of this run do not fit in memory"));
-    let mut logs = Logs {
-        rows: 0,
-        nx,
-        n,
-        n_theta: np,
-        t: reserved("t", rows)?,
-        x: reserved("x", size(rows, nx)?)?,
-        x_ref: reserved("x_ref", size(rows, n)?)?,
-        e: reserved("e", size(rows, n)?)?,
-        u_cmd: reserved("u_cmd", rows)?,
-        u: reserved("u", rows)?,
-        theta: reserved("theta", size(theta_rows, np)?)?,
-        theta_t: reserved("theta_t", theta_rows)?,
-        e1: reserved("E1", rows)?,
-        v: reserved("V", rows)?,
-        n_psi,
-        regressor: reserved("regressor", size(rows, n_psi)?)?,
-    };
+    let mut logs = Logs::reserve(settings, nx, n, np, n_psi)?;
 
     // Scratch, allocated once: the integrated state z = [x, theta (continuous mode)].
     let nz = if continuous { nx + np } else { nx };
@@ -420,17 +393,7 @@ fn run<P: Plant + ?Sized, C: Controller + ?Sized>(plant: &P, job: Run<'_, C>) ->
     let mut k3 = vec![0.0; nz];
     let mut k4 = vec![0.0; nz];
     let mut zs = vec![0.0; nz];
-    let mut obs = Observer {
-        sensor,
-        reference,
-        tracked: &settings.tracked,
-        wrap: &settings.wrap,
-        has_quant: sensor.quantum.iter().any(|&q| q > 0.0),
-        noise: vec![0.0; nx],
-        y: vec![0.0; nx],
-        r: vec![0.0; n + 1],
-        e: vec![0.0; n],
-    };
+    let mut obs = Observer::new(sensor, reference, settings, nx);
     let mut line = actuator.rest();
     let mut noise = sensor.generator();
     let has_noise = sensor.noise_std.iter().any(|&s| s > 0.0);
@@ -491,7 +454,7 @@ fn run<P: Plant + ?Sized, C: Controller + ?Sized>(plant: &P, job: Run<'_, C>) ->
 
         // log row k (true state, reference, true error)
         if logged {
-            log_row(&mut logs, t, &z[..nx], &obs.r, settings, u_cmd, u, controller);
+            logs.push_row(t, &z[..nx], &obs.r, settings, u_cmd, u, controller.e1(), controller.lyapunov(), controller.regressor());
         }
         if k == n_steps {
             break;
@@ -553,20 +516,8 @@ fn run<P: Plant + ?Sized, C: Controller + ?Sized>(plant: &P, job: Run<'_, C>) ->
             controller.params_mut().copy_from_slice(&z[nx..]);
         }
         let t_next = (k + 1) as f64 * ts;
-        // one pass over the state and the bounds while the run is sound; the reason only on failure
-        let mut sound = failed.is_none();
-        for v in &z {
-            sound &= v.is_finite();
-        }
-        for &(i, b) in &settings.bounds {
-            sound &= z[i].abs() <= b;
-        }
-        if !sound && failed.is_none() {
-            if let Some(i) = z.iter().position(|v| !v.is_finite()) {
-                failed = Some(if i < nx { format!("state {i} is not finite") } else { format!("theta[{}] is not finite", i - nx) });
-            } else if let Some(&(i, b)) = settings.bounds.iter().find(|&&(i, b)| z[i].abs() > b) {
-                failed = Some(format!("|x[{i}]| = {:.6} exceeds its bound {b:.6}", z[i].abs()));
-            }
+        if failed.is_none() {
+            failed = unsound(&z, nx, &settings.bounds);
         }
         if let Some(reason) = failed {
             status = Status::Diverged { t: t_next, reason };
@@ -576,59 +527,39 @@ fn run<P: Plant + ?Sized, C: Controller + ?Sized>(plant: &P, job: Run<'_, C>) ->
     Ok((logs, status))
 }
 
-/// Append one row (true state, reference, true error, commands, monitors) to the logs.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn log_row<C: Controller + ?Sized>(logs: &mut Logs, t: f64, x: &[f64], r: &[f64], settings: &Settings, u_cmd: f64, u: f64, controller: &C) {
-    let n = logs.n;
-    logs.t.push(t);
-    append(&mut logs.x, x);
-    append(&mut logs.x_ref, &r[..n]);
-    for (j, (&i, &rj)) in settings.tracked.iter().zip(&r[..n]).enumerate() {
-        let e = x[i] - rj;
-        logs.e.push(if !settings.wrap.is_empty() && settings.wrap.contains(&j) { wrap_angle(e) } else { e });
-    }
-    logs.u_cmd.push(u_cmd);
-    logs.u.push(u);
-    logs.e1.push(controller.e1());
-    logs.v.push(controller.lyapunov());
-    if logs.n_psi > 0 {
-        append(&mut logs.regressor, controller.regressor());
-    }
-    logs.rows += 1;
-}
-
-/// `src` appended to `dst` in blocks of eight values, each copied by inline moves, and the
-/// rest one by one: the copy of a row never goes through memmove, whose wide (AVX-512) copy of a
-/// Theta-hat row slows the whole loop down more than the moves it saves.
-#[inline(always)]
-fn append(dst: &mut Vec<f64>, src: &[f64]) {
-    let mut blocks = src.chunks_exact(8);
-    for b in &mut blocks {
-        dst.extend_from_slice(b);
-    }
-    for &v in blocks.remainder() {
-        dst.push(v);
-    }
-}
-
 /// Scratch of one measurement: the period's noise sample, measured state, reference and error.
-struct Observer<'a> {
+pub(crate) struct Observer<'a> {
     sensor: &'a Sensor,
     reference: &'a Signal,
     tracked: &'a [usize],
     wrap: &'a [usize],
     has_quant: bool,
-    noise: Vec<f64>,
-    y: Vec<f64>,
-    r: Vec<f64>,
-    e: Vec<f64>,
+    pub(crate) noise: Vec<f64>,
+    pub(crate) y: Vec<f64>,
+    pub(crate) r: Vec<f64>,
+    pub(crate) e: Vec<f64>,
 }
 
-impl Observer<'_> {
+impl<'a> Observer<'a> {
+    /// The scratch of a run of `settings` with `sensor` and `reference`, for a plant of `nx` states.
+    pub(crate) fn new(sensor: &'a Sensor, reference: &'a Signal, settings: &'a Settings, nx: usize) -> Self {
+        let n = settings.tracked.len();
+        Observer {
+            sensor,
+            reference,
+            tracked: &settings.tracked,
+            wrap: &settings.wrap,
+            has_quant: sensor.quantum.iter().any(|&q| q > 0.0),
+            noise: vec![0.0; nx],
+            y: vec![0.0; nx],
+            r: vec![0.0; n + 1],
+            e: vec![0.0; n],
+        }
+    }
+
     /// Measure `x` at `t`: y = quantise(x + noise), r = x*, x*', ..., e = y[tracked] - x*.
     #[inline(always)]
-    fn observe(&mut self, t: f64, x: &[f64]) {
+    pub(crate) fn observe(&mut self, t: f64, x: &[f64]) {
         for i in 0..x.len() {
             self.y[i] = measure(self.sensor, self.has_quant, x[i] + self.noise[i], i);
         }
