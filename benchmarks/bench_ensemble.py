@@ -90,7 +90,7 @@ def instructions():
     steps = n * int(round(t_end / 1e-3))
     pre = (f"import sys; sys.path.insert(0, {str(HERE)!r}); from bench_ensemble import paper_runs, ensemble, scalar; "
            f"from adaptfuzz import _core; runs, w = paper_runs({n}, {t_end}); ")
-    ens = callgrind_per_step(pre + "ensemble(runs, w)", "*run_queue_*", steps)
+    ens = callgrind_per_step(pre + "ensemble(runs, w)", "*run_queue_avx2*", steps)
     sca = callgrind_per_step(pre + "[_core.simulate(**r) for r in runs]", "*closed_loop*simulate*", steps)
     c = None
     cc = shutil.which("cc") or shutil.which("gcc")
