@@ -25,7 +25,7 @@ use crate::control::law::kernel;
 use crate::control::{Adaptation, AdaptiveFuzzyController, FilteredError, Real};
 use crate::fuzzy::GridFls;
 use crate::plant::{CartPole, CompanionPlant, DcMotor, Pendulum, Plant};
-use alloc::{boxed::Box, format, vec, vec::Vec};
+use alloc::{format, vec, vec::Vec};
 use core::any::TypeId;
 
 /// Most plant states a run in a lane may have (the lane's state is gathered into an array of
@@ -80,7 +80,7 @@ struct Parts<'j, P> {
 impl<'j, P: Plant + 'static> Parts<'j, P> {
     fn of(job: &'j mut Job) -> Self {
         let Job { plant, controller, reference, disturbance, x0, settings, sensor, actuator } = job;
-        let plant: &'j Box<dyn Plant> = plant;
+        let plant: &'j dyn Plant = &**plant;
         let plant = plant.as_any().and_then(|a| a.downcast_ref::<P>()).expect("the shape checked the plant's type");
         let controller = controller.as_any_mut().and_then(|a| a.downcast_mut::<AdaptiveFuzzyController>()).expect("the shape checked the controller's type");
         Parts { plant, controller, reference, disturbance, x0, settings, sensor, actuator }
@@ -412,6 +412,10 @@ fn run_shape<R>(jobs: &mut [&mut Job], shape: &Shape, done: &mut dyn FnMut(usize
     by_plant!(Pendulum, CartPole, DcMotor, CompanionPlant)
 }
 
+/// A unit of a batch's work: a queue of runs of the shape `Some(g)` (`groups[g]`), or one run
+/// alone (`None`), each run with its position in the batch.
+type Unit<'j> = (Option<usize>, Vec<(usize, &'j mut Job)>);
+
 /// Runs of one shape fewer than this run alone (a shape of a single run gains nothing in lanes).
 const MIN_ENSEMBLE: usize = 2;
 
@@ -448,7 +452,7 @@ pub fn simulate_jobs<R: Send>(jobs: &mut [Job], lanes: bool, done: &(dyn Fn(usiz
             unit_of[i] = Some(first + r % q);
         }
     }
-    let mut units: Vec<(Option<usize>, Vec<(usize, &mut Job)>)> = shape_of_unit.into_iter().map(|g| (g, Vec::new())).collect();
+    let mut units: Vec<Unit<'_>> = shape_of_unit.into_iter().map(|g| (g, Vec::new())).collect();
     for (i, job) in jobs.iter_mut().enumerate() {
         match unit_of[i] {
             Some(u) => units[u].1.push((i, job)),

@@ -176,7 +176,8 @@ mod tests {
         for _ in 0..200 {
             let a = Lanes::<4>([next(), next(), -0.0, f64::NAN]);
             let b = Lanes::<4>([next(), 0.0, next(), next()]);
-            let ops: [(Lanes<4>, fn(f64, f64) -> f64); 5] = [(a + b, |x, y| x + y), (a - b, |x, y| x - y), (a * b, |x, y| x * y), (a / b, |x, y| x / y), (a.copysign(b), f64::copysign)];
+            type Op = fn(f64, f64) -> f64;
+            let ops: [(Lanes<4>, Op); 5] = [(a + b, |x, y| x + y), (a - b, |x, y| x - y), (a * b, |x, y| x * y), (a / b, |x, y| x / y), (a.copysign(b), f64::copysign)];
             for (got, f) in ops {
                 for j in 0..4 {
                     assert_eq!(got.0[j].to_bits(), f(a.0[j], b.0[j]).to_bits());
