@@ -23,6 +23,7 @@ nav:
   - Monte Carlo: montecarlo.md
   - The field's benchmark: benchmark.md
   - Studies at scale: scale.md
+  - Many runs at once: ensemble.md
   - Interop: interop.md
   - Tuning: tuning.md
   - Live app: app.md
