@@ -15,6 +15,44 @@ KEYS = (
 )
 
 
+def units(e_units=("", ""), u_unit: str = "") -> dict[str, str]:
+    """The unit of each metric of `KEYS`, from the units of the tracked states and of the input.
+
+    Parameters
+    ----------
+    e_units : sequence of str, default ("", "")
+        Units of e1 and e2 (the first two tracked states: "rad", "rad/s"); "" for unknown, a
+        missing e2 for a first-order error.
+    u_unit : str, default ""
+        Unit of the input u ("N"); "" for unknown.
+
+    Returns
+    -------
+    dict of str to str
+        One unit per key of `KEYS`: "1" for a dimensionless ratio (``chatter_u``), "" where a
+        unit the product is made of is unknown.
+
+    Examples
+    --------
+    >>> from adaptfuzz.metrics import units
+    >>> u = units(("rad", "rad/s"), "N")
+    >>> u["rms_e1_steady"], u["itae"], u["u2_integral"], u["chatter_u"]
+    ('rad', 'rad s^2', 'N^2 s', '1')
+    """
+    e1 = e_units[0] if len(e_units) else ""
+    e2 = e_units[1] if len(e_units) > 1 else ""
+
+    def times(unit: str, suffix: str) -> str:
+        return f"{unit} {suffix}" if unit else ""
+
+    return {
+        "rms_e1_steady": e1, "max_abs_e1_steady": e1, "rms_e2_steady": e2,
+        "iae": times(e1, "s"), "ise": times(f"{e1}^2" if e1 else "", "s"), "itae": times(e1, "s^2"),
+        "settling_time": "s", "max_abs_u": u_unit, "u2_integral": times(f"{u_unit}^2" if u_unit else "", "s"),
+        "tv_u": u_unit, "chatter_u": "1",
+    }
+
+
 def compute(t, e, u, *, steady_from: float = 5.0, settling_band: float = 0.01) -> dict[str, float]:
     """Metrics of a run from its time, tracking error and applied input.
 

@@ -11,6 +11,7 @@ import sys
 import numpy as np
 import pytest
 
+from adaptfuzz.cli.common import MARKER
 from adaptfuzz.cli.run import write_csv
 
 #: Runs the command line in a fresh interpreter and prints the heavy packages it imported.
@@ -33,7 +34,7 @@ def _probe(*args, env=None):
 def test_run_without_figures_does_not_import_matplotlib(tmp_path):
     got = _probe("run", "paper", "--no-figures", "--out", str(tmp_path))
     assert got == {"code": 0, "imported": []}
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["metrics.json", "trajectory.csv"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [MARKER, "metrics.json", "trajectory.csv"]
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="figures are drawn in forked processes on Linux only")
@@ -91,4 +92,4 @@ def test_an_abbreviated_no_figures_ends_the_processes_started_ahead(tmp_path):
                           capture_output=True, text=True, timeout=300, env={**os.environ, "ADAPTFUZZ_FIGURE_PROCESSES": "2"})
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout.strip().splitlines()[-1]) == {"code": 0, "seen": [[]]}
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["metrics.json", "trajectory.csv"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [MARKER, "metrics.json", "trajectory.csv"]

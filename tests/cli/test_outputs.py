@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 
+from adaptfuzz.cli.common import MARKER
 from adaptfuzz.cli import main
 from adaptfuzz.cli.run import CSV_MAX_VALUES
 
@@ -23,7 +24,7 @@ def test_small_runs_write_csv_and_large_ones_npz(tmp_path, capsys):
     assert not (tmp_path / "b" / "trajectory.csv").exists()
     assert list(z.keys())[:3] == ["t", "x1", "x2"] and z["t"].shape == (200001,) and z["t"][-1] == 200.0
     assert main(["run", "paper", "--no-figures", "--out", str(tmp_path / "c"), "--trajectory", "none"]) == 0
-    assert sorted(p.name for p in (tmp_path / "c").iterdir()) == ["metrics.json"]
+    assert sorted(p.name for p in (tmp_path / "c").iterdir()) == [MARKER, "metrics.json"]
     assert main(["run", "paper", "--no-figures", "--out", str(tmp_path / "d"), "--trajectory", "npz"]) == 0
     np.testing.assert_allclose(np.load(tmp_path / "d" / "trajectory.npz")["e1"],
                                np.loadtxt(tmp_path / "a" / "trajectory.csv", delimiter=",", skiprows=1)[:, 5], rtol=1e-8)

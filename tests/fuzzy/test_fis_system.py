@@ -135,7 +135,7 @@ def test_cli(tmp_path, capsys):
     capsys.readouterr()
     np.testing.assert_array_equal(io.read_fis(fis).evaluate(rows[:, :2]), io.read_fll(src).evaluate(rows[:, :2]))
     assert main(["fis", "plot", str(fis), "--out", str(tmp_path / "figs"), "--points", "11"]) == 0
-    files = sorted(p.name for p in (tmp_path / "figs").iterdir())
+    files = sorted(p.name for p in (tmp_path / "figs").iterdir() if not p.name.startswith("."))   # less the folder marker
     assert files == ["coverage_u.png", "rules.png", "sets_e1.png", "sets_e2.png", "sets_u.png", "surface_u.png"]
     bad = tmp_path / "bad.fll"
     bad.write_text("Engine: x\nInputVariable: a\n  range: 0 z\n")

@@ -39,8 +39,15 @@ class Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = Parser(prog="adaptfuzz", description="Lyapunov-based adaptive fuzzy control: design, simulate, verify.")
-    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    from ..version import __version__
+
+    p = Parser(prog="adaptfuzz", description="Lyapunov-based adaptive fuzzy control: design, simulate, verify. "
+                                             "Every command writes into --out, by default runs/NAME (NAME: the file's "
+                                             "stem, or the packaged name), and refuses a folder that holds another "
+                                             "experiment's outputs unless --force is given.")
+    p.add_argument("--version", action="version", version=f"adaptfuzz {__version__}",
+                   help="print the version and exit")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND", help="the command (adaptfuzz COMMAND --help for its options)")
     from . import app, compare, config, export, fis, montecarlo, run, study, tune
 
     for group in (run, config, study, compare, fis, export, montecarlo, tune, app):

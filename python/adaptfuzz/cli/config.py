@@ -33,9 +33,21 @@ def cmd_show(args) -> int:
 
 
 def cmd_list(args) -> int:
+    import tomllib
+    from importlib import resources
+
+    from ..studies.montecarlo import packaged_studies
+
+    print("experiments (adaptfuzz run NAME):")
     for name in packaged_experiments():
         exp = Experiment.load(name)
-        print(f"{name:<20} {exp.config.get('description', '')}")
+        print(f"  {name:<20} {exp.config.get('description', '')}")
+    print("studies (adaptfuzz montecarlo NAME, adaptfuzz tune NAME):")
+    for name in packaged_studies():
+        cfg = tomllib.loads(resources.files("adaptfuzz").joinpath("experiments", "studies", f"{name}.toml").read_text())
+        kind = "tune" if "tune" in cfg else "montecarlo"
+        about = cfg.get("description") or cfg.get(kind, {}).get("description", "")
+        print(f"  {name:<20} [{kind}] {about}".rstrip())
     return 0
 
 
@@ -47,13 +59,14 @@ def cmd_check(args) -> int:
 
 def add_parser(sub) -> None:
     c = sub.add_parser("config", help="show, list or check experiment files", description="Experiment files.")
-    csub = c.add_subparsers(dest="config_command", required=True, metavar="ACTION")
+    csub = c.add_subparsers(dest="config_command", required=True, metavar="ACTION", help="what to do with the experiment")
     cs = csub.add_parser("show", help="print an experiment's TOML (a start for your own)", description="Print an experiment's TOML.")
-    cs.add_argument("experiment", help="packaged name or TOML path")
+    cs.add_argument("experiment", help="packaged experiment or study name (see config list), or TOML path")
     cs.set_defaults(func=cmd_show)
-    cl = csub.add_parser("list", help="list the packaged experiments", description="List the packaged experiments.")
+    cl = csub.add_parser("list", help="list the packaged experiments and studies",
+                         description="List the packaged experiments and the packaged studies (Monte Carlo, tuning).")
     cl.set_defaults(func=cmd_list)
     cc = csub.add_parser("check", help="validate an experiment without running it", description="Validate an experiment.")
-    cc.add_argument("experiment")
+    cc.add_argument("experiment", help="packaged name or TOML path")
     add_set(cc)
     cc.set_defaults(func=cmd_check)

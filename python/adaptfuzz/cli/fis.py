@@ -11,10 +11,12 @@ from pathlib import Path
 import numpy as np
 
 from .. import io
-from ..config.paths import folder
 from ..errors import AdaptfuzzError, ConfigError, ParameterError
+from .common import add_out, output_folder
 
 __all__ = ["add_parser", "explain"]
+
+FILE_HELP = "a fuzzy system file: MATLAB .fis, fuzzylite .fll or FCL .fcl (by extension)"
 
 
 def _load(args):
@@ -207,7 +209,8 @@ def cmd_plot(args) -> int:
             raise ConfigError("--input", f"expected numbers separated by commas, got {args.input!r}") from None
         if len(x) != len(s.inputs):
             raise ConfigError("--input", f"{args.input!r}: {len(x)} values, the system has {len(s.inputs)} inputs")
-    for p in plot_system(s, folder(Path(args.out), "--out"), points=args.points, x=x):
+    out = output_folder(args, f"{Path(args.file).stem}-fis", "fis plot", str(Path(args.file).resolve()))
+    for p in plot_system(s, out, points=args.points, x=x):
         print(p)
     return 0
 
@@ -288,20 +291,20 @@ def add_parser(sub) -> argparse.ArgumentParser:
     main parser."""
     f = sub.add_parser("fis", help="fuzzy systems from MATLAB .fis / fuzzylite .fll / FCL files",
                        description="Read, evaluate, convert and plot MATLAB .fis, fuzzylite .fll and FCL systems.")
-    fsub = f.add_subparsers(dest="fis_command", required=True, metavar="ACTION")
+    fsub = f.add_subparsers(dest="fis_command", required=True, metavar="ACTION", help="what to do with the system")
     res = dict(type=int, default=None, help="samples of integral defuzzifiers (a .fis: default 101 with matlab "
                                             "semantics, 100 with fuzzylite's; a .fcl: its own or 100)")
     sem = dict(choices=["matlab", "fuzzylite"], default=None,
                help="how a .fis is meant: MATLAB's evalfis (the default) or fuzzylite's reading")
 
     s = fsub.add_parser("show", help="print a system's variables, terms and rules", description="Print a system.")
-    s.add_argument("file")
+    s.add_argument("file", help=FILE_HELP)
     s.add_argument("--resolution", **res)
     s.add_argument("--semantics", **sem)
     s.set_defaults(func=cmd_show)
 
     e = fsub.add_parser("eval", help="evaluate at given inputs (CSV to stdout)", description="Evaluate a system.")
-    e.add_argument("file")
+    e.add_argument("file", help=FILE_HELP)
     e.add_argument("--input", action="append", metavar="V1,V2,...", help="one row of inputs (repeatable)")
     e.add_argument("--csv", help="a CSV file of input rows (an optional header line)")
     e.add_argument("--out", help="write the CSV here instead of stdout")
@@ -312,15 +315,15 @@ def add_parser(sub) -> argparse.ArgumentParser:
     e.set_defaults(func=cmd_eval)
 
     c = fsub.add_parser("convert", help="convert among .fis, .fll and .fcl (by extension)", description="Convert a system.")
-    c.add_argument("source")
-    c.add_argument("target")
+    c.add_argument("source", help="the system to read: " + FILE_HELP)
+    c.add_argument("target", help="the file to write, its format by its extension (.fis, .fll or .fcl)")
     c.add_argument("--resolution", **res)
     c.add_argument("--semantics", **sem)
     c.set_defaults(func=cmd_convert)
 
     p = fsub.add_parser("plot", help="plot every variable's sets, the control surface, the rule viewer and the rule coverage", description="Plot a system.")
-    p.add_argument("file")
-    p.add_argument("--out", required=True, help="directory for the PNG files")
+    p.add_argument("file", help=FILE_HELP)
+    add_out(p, "runs/NAME-fis", "folder for the PNG files")
     p.add_argument("--points", type=int, default=41, help="grid points per axis of the surface (default 41)")
     p.add_argument("--input", metavar="V1,V2,...", help="the input row of the rule viewer (default: the middle of each range)")
     p.add_argument("--resolution", **res)
@@ -331,7 +334,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
                         description="Fit a Takagi-Sugeno system to DATA.csv (input columns, then the output; an optional "
                                     "header naming them): consequents by least squares, input sets by CMA-ES; write .fis or .fll and a "
                                     "report figure (fit against data, sets before and after).")
-    t.add_argument("data", metavar="DATA.csv")
+    t.add_argument("data", metavar="DATA.csv", help="the data: one column per input, then the output; an optional header")
     t.add_argument("--init", required=True, metavar="SYSTEM",
                    help="the start: a .fis / .fll file (its inputs and rules), grid[:SETS[,SETS..]] or fcm[:CLUSTERS]")
     t.add_argument("--out", metavar="FILE", help="the fitted system, .fis or .fll by extension (default DATA.fll)")

@@ -9,6 +9,8 @@ import sys
 import time
 from pathlib import Path
 
+from .common import add_out
+
 __all__ = ["add_parser", "print_summary"]
 
 
@@ -47,16 +49,17 @@ FIGURE_ROWS = 200_000
 
 def cmd_montecarlo(args) -> int:
     from ..config import ConfigError
-    from ..config.paths import folder
     from ..studies import montecarlo
+    from .common import output_folder, study_output
 
     for opt, v, low in (("--runs", args.runs, 1), ("--chunk", args.chunk, 1), ("--seed", args.seed, 0)):
         if v is not None and v < low:
             raise ConfigError(opt, f"must be {'> 0' if low else '>= 0'}, got {v}")
     mc = montecarlo.load(args.experiment, study=args.study, overrides=args.set, runs=args.runs, seed=args.seed)
-    out = folder(Path(args.out) if args.out else Path("runs") / mc.name, "--out")
+    name, source = study_output(args, "montecarlo")
+    out = output_folder(args, name, "montecarlo", source)
     db = Path(args.db) if args.db else out / "montecarlo.db"
-    tracker = montecarlo.Progress(bar=not args.quiet, name=mc.name)
+    tracker = montecarlo.Progress(bar=not args.quiet, name=name)
     t0 = time.perf_counter()
     try:
         from ..studies.executors import scheduler
@@ -71,7 +74,7 @@ def cmd_montecarlo(args) -> int:
         return 130
     dt = time.perf_counter() - t0
     s = montecarlo.summarize_db(db, runs=mc.runs)
-    print_summary(mc.name, s)
+    print_summary(name, s)
     rate = f", {info['ran'] / dt:.1f} runs/s" if info["ran"] and dt > 0 else ""
     print(f"ran {info['ran']} runs in {dt:.2f} s{rate} ({info['done']} already in {db})")
     if tracker.verdicts:
@@ -79,7 +82,7 @@ def cmd_montecarlo(args) -> int:
     files = [db]
     if not args.no_figures:
         _, rows = montecarlo.read_rows(db, runs=mc.runs, max_rows=FIGURE_ROWS)
-        title = mc.name if len(rows) >= s["runs"] else f"{mc.name} (every {-(-s['runs'] // len(rows))}th run)"
+        title = name if len(rows) >= s["runs"] else f"{name} (every {-(-s['runs'] // len(rows))}th run)"
         files += montecarlo.write_figures(rows, out, title=title, log_keys=mc.log_keys)
     p = out / "summary.json"
     p.write_text(montecarlo.summary_json(s))
@@ -99,7 +102,8 @@ def add_parser(sub) -> None:
     m.add_argument("--runs", type=int, help="number of runs (default: the study's)")
     m.add_argument("--seed", type=int, help="study seed (default: the study's)")
     m.add_argument("--db", metavar="PATH", help="SQLite database (default: OUT/montecarlo.db); an existing one is resumed")
-    m.add_argument("--out", metavar="DIR", help="output folder (default: runs/NAME)")
+    add_out(m, "runs/NAME: the study's NAME for a study, EXPERIMENT-STUDY with --study, EXPERIMENT-montecarlo "
+               "for an experiment's own [montecarlo] table")
     m.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a key of the base experiment, e.g. "
                    "--set controller.gamma=500 (repeatable)")
     m.add_argument("--chunk", type=int, help="runs per committed chunk, one task each on a cluster (default: 16 per core)")

@@ -13,17 +13,26 @@ import numpy as np
 
 from ..config.paths import folder
 from ..errors import ConfigError
-from ..metrics import KEYS
+from ..metrics import KEYS, units
 from ..plotting.parallel import FigureProcesses
-from .common import add_set, experiment_of
+from .common import add_out, add_set, experiment_of, name_of, output_folder, source_of
 
-__all__ = ["write_outputs", "write_csv", "print_metrics", "add_parser"]
+__all__ = ["write_outputs", "write_csv", "print_metrics", "metric_units", "add_parser"]
 
 
 def _json_value(v):
     if isinstance(v, float) and not math.isfinite(v):
         return None
     return v
+
+
+def metric_units(result) -> dict[str, str]:
+    """The unit of each metric of ``result`` (`adaptfuzz.metrics.units`), from its plant's units of
+    the tracked states and of the input ("" where the plant does not know them)."""
+    b = result.experiment.built.plant if result.experiment is not None else None
+    if b is None:
+        return units()
+    return units([b.state_units[i] for i in b.tracked], b.input_unit)
 
 
 #: Above this many values the trajectory is written as trajectory.npz (numpy's savez, about 8 bytes
@@ -53,6 +62,7 @@ def write_outputs(result, out: Path, figures: bool = True, trajectory: str = "au
         "reason": result.reason,
         "metrics": {k: _json_value(v) for k, v in result.metrics.items()},
         "design": {k: np.asarray(v).tolist() for k, v in result.meta.items() if k in ("gains", "P", "Q", "e1_weights")},
+        "units": metric_units(result),
     }
     p = out / "metrics.json"
     p.write_text(json.dumps(info, indent=2) + "\n")
@@ -98,10 +108,11 @@ def print_metrics(result) -> None:
     status = result.status if result.ok else f"{result.status} at t = {result.diverged_at:.4f} s ({result.reason})"
     why = f" ({'; '.join(result.verdict_reasons)})" if result.verdict_reasons and result.ok else ""
     print(f"{name}: {status}, verdict {result.verdict}{why}")
+    unit = metric_units(result)
     for k in KEYS:
         v = result.metrics.get(k)
         if v is not None:
-            print(f"  {k:<20} {v:.6g}")
+            print(f"  {k:<20} {v:.6g} {unit.get(k, '') if unit.get(k) != '1' else ''}".rstrip())
 
 
 def cmd_run(args) -> int:
@@ -120,7 +131,7 @@ def cmd_run(args) -> int:
         t0 = time.perf_counter()
         result = simulate(exp)
         t_sim = time.perf_counter() - t0
-        out = Path(args.out) if args.out else Path("runs") / exp.name
+        out = output_folder(args, name_of(args.experiment), "run", source_of(args.experiment))
         files = write_outputs(result, out, figures=not args.no_figures, trajectory=args.trajectory, drawing=drawing)
     print_metrics(result)
     if exp.config.get("compare"):
@@ -139,10 +150,14 @@ def cmd_run(args) -> int:
 
 def add_parser(sub) -> None:
     r = sub.add_parser("run", help="run an experiment and write figures and metrics",
-                       description="Run a packaged experiment (e.g. paper) or a TOML file; write fig6.png, membership.png, "
-                                   "friction.png, theta.png, metrics.json and trajectory.csv.")
+                       description="Run a packaged experiment (e.g. paper) or a TOML file and write into OUT: "
+                                   "metrics.json (metrics, verdict, design, units), trajectory.csv (or .npz), fig6.png, "
+                                   "membership.png (grid fuzzy systems), friction.png (plants with friction), theta.png "
+                                   "(adaptive controllers), lyapunov.png (V(t) and its rises), frames.png (a cart-pole) "
+                                   "estimates.png and excitation.png where the controller logs them, and compare.json and theta_norms.png for an "
+                                   "experiment with a [compare] table.")
     r.add_argument("experiment", nargs="?", default="paper", help="packaged name or TOML path (default: paper)")
-    r.add_argument("--out", help="output folder (default: runs/NAME)")
+    add_out(r, "runs/NAME")
     add_set(r)
     r.add_argument("--no-figures", action="store_true", help="write metrics and trajectory only")
     r.add_argument("--trajectory", choices=["auto", "csv", "npz", "none"], default="auto",

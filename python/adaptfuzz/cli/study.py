@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 from ..config.budgets import check_runs
-from ..config.paths import folder
 from ..errors import ConfigError
-from .common import add_set, experiment_of
+from .common import add_out, add_set, experiment_of, name_of, output_folder, source_of
 
 __all__ = ["add_parser"]
 
@@ -27,7 +24,7 @@ def cmd_gamma(args) -> int:
     check_runs(args.points, "--points")
     exp = experiment_of(args)
     gammas = np.geomspace(args.min, args.max, args.points)
-    out = folder(Path(args.out), "--out")
+    out = output_folder(args, f"{name_of(args.experiment)}-gamma", "study gamma", source_of(args.experiment))
     study = gamma.gamma_sweep(exp, gammas, theta0=args.theta0, progress=not args.quiet, csv_path=out / "gamma_sweep.csv")
     files = gamma.write_gamma_study(study, out)
     print(f"smallest gamma that holds the pendulum (theta0 = {args.theta0}): {study['gamma_min']}")
@@ -38,16 +35,16 @@ def cmd_gamma(args) -> int:
 
 def add_parser(sub) -> None:
     s = sub.add_parser("study", help="parameter studies", description="Parameter studies.")
-    ssub = s.add_subparsers(dest="study_command", required=True, metavar="STUDY")
+    ssub = s.add_subparsers(dest="study_command", required=True, metavar="STUDY", help="the study to run")
     g = ssub.add_parser("gamma", help="steady error against the adaptation gain; the smallest gamma that holds",
                         description="Sweep gamma on a log grid, record status and steady RMS error, find the smallest gamma "
                                     "that holds the pendulum, and plot RMS error against gamma.")
-    g.add_argument("experiment", nargs="?", default="paper")
-    g.add_argument("--min", type=float, default=1.0)
-    g.add_argument("--max", type=float, default=1e5)
-    g.add_argument("--points", type=int, default=41)
+    g.add_argument("experiment", nargs="?", default="paper", help="packaged name or TOML path (default: paper)")
+    g.add_argument("--min", type=float, default=1.0, help="smallest gamma of the grid (default 1)")
+    g.add_argument("--max", type=float, default=1e5, help="largest gamma of the grid (default 1e5)")
+    g.add_argument("--points", type=int, default=41, help="gammas on the log grid from --min to --max (default 41)")
     g.add_argument("--theta0", default="zeros", choices=["zeros", "random", "config"], help="Theta-hat(0) (default zeros)")
     add_set(g)
-    g.add_argument("--out", default="runs/gamma-study")
-    g.add_argument("--quiet", action="store_true")
+    add_out(g, "runs/NAME-gamma")
+    g.add_argument("--quiet", action="store_true", help="no progress bar")
     g.set_defaults(func=cmd_gamma)

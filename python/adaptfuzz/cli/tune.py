@@ -4,7 +4,8 @@ tuned experiment, a summary, a before/after table and figures."""
 from __future__ import annotations
 
 import math
-from pathlib import Path
+
+from .common import add_out
 
 __all__ = ["add_parser"]
 
@@ -20,12 +21,15 @@ def cmd_tune(args) -> int:
     if args.budget is not None and args.budget < 1:
         raise ConfigError("--budget", f"must be >= 1 (simulations), got {args.budget}")
     tn = tune.load(args.experiment, args.study, budget=args.budget, seed=args.seed)
-    out = Path(args.out) if args.out else Path("runs") / tn.name
+    from .common import output_folder, study_output
+
+    name, source = study_output(args, "tune")
+    out = output_folder(args, name, "tune", source)
     bar = None
     if not args.quiet:
         from tqdm import tqdm
 
-        bar = tqdm(total=tn.budget, desc=tn.name, unit="sim")
+        bar = tqdm(total=tn.budget, desc=name, unit="sim")
 
     def progress(info):
         bar.n = min(info["evaluations"], tn.budget)
@@ -44,7 +48,7 @@ def cmd_tune(args) -> int:
     files = tune.write_outputs(res, out)
     s = res.summary()
     b, st = s["tuned"], s["start"]
-    print(f"{tn.name}: {res.evaluations} simulations, {res.generations} generations, {s['restarts']} restarts")
+    print(f"{name}: {res.evaluations} simulations, {res.generations} generations, {s['restarts']} restarts")
     print(f"  objective ({s['objective']}) on the {tn.n_training} training scenarios: start "
           f"{_fmt(st['training']['objective'])}, tuned {_fmt(b['training']['objective'])}"
           + (f", reference {_fmt(s['reference']['training']['objective'])}" if "reference" in s else ""))
@@ -67,7 +71,8 @@ def add_parser(sub) -> None:
     t.add_argument("--study", metavar="FILE.toml", help="the [tune] table from this file (or packaged study) instead")
     t.add_argument("--budget", type=int, help="simulations to spend (candidates x training scenarios; default: the study's)")
     t.add_argument("--seed", type=int, help="CMA-ES seed (default: the study's)")
-    t.add_argument("--out", metavar="DIR", help="output folder (default: runs/NAME); an existing tune.db there is resumed")
+    add_out(t, "runs/NAME: the study's NAME for a study, EXPERIMENT-STUDY with --study, EXPERIMENT-tune for an "
+               "experiment's own [tune] table; an existing tune.db there is resumed")
     t.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="simulate each generation's scenarios on the workers of "
                    "this Dask scheduler (extra adaptfuzz[dask]); only this process writes the database")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
