@@ -45,7 +45,8 @@ def test_overlays_show_the_saturation_and_units(figures, tmp_path):
     _, results = compare("paper", ["adaptive-fuzzy", "pid"], ["saturation"])
     write_figures(results, tmp_path)
     ax = figures[0].axes
-    assert ax[0].get_ylabel() == "tracking error e₁ [rad]" and ax[1].get_ylabel() == "applied input u [N]"
+    assert ax[0].get_ylabel() == "tracking error |e₁| (log scale) [rad]" and ax[1].get_ylabel() == "applied input u [N]"
+    assert ax[0].get_yscale() == "log"   # steady errors 4x apart stay apart under the transient
     texts = [t.get_text() for t in ax[1].texts]
     assert "actuator saturation ±10 N" in texts
     assert any("clipped at the limit" in t.get_text() for t in ax[1].get_legend().get_texts())

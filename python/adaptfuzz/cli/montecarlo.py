@@ -83,7 +83,11 @@ def cmd_montecarlo(args) -> int:
     if not args.no_figures:
         _, rows = montecarlo.read_rows(db, runs=mc.runs, max_rows=FIGURE_ROWS)
         title = name if len(rows) >= s["runs"] else f"{name} (every {-(-s['runs'] // len(rows))}th run)"
-        files += montecarlo.write_figures(rows, out, title=title, log_keys=mc.log_keys)
+        from ..metrics import units
+
+        plant = mc.base.built.plant
+        files += montecarlo.write_figures(rows, out, title=title, log_keys=mc.log_keys,
+                                          units=units([plant.state_units[i] for i in plant.tracked], plant.input_unit))
     p = out / "summary.json"
     p.write_text(montecarlo.summary_json(s))
     files.append(p)

@@ -14,7 +14,14 @@ from matplotlib.layout_engine import PlaceHolderLayoutEngine
 from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator, NullLocator
 
 __all__ = ["DPI", "PNG_COMPRESS_LEVEL", "figure", "subplots", "save", "thin", "plot", "sub", "sup", "HAT", "log_axis",
-           "margins", "tight_layout"]
+           "margins", "tight_layout", "label", "DIMENSIONLESS", "NO_UNIT"]
+
+#: What an axis label says of a quantity without a unit (a membership degree, a fraction, a count).
+DIMENSIONLESS = "(dimensionless)"
+
+#: What an axis label says where the unit is not known: a plant that states none (its state units
+#: are ""), a fuzzy system read from a file (files carry no units), fitted data.
+NO_UNIT = "(unit not given)"
 
 _SUB = str.maketrans("0123456789+-=()", "₀₁₂₃₄₅₆₇₈₉₊₋₌₍₎")
 _SUP = str.maketrans("0123456789+-=()", "⁰¹²³⁴⁵⁶⁷⁸⁹⁺⁻⁼⁽⁾")
@@ -35,6 +42,31 @@ PNG_COMPRESS_LEVEL = 3
 #: Thinning buckets per pixel of the figure's width: two, so that a bucket is at most half a pixel
 #: column of any axes in the figure.
 BUCKETS_PER_PIXEL = 2
+
+
+def label(name: str, unit: str | None) -> str:
+    """An axis label: ``name [unit]``, or ``name (unit not given)`` when the unit is empty or None.
+
+    Parameters
+    ----------
+    name : str
+        The quantity ("angle", "|e₁|").
+    unit : str or None
+        Its unit ("rad"); "1" for a dimensionless quantity.
+
+    Returns
+    -------
+    str
+        The label.
+
+    Examples
+    --------
+    >>> label("angle", "rad"), label("x1", ""), label("degree", "1")
+    ('angle [rad]', 'x1 (unit not given)', 'degree (dimensionless)')
+    """
+    if unit == "1":
+        return f"{name} {DIMENSIONLESS}"
+    return f"{name} [{unit}]" if unit else f"{name} {NO_UNIT}"
 
 
 def figure(figsize=None, dpi: int = DPI) -> Figure:

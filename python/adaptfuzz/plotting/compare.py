@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._figure import plot, save, subplots, tight_layout
+from ._figure import label, log_axis, plot, save, subplots, tight_layout
 
 
 def overlay(runs: dict, path, title: str = ""):
-    """e1 and u of several runs on shared axes, with units (the controller comparison).
+    """|e1| and u of several runs on shared axes, with units (the controller comparison).
+
+    |e1| is drawn on a log axis: the initial transient is orders of magnitude above the steady
+    error, and a linear axis scaled by it draws steady errors 4x apart alike.
 
     When the actuator saturates, its limits are drawn and the legend says how much of each run
     was clipped.
@@ -36,7 +39,9 @@ def overlay(runs: dict, path, title: str = ""):
     for i, (name, r) in enumerate(runs.items()):
         lab = name if r.ok else f"{name} (diverged at {r.diverged_at:.2f} s)"
         lab += "" if r.passed else " [fail]"
-        plot(ax[0], r.t, r.e[:, 0], lw=1.0, label=lab, color=f"C{i}")
+        ae = np.abs(r.e[:, 0])
+        pos = ae > 0
+        plot(ax[0], r.t[pos], ae[pos], lw=1.0, label=lab, color=f"C{i}")
         clipped = float(np.mean(np.abs(r.u) >= sat * (1 - 1e-12))) if np.isfinite(sat) and r.u.size else 0.0
         share = f"{100 * clipped:.0f} %" if clipped >= 0.01 else "< 1 %"
         ulab = name + (f" (clipped at the limit {share} of the time)" if clipped > 0 else "")
@@ -56,14 +61,16 @@ def overlay(runs: dict, path, title: str = ""):
     if cut:
         ax[1].text(0.99, 0.03, f"axis cut at the 0.5/99.5 % quantiles; peaks in max_abs_u of metrics.md",
                    transform=ax[1].transAxes, fontsize=7, ha="right", va="bottom", color="0.3")
-    ax[0].set_ylabel(f"tracking error e₁ [{e_unit}]")
-    ax[1].set_ylabel(f"applied input u [{u_unit}]")
+    log_axis(ax[0])
+    ax[0].set_ylabel(label("tracking error |e₁| (log scale)", e_unit))
+    ax[1].set_ylabel(label("applied input u", u_unit))
     ax[1].set_xlabel("time [s]")
     for a in ax:
         a.grid(alpha=0.3)
-    ax[0].legend(fontsize=8, loc="upper right")
+    # the legends beside the axes: the runs' curves fill them
+    ax[0].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     if any("clipped" in line.get_label() for line in ax[1].lines):   # the top legend names the runs otherwise
-        ax[1].legend(fontsize=7, loc="upper right")
+        ax[1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     ax[0].set_title(title)
     tight_layout(fig)
     return save(fig, path)

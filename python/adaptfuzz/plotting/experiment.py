@@ -8,7 +8,7 @@ from typing import Callable
 
 import numpy as np
 
-from ._figure import HAT, figure, log_axis, margins, plot, save, sub, subplots, tight_layout
+from ._figure import DIMENSIONLESS, HAT, figure, label, log_axis, margins, plot, save, sub, subplots, tight_layout
 
 SET_LABELS_5 = ("NL", "NS", "Z", "PS", "PL")
 
@@ -54,9 +54,9 @@ def fig6(result, path):
         note = " (wrapped to the reference ± π)" if j in wrap else ""
         plot(a, t, y, label=f"{names[j]} x{sub(j + 1)}{note}", lw=1.4)
         plot(a, t, result.x_ref[:, j], "--", label=f"reference x{sub(j + 1)}*", lw=1.2)
-        a.set_ylabel(f"{names[j]} [{units[j]}]")
-        a.set_title(f"({'ab'[j]}) {names[j]}")
-        a.legend(loc="upper right", fontsize=8)
+        a.set_ylabel(label(names[j], units[j]))
+        a.set_title(f"({'ab'[j]}) {names[j]}", pad=22)
+        a.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), fontsize=8, ncol=2, frameon=False)
         a.grid(alpha=0.3)
         a.set_xlabel("time [s]")
     steady = exp.built.steady_from if exp is not None else None
@@ -69,28 +69,29 @@ def fig6(result, path):
         pos = ae > 0
         log_axis(a)
         plot(a, t[pos], ae[pos], lw=1.0, color=f"C{j}")
-        a.set_ylabel(f"|e{sub(j + 1)}| [{units[j]}]")
+        a.set_ylabel(label(f"|e{sub(j + 1)}|", units[j]))
         if steady is not None and len(t) and steady < t[-1]:
             a.axvspan(steady, t[-1], color="0.9", zorder=0, label="steady window" if j == 0 else None)
         if j == 0 and "max_abs_e1_steady" in bounds:
             a.axhline(bounds["max_abs_e1_steady"], color="C3", lw=0.9, ls=":", label="bound max_abs_e1_steady")
         a.grid(alpha=0.3)
-        if j == 0:
-            a.set_title("(c) tracking errors (log scale)")
+        if j == 0:   # the title names the window and the bound: a legend would sit on the error curve
+            marks = [m for m, drawn in (("shaded: steady window", steady is not None and len(t) and steady < t[-1]),
+                                        ("dotted: bound max_abs_e1_steady", "max_abs_e1_steady" in bounds)) if drawn]
+            a.set_title("(c) tracking errors (log scale)" + (f"\n{'; '.join(marks)}" if marks else ""),
+                        fontsize=10 if not marks else 9)
             a.tick_params(labelbottom=False)
-            if a.get_legend_handles_labels()[0]:
-                a.legend(loc="upper right", fontsize=7)
     ax_e[-1].set_xlabel("time [s]")
     plot(ax_u, t, result.u, lw=1.0, color="C3")
     unit = b.input_unit if b else ""
     ax_u.set_title("(d) control input u")
-    ax_u.set_ylabel(f"u [{unit}]")
+    ax_u.set_ylabel(label("u", unit))
     ax_u.set_xlabel("time [s]")
     ax_u.grid(alpha=0.3)
     status = "" if result.ok else f"  (diverged at t = {result.diverged_at:.3f} s)"
     m = result.metrics
-    fig.suptitle(f"{exp.name if exp else ''}: steady RMS |e1| = {m['rms_e1_steady']:.2e} {units[0]}, "
-                 f"max |u| = {m['max_abs_u']:.1f} {unit}, verdict {result.verdict}{status}", fontsize=11)
+    fig.suptitle(f"{exp.name if exp else ''}: steady RMS |e1| = {m['rms_e1_steady']:.2e}{' ' + units[0] if units[0] else ''}, "
+                 f"max |u| = {m['max_abs_u']:.1f}{' ' + unit if unit else ''}, verdict {result.verdict}{status}", fontsize=11)
     tight_layout(fig)
     return save(fig, path)
 
@@ -126,11 +127,13 @@ def membership(fls, path, names=("e1", "e2"), units=("rad", "rad/s")):
             ax[0, i].plot(x, p.membership(j, x), label=labels[j])
         name = names[i] if i < len(names) else f"e{i + 1}"
         unit = units[i] if i < len(units) else ""
-        ax[0, i].set_xlabel(f"{name} [{unit}]")
-        ax[0, i].set_ylabel("membership")
-        ax[0, i].set_ylim(-0.05, 1.1)
+        ax[0, i].set_xlabel(label(name, unit))
+        ax[0, i].set_ylabel(f"membership {DIMENSIONLESS}")
+        # the legend in a band above the sets' plateau (membership <= 1), so that no shoulder is hidden
+        ax[0, i].set_ylim(-0.05, 1.42)
+        ax[0, i].set_yticks([0.0, 0.25, 0.5, 0.75, 1.0])
         ax[0, i].set_title(f"input sets of {name}")
-        ax[0, i].legend(fontsize=8, ncol=len(p), loc="upper center")
+        ax[0, i].legend(fontsize=8, ncol=len(p), loc="upper center", borderaxespad=0.3, columnspacing=1.2)
         ax[0, i].grid(alpha=0.3)
     # the y axis is membership (0 to 1) whatever the sets: the margins tight_layout finds, fixed
     margins(fig, left=0.67, right=0.15, bottom=0.58, top=0.36, wgap=0.67)
@@ -167,10 +170,12 @@ def friction(model, path, vmax: float = 1.0, v_unit: str = "rad/s", f_unit: str 
     ax.plot([0], [0], "o", color="C0", mfc="white", label="F(0) = 0 (sign(0) = 0)")
     ax.axhline(0, color="k", lw=0.5)
     ax.axvline(0, color="k", lw=0.5)
-    ax.set_xlabel(f"velocity [{v_unit}]")
-    ax.set_ylabel(f"friction [{f_unit}]")
-    ax.set_title(f"{title}: Fc={model.fc:g}, Fv={model.fv:g}, Fs={model.fs:g}, vs={model.vs:g}")
-    ax.legend(fontsize=8)
+    ax.set_xlabel(label("velocity", v_unit))
+    ax.set_ylabel(label("friction", f_unit))
+    per_v = f"{f_unit} s/{v_unit[:-2]}" if v_unit.endswith("/s") else f"{f_unit}/({v_unit})"
+    ax.set_title(f"{title}\nFc = {model.fc:g} {f_unit}, Fv = {model.fv:g} {per_v}, Fs = {model.fs:g} {f_unit}, "
+                 f"vs = {model.vs:g} {v_unit}", fontsize=9)
+    ax.legend(fontsize=8, loc="lower right")
     ax.grid(alpha=0.3)
     tight_layout(fig)
     return save(fig, path)
@@ -192,10 +197,12 @@ def theta(result, path):
         ``path``.
     """
     th = result.theta
+    exp = result.experiment
+    unit = exp.built.plant.input_unit if exp is not None else ""   # a consequent is a command, in u's unit
     fig, ax = subplots(1, 2, figsize=(12, 4), gridspec_kw={"width_ratios": [2, 1]})
     plot(ax[0], result.theta_t, th, lw=0.8)
     ax[0].set_xlabel("time [s]")
-    ax[0].set_ylabel(f"θ{HAT}ₗ [N]")
+    ax[0].set_ylabel(label(f"θ{HAT}ₗ", unit))
     ax[0].set_title(f"consequents θ{HAT}ₗ ({th.shape[1]} rules)")
     ax[0].grid(alpha=0.3)
     fls = result.meta.get("fls")
@@ -210,11 +217,12 @@ def theta(result, path):
             ax[1].set_xticks(range(5), SET_LABELS_5)
         if n2 == 5:
             ax[1].set_yticks(range(5), SET_LABELS_5)
-        ax[1].set_title(f"final θ{HAT} per rule [N]")
-        fig.colorbar(im, ax=ax[1])
+        ax[1].set_title(f"final θ{HAT} per rule")
+        fig.colorbar(im, ax=ax[1], label=label(f"final θ{HAT}ₗ", unit))
     else:
         ax[1].plot(result.theta_final, "o")
-        ax[1].set_xlabel("rule")
+        ax[1].set_xlabel(f"rule l {DIMENSIONLESS}")
+        ax[1].set_ylabel(label(f"final θ{HAT}ₗ", unit))
         ax[1].set_title(f"final θ{HAT}")
     tight_layout(fig)
     return save(fig, path)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._figure import save, subplots, tight_layout
+from ._figure import DIMENSIONLESS, label, save, subplots, tight_layout
 
 __all__ = ["fit_report"]
 
@@ -53,8 +53,8 @@ def fit_report(before, after, X, y, path: str | Path, *, held=None, title: str =
             eh = np.sqrt(np.mean((ph - yh) ** 2))
             ax.scatter(yh, ph, s=12, color="C3", marker="x", alpha=0.7, label=f"held out: RMS {eh:.3g}")
         ax.plot([lo, hi], [lo, hi], color="k", lw=0.8)
-        ax.set_xlabel("data output")
-        ax.set_ylabel(f"{name} system output")
+        ax.set_xlabel(label("data output", ""))
+        ax.set_ylabel(label(f"{name} system output", ""))
         ax.set_title(f"{name}: fit against data", fontsize=9)
         ax.legend(fontsize=7, loc="upper left")
         ax.grid(alpha=0.3)
@@ -73,8 +73,8 @@ def fit_report(before, after, X, y, path: str | Path, *, held=None, title: str =
         for k, t in enumerate(va.terms):
             ax.plot(xs, after.membership(va.name, t, xs), color=f"C{k % 10}", lw=1.6, label=t)
         ax.plot(X[:, i], np.full(len(X), -0.04), "|", color="0.5", ms=4)
-        ax.set_xlabel(va.name)
-        ax.set_ylabel("membership")
+        ax.set_xlabel(label(va.name, ""))
+        ax.set_ylabel(f"membership {DIMENSIONLESS}")
         ax.set_ylim(-0.08, 1.05)
         ax.set_title(f"{va.name}: sets before (dashed) and after (solid); ticks: data", fontsize=9)
         ax.grid(alpha=0.3)

@@ -10,6 +10,7 @@ from matplotlib.figure import Figure
 
 from ..config.budgets import check_grid
 from ..errors import ConfigError, ParameterError
+from ._figure import DIMENSIONLESS, NO_UNIT, label
 
 __all__ = ["variable_sets", "surface", "rule_viewer", "coverage", "plot_system"]
 
@@ -69,8 +70,8 @@ def variable_sets(system, name: str, path: str | Path | None = None, points: int
             ax.plot(x, system.membership(name, tname, x), label=tname)
     ax.set_xlim(lo, hi)
     ax.set_ylim(-0.02, 1.05)
-    ax.set_xlabel(name)
-    ax.set_ylabel("membership")
+    ax.set_xlabel(label(name, ""))
+    ax.set_ylabel(f"membership {DIMENSIONLESS}")
     ax.set_title(f"{system.name}: {name}" + (f"  [crisp: {', '.join(crisp)}]" if crisp else ""))
     drawn = len(ax.get_legend_handles_labels()[0])
     if drawn:
@@ -135,9 +136,9 @@ def surface(system, path: str | Path | None = None, inputs=(0, 1), output: int =
     fig = Figure(figsize=(6.0, 4.8), constrained_layout=True)
     ax = fig.add_subplot(projection="3d")
     ax.plot_surface(A, B, np.ma.masked_invalid(Z), cmap="viridis", linewidth=0, antialiased=True)
-    ax.set_xlabel(ins[i].name)
-    ax.set_ylabel(ins[j].name)
-    ax.set_zlabel(system.outputs[output].name)
+    ax.set_xlabel(label(ins[i].name, ""))
+    ax.set_ylabel(label(ins[j].name, ""))
+    ax.set_zlabel(label(system.outputs[output].name, ""))
     ax.set_title(f"{system.name}: {system.outputs[output].name}")
     if path is not None:
         fig.savefig(path, dpi=120)
@@ -248,7 +249,7 @@ def rule_viewer(system, x, path: str | Path | None = None, points: int = 201, ma
             ax.set_ylim(0, 1.05)
         if np.isfinite(y):
             ax.axvline(y, color="tab:red", lw=1.5)
-        ax.set_xlabel(f"{v.name} = {y:.4g}" + (" (no rule fired)" if d["fell_back"][0, o] else ""), fontsize="small")
+        ax.set_xlabel(f"{v.name} = {y:.4g} {NO_UNIT}" + (" (no rule fired)" if d["fell_back"][0, o] else ""), fontsize="small")
     for c, v in enumerate(variables):
         axes[0, c].set_title(v.name, fontsize="small")
         lo, hi = v.range
@@ -320,8 +321,8 @@ def coverage(system, path: str | Path | None = None, inputs=(0, 1), output: int 
             ax.plot(a[gap], np.zeros(gap.sum()), "|", color="tab:red", ms=12, mew=2, transform=ax.get_xaxis_transform(),
                     clip_on=False, label="no rule fired")
             ax.legend(fontsize="small", loc="best")
-        ax.set_xlabel(ins[0].name)
-        ax.set_ylabel(name)
+        ax.set_xlabel(label(ins[0].name, ""))
+        ax.set_ylabel(label(name, ""))
         ax.set_xlim(*ins[0].range)
         share = gap.mean()
     else:
@@ -336,12 +337,12 @@ def coverage(system, path: str | Path | None = None, inputs=(0, 1), output: int 
         Z = d["y"][:, output].reshape(A.shape)
         gap = d["fell_back"][:, output].reshape(A.shape)
         mesh = ax.pcolormesh(A, B, np.ma.masked_where(gap | ~np.isfinite(Z), Z), cmap="viridis", shading="nearest")
-        fig.colorbar(mesh, ax=ax, label=name)
+        fig.colorbar(mesh, ax=ax, label=label(name, ""))
         if gap.any():
             ax.contourf(A, B, gap.astype(float), levels=[0.5, 1.5], colors="none", hatches=["xxx"])
             ax.contour(A, B, gap.astype(float), levels=[0.5], colors="tab:red", linewidths=1.2)
-        ax.set_xlabel(ins[i].name)
-        ax.set_ylabel(ins[j].name)
+        ax.set_xlabel(label(ins[i].name, ""))
+        ax.set_ylabel(label(ins[j].name, ""))
         share = gap.mean()
     ax.set_title(f"{system.name or 'system'}: {name}; no rule fired on {100 * share:.1f} % of the samples (hatched)")
     if path is not None:

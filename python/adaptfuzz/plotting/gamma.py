@@ -37,10 +37,10 @@ def gamma_sweep(study: dict, path) -> Path:
         ax.plot(g[~ok], np.full((~ok).sum(), ymax * 2), "x", color="C3", label="falls (diverged)")
     if study["gamma_min"] is not None:
         ax.axvline(study["gamma_min"], color="k", ls="--", lw=0.8, label=f"smallest gamma that holds: {study['gamma_min']:.3g}")
-    ax.set_xlabel("adaptation gain γ (Γ = γI)")
+    ax.set_xlabel("adaptation gain γ (Γ = γI), in the SI unit of controller.gamma")
     ax.set_ylabel("steady RMS |e₁|, t ≥ 5 s [rad]")
     ax.set_title(f"{study['experiment']}: steady error against gamma, " + "θ\u0302(0) = " + study["theta0"])
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="best")
     tight_layout(fig)
     return save(fig, path)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._figure import save, subplots, tight_layout
+from ._figure import DIMENSIONLESS, label, save, subplots, tight_layout
 
 __all__ = ["write_figures"]
 
@@ -26,7 +26,7 @@ def _numeric(values: list) -> tuple[np.ndarray, list[str] | None]:
 
 
 def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carlo", metric: str = "rms_e1_steady",
-                  log_keys=(), skip_keys=(), quantiles=(0.05, 0.5, 0.95)) -> list[Path]:
+                  log_keys=(), skip_keys=(), quantiles=(0.05, 0.5, 0.95), units=None, key_units=None) -> list[Path]:
     """The figures of a Monte Carlo study.
 
     montecarlo-distributions.png (histogram and ECDF of steady RMS |e1| and max |u| over the runs
@@ -48,6 +48,12 @@ def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carl
         Varied keys with no scatter plot.
     quantiles : tuple of float, default (0.05, 0.5, 0.95)
         The quantiles marked on the distributions.
+    units : dict of str to str, optional
+        The unit of each metric (`adaptfuzz.metrics.units` of the base experiment); without it
+        the metric axes say that the unit is not given.
+    key_units : dict of str to str, optional
+        The unit of each varied key; a key without one is labelled ``[SI]``: its value is in the
+        experiment file's SI units.
 
     Returns
     -------
@@ -57,7 +63,10 @@ def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carl
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     ok = [r for r in rows if r["status"] == "ok"]
-    labels = {"rms_e1_steady": "steady RMS |e₁| [rad]", "max_abs_u": "max |u| [N]"}
+    units = units or {}
+    key_units = key_units or {}
+    labels = {"rms_e1_steady": label("steady RMS |e₁|", units.get("rms_e1_steady")),
+              "max_abs_u": label("max |u|", units.get("max_abs_u"))}
     fig, axes = subplots(2, 2, figsize=(9, 6))
     for j, k in enumerate(("rms_e1_steady", "max_abs_u")):
         v = np.sort(np.array([r[k] for r in ok], dtype=float))
@@ -68,10 +77,11 @@ def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carl
             ax_c.step(v, np.arange(1, v.size + 1) / v.size, where="post", color="C0")
             for q, ls in zip(quantiles, (":", "--", ":")):
                 ax_c.axvline(np.quantile(v, q), color="k", ls=ls, lw=0.8)
-        ax_h.set_title(f"{labels[k]}, {len(ok)} of {len(rows)} runs held", fontsize=9)
-        ax_h.set_ylabel("runs")
+        ax_h.set_title(f"{len(ok)} of {len(rows)} runs held", fontsize=9)
+        ax_h.set_ylabel("runs [count]")
+        ax_h.set_xlabel(labels[k])
         ax_c.set_xlabel(labels[k])
-        ax_c.set_ylabel("fraction of held runs")
+        ax_c.set_ylabel(f"fraction of held runs {DIMENSIONLESS}")
         ax_c.set_ylim(0, 1.02)
         for ax in (ax_h, ax_c):
             ax.grid(alpha=0.3)
@@ -104,13 +114,13 @@ def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carl
         if finite and min(finite) > 0:
             ax.set_yscale("log")
             _label_log(ax.yaxis, finite + [top] if len(ok) < len(rows) else finite)
-        ax.set_xlabel(key)
-        ax.set_ylabel(metric)
+        ax.set_xlabel(f"{key} [{key_units[key]}]" if key_units.get(key) else f"{key} [SI]")
+        ax.set_ylabel(label(metric, units.get(metric)))
         ax.grid(alpha=0.3)
     for ax in list(axes.flat)[len(keys):]:
         ax.axis("off")
     if keys:
-        axes.flat[0].legend(fontsize=7)
+        axes.flat[0].legend(fontsize=7, loc="best")
     fig.suptitle(f"{title}: {metric} against each varied key", fontsize=10)
     tight_layout(fig)
     p2 = out / "montecarlo-scatter.png"

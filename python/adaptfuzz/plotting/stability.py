@@ -10,11 +10,19 @@ from typing import Callable
 import numpy as np
 
 from ..analysis import excitation, theta_norm
-from ._figure import HAT, log_axis, plot, save, subplots, tight_layout
+from ._figure import HAT, label, log_axis, plot, save, subplots, tight_layout
 
 
 def lyapunov(result, path):
     """V(t) on a log scale, with its largest rise between samples, beside ||Theta-hat||(t).
+
+    The title says which V is drawn: the whole V of Theorem 1 where the true parameters are known,
+    else its error part (1/2 E^T P E for the adaptive fuzzy controller, eq. 17 without the
+    Theta-tilde part, which needs the unknown Theta*). It reports the largest rise between samples
+    and why V may rise: in the sampled-data mode the update at Ts adds O(Ts^2) terms, and the error
+    part alone need not decrease; in the continuous mode the whole V rises only by integration
+    error. V is in the unit of e1 squared (rad^2), P and Q taken in the SI units that make each
+    term of E^T P E such.
 
     Parameters
     ----------
@@ -35,18 +43,26 @@ def lyapunov(result, path):
     plot(ax[0], result.t[pos], v[pos], lw=1.2)
     rise = float(np.max(np.diff(v))) if v.size > 1 else 0.0
     full = result.theta_true is not None
-    label = "E^T P E + (|b|/|b_hat|) Θ̃^T Γ^-1 Θ̃" if full else "E part of V"
-    ax[0].set_title(f"V(t): {label}\nlargest rise between samples {rise:.2e} ({rise / v[0]:.1e} of V(0))" if v.size and v[0] > 0 else "V(t)", fontsize=9)
+    fuzzy = result.meta.get("fls") is not None and result.experiment is not None
+    exp = result.experiment
+    b = exp.built.plant if exp is not None else None
+    continuous = exp is not None and (exp.config.get("simulation") or {}).get("mode") == "continuous"
+    what = ("the whole V = EᵀPE + (|b|/|b̂|) Θ̃ᵀΓ⁻¹Θ̃ (Θ* known)" if full else
+            f"its error part {'½ ' if fuzzy else ''}EᵀPE (the Θ̃ part needs the unknown Θ*)")
+    why = ("continuous mode: V rises only by integration error" if continuous else
+           "sampled-data mode: the update at Ts adds O(Ts²) terms" + ("" if full else "; the error part alone may rise"))
+    ax[0].set_title(f"V(t), {what}\nlargest rise between samples {rise:.2e} ({rise / v[0]:.1e} of V(0))\n{why}"
+                    if v.size and v[0] > 0 else f"V(t), {what}", fontsize=9)
     ax[0].set_xlabel("time [s]")
-    ax[0].set_ylabel("V")
+    e1 = b.state_units[b.tracked[0]] if b is not None else ""
+    ax[0].set_ylabel(label("V", f"{e1}²" if e1 else ""))
     ax[0].grid(alpha=0.3)
     plot(ax[1], result.theta_t, theta_norm(result.theta), lw=1.2, color="C2")
     # grid consequents are forces (the input's unit); the Theorem 1 estimates have mixed units
-    fuzzy = result.meta.get("fls") is not None and result.experiment is not None
-    ax[1].set_title(f"norm of the {'consequents' if fuzzy else 'parameter estimates'} ||θ{HAT}||(t)")
+    ax[1].set_title(f"norm of the {'consequents' if fuzzy else 'parameter estimates'} ||θ{HAT}||(t)", fontsize=9)
     ax[1].set_xlabel("time [s]")
     unit = result.experiment.built.plant.input_unit if fuzzy else ""
-    ax[1].set_ylabel(f"||θ{HAT}|| [{unit}]" if unit else f"||θ{HAT}||")
+    ax[1].set_ylabel(label(f"||θ{HAT}||", unit) if fuzzy else f"||θ{HAT}|| (unit not given), of 1/b and a_i/b")
     ax[1].grid(alpha=0.3)
     tight_layout(fig)
     return save(fig, path)
@@ -76,7 +92,8 @@ def estimates(result, path):
     err = np.max(np.abs(result.theta_final - truth) / np.maximum(np.abs(truth), 1e-300))
     ax.set_title(f"estimates (solid) against the true parameters (dashed); final largest relative error {err:.1e}", fontsize=9)
     ax.set_xlabel("time [s]")
-    ax.legend(fontsize=8, ncol=2)
+    ax.set_ylabel(label("estimate and true value", ""))
+    ax.legend(fontsize=8, ncol=2, loc="best")
     ax.grid(alpha=0.3)
     tight_layout(fig)
     return save(fig, path)
@@ -113,7 +130,9 @@ def pe(result, path, window: float | None = None):
     ax.plot(t0, hi, label="α₁ = λ_max", lw=1.2)
     ax.set_title(f"persistent excitation (Remark 1): eigenvalues of ∫ Ψ Ψ^T dt over windows of {window:g} s", fontsize=9)
     ax.set_xlabel("window start t0 [s]")
-    ax.legend(fontsize=8)
+    ax.set_ylabel("eigenvalue [s] (Ψ dimensionless)" if result.meta.get("fls") is not None
+                  else "eigenvalue [s × Ψ's unit²]")
+    ax.legend(fontsize=8, loc="best")
     ax.grid(alpha=0.3)
     tight_layout(fig)
     return save(fig, path)
@@ -139,25 +158,29 @@ def theta_norms(runs, path, radius: float | None = None):
     fig, ax = subplots(1, 2, figsize=(13, 4.6), gridspec_kw={"width_ratios": [1.6, 1]})
     labels, values, colors = [], [], []
     log_axis(ax[0])
-    for i, (label, r) in enumerate(runs):
+    for i, (name, r) in enumerate(runs):
         n = theta_norm(r.theta)
         status = "" if r.ok else f" (lost at {r.diverged_at:.0f} s)"
-        (line,) = plot(ax[0], r.theta_t, np.maximum(n, 1e-12), lw=1.1, label=label + status)
+        (line,) = plot(ax[0], r.theta_t, np.maximum(n, 1e-12), lw=1.1, label=name + status)
         rms = r.metrics.get("rms_e1_steady", np.nan)
-        labels.append(label + ("" if r.ok else " (lost)"))
+        labels.append(name + ("" if r.ok else " (lost)"))
         values.append(rms if r.ok and np.isfinite(rms) else np.nan)
         colors.append(line.get_color())
+    first = runs[0][1].experiment if runs else None
+    unit = first.built.plant.input_unit if first is not None else ""
+    e1 = first.built.plant.state_units[first.built.plant.tracked[0]] if first is not None else ""
     ax[0].set_xlabel("time [s]")
-    ax[0].set_ylabel(f"||θ{HAT}||")
+    ax[0].set_ylabel(label(f"||θ{HAT}||", unit))
     ax[0].set_title(f"||θ{HAT}|| under measurement noise")
     ax[0].grid(alpha=0.3)
-    ax[0].legend(fontsize=7, loc="upper left")
+    # beside the curves, not on them: the norms of several runs fill the axes
+    ax[0].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     y = np.arange(len(labels))
     ax[1].barh(y, np.nan_to_num(values, nan=0.0), color=colors)
     ax[1].set_yticks(y, labels, fontsize=7)
     ax[1].invert_yaxis()
     ax[1].set_xscale("log")
-    ax[1].set_xlabel("steady RMS |e1| [rad] (no bar: lost)")
+    ax[1].set_xlabel(label("steady RMS |e1|", e1) + " (no bar: lost)")
     ax[1].grid(alpha=0.3, axis="x", which="both")
     tight_layout(fig)
     return save(fig, path)

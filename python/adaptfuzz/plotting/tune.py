@@ -7,13 +7,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ._figure import save, subplots, tight_layout
+from ._figure import DIMENSIONLESS, NO_UNIT, label, save, subplots, tight_layout
 
 __all__ = ["convergence_figure", "heldout_figure"]
 
 
 def convergence_figure(candidates: list[dict], path: str | Path, *, parameters, title: str = "tune",
-                       objective: str = "objective", reference: float | None = None) -> Path:
+                       objective: str = "objective", reference: float | None = None, unit: str | None = None) -> Path:
     """The convergence figure: top, every candidate's objective against the simulations spent
     (feasible dots, infeasible crosses), the best feasible so far, the start and the reference;
     bottom, the best-so-far candidate's parameters in the normalised box (0 = low bound, 1 = high).
@@ -32,6 +32,8 @@ def convergence_figure(candidates: list[dict], path: str | Path, *, parameters, 
         The objective's label.
     reference : float, optional
         The reference's objective (a horizontal line).
+    unit : str, optional
+        The objective's unit ("rad"); without it the axis says that it is not given.
 
     Returns
     -------
@@ -68,7 +70,7 @@ def convergence_figure(candidates: list[dict], path: str | Path, *, parameters, 
     vals = obj[finite]
     if vals.size and vals.min() > 0:
         ax.set_yscale("log")
-    ax.set_ylabel(f"{objective}\n(training scenarios)", fontsize=9)
+    ax.set_ylabel(f"{objective}\nover the training scenarios\n{'[' + unit + ']' if unit else NO_UNIT}", fontsize=9)
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7, loc="upper right")
     if best_x:
@@ -76,8 +78,8 @@ def convergence_figure(candidates: list[dict], path: str | Path, *, parameters, 
         for j, p in enumerate(parameters):
             bx.step(best_ev, bx_arr[:, j], where="post", lw=1.3, label=f"{p.key} ({p.scale})")
     bx.set_ylim(-0.03, 1.03)
-    bx.set_ylabel("best so far,\nnormalised [0, 1]", fontsize=9)
-    bx.set_xlabel("simulations (candidates x training scenarios)")
+    bx.set_ylabel(f"best so far, in the box\n{DIMENSIONLESS}: 0 low, 1 high", fontsize=9)
+    bx.set_xlabel("simulations (candidates x training scenarios) [count]")
     bx.grid(alpha=0.3)
     bx.legend(fontsize=7, loc="best")
     fig.suptitle(f"{title}: convergence", fontsize=10)
@@ -86,7 +88,7 @@ def convergence_figure(candidates: list[dict], path: str | Path, *, parameters, 
 
 
 def heldout_figure(rows: dict[str, list[dict]], path: str | Path, *, metric: str = "rms_e1_steady", success=None,
-                   title: str = "tune", labels: dict | None = None) -> Path:
+                   title: str = "tune", labels: dict | None = None, units: dict | None = None) -> Path:
     """The held-out figure: ECDFs of a metric and of max |u| over the scenarios that held, for each
     configuration, the 95 % quantile dotted, and the success rates.
 
@@ -104,6 +106,8 @@ def heldout_figure(rows: dict[str, list[dict]], path: str | Path, *, metric: str
         The figure's title.
     labels : dict, optional
         Configuration name -> legend label.
+    units : dict, optional
+        The unit of each metric (`adaptfuzz.metrics.units`); without it the axes say that it is not given.
 
     Returns
     -------
@@ -112,7 +116,8 @@ def heldout_figure(rows: dict[str, list[dict]], path: str | Path, *, metric: str
     labels = {"start": "start", "tuned": "tuned", "reference": "reference", **(labels or {})}
     colours = {"start": "C1", "tuned": "C0", "reference": "C2"}
     fig, axes = subplots(1, 3, figsize=(12, 3.8), gridspec_kw={"width_ratios": [3, 3, 1.6]})
-    for j, (key, xlabel) in enumerate(((metric, metric), ("max_abs_u", "max |u|"))):
+    units = units or {}
+    for j, (key, xlabel) in enumerate(((metric, label(metric, units.get(metric))), ("max_abs_u", label("max |u|", units.get("max_abs_u"))))):
         ax = axes[j]
         for name, rs in rows.items():
             v = np.sort(np.array([r[key] for r in rs if r["status"] == "ok"], dtype=float))
@@ -127,7 +132,7 @@ def heldout_figure(rows: dict[str, list[dict]], path: str | Path, *, metric: str
         if finite and max(finite) / min(finite) > 20:
             ax.set_xscale("log")
         ax.set_xlabel(xlabel)
-        ax.set_ylabel("fraction of held-out scenarios")
+        ax.set_ylabel(f"fraction of held-out scenarios {DIMENSIONLESS}")
         ax.set_ylim(0, 1.02)
         ax.grid(alpha=0.3, which="both")
     axes[0].legend(fontsize=8, loc="lower right")

@@ -1160,7 +1160,7 @@ def summarize_db(db: str | Path, *, runs: int | None = None, metric: str = "rms_
 
 
 def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carlo", metric: str = "rms_e1_steady",
-                  log_keys=()) -> list[Path]:
+                  log_keys=(), units=None, key_units=None) -> list[Path]:
     """The study's figures: distributions and scatter plots (`adaptfuzz.plotting.montecarlo.write_figures`).
 
     The seed keys get no scatter plot.
@@ -1177,6 +1177,8 @@ def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carl
         The metric of the scatter plots.
     log_keys : iterable of str, optional
         Keys drawn on a log axis (`MonteCarlo.log_keys`).
+    units, key_units : dict of str to str, optional
+        The units of the metrics and of the varied keys, for the axes.
 
     Returns
     -------
@@ -1186,7 +1188,7 @@ def write_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carl
     from ..plotting.montecarlo import write_figures as draw
 
     return draw(rows, out, title=title, metric=metric, log_keys=log_keys, skip_keys=tuple(SEED_KEYS.values()),
-                quantiles=QUANTILES)
+                quantiles=QUANTILES, units=units, key_units=key_units)
 
 
 def summary_json(summary: dict) -> str:

@@ -1429,15 +1429,19 @@ def write_outputs(res: TuneResult, out: str | Path) -> list[Path]:
     p = out / "summary.json"
     p.write_text(json.dumps(summary(res), indent=2) + "\n")
     files.append(p)
+    from ..metrics import units
+
+    plant = tn.start.built.plant
+    unit = units([plant.state_units[i] for i in plant.tracked], plant.input_unit)
     files.append(convergence_figure(res.candidates, out / "tune-convergence.png", parameters=tn.parameters,
-                                    title=tn.name, objective=summary(res)["objective"],
+                                    title=tn.name, objective=summary(res)["objective"], unit=unit.get(tn.objective[0].metric, ""),
                                     reference=res.reference["objective"] if res.reference and res.reference["feasible"] else None))
     if res.held_out:
         p = out / "tune-heldout.md"
         p.write_text(heldout_table(res))
         files.append(p)
         files.append(heldout_figure({k: v["rows"] for k, v in res.held_out.items()}, out / "tune-heldout.png",
-                                    metric=tn.objective[0].metric, success=lambda r: succeeded(tn, r), title=tn.name,
+                                    metric=tn.objective[0].metric, success=lambda r: succeeded(tn, r), title=tn.name, units=unit,
                                     labels={"reference": f"reference ({tn.reference.name})" if tn.reference else "reference"}))
     res.files = files
     return files
