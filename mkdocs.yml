@@ -15,6 +15,7 @@ extra_css:
 
 nav:
   - Home: index.md
+  - Examples: examples.md
   - The paper experiment: paper-experiment.md
   - Theory: theory.md
   - Fuzzy systems: fuzzy.md

@@ -20,7 +20,7 @@ C++ driver (benchmarks/fuzzylite/time_fll.cpp, compiled here against Debian's fu
 `apt-get install -y libfuzzylite-dev fuzzylite`) times engine->process() per row; adaptfuzz evaluates
 the same rows on one thread (RAYON_NUM_THREADS=1); pyfuzzylite its vectorised process() over them.
 The three run interleaved, round after round, and the medians are compared:
-    ADAPTFUZZ_CONFORMANCE=/work/shared/conformance python3 benchmarks/bench_fuzzy.py --fll \
+    ADAPTFUZZ_CONFORMANCE=../shared/conformance python3 benchmarks/bench_fuzzy.py --fll \
         --peers-python /tmp/fuzzpeers/bin/python
 """
 
@@ -351,7 +351,7 @@ def fll_section(args) -> str:
               "the rows (the same engine semantics); max abs diff: the largest difference from pyfuzzylite 8's outputs row by row.",
               "", "Reproduce (the docstring of benchmarks/bench_fuzzy.py says how to make the pyfuzzylite venv):", "",
               "```", "apt-get install -y libfuzzylite-dev fuzzylite",
-              "ADAPTFUZZ_CONFORMANCE=/work/shared/conformance python3 benchmarks/bench_fuzzy.py --fll --peers-python /tmp/fuzzpeers/bin/python",
+              "ADAPTFUZZ_CONFORMANCE=../shared/conformance python3 benchmarks/bench_fuzzy.py --fll --peers-python /tmp/fuzzpeers/bin/python",
               "```"]
     return "\n".join(lines) + "\n"
 
