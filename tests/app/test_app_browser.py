@@ -132,7 +132,7 @@ def check_matches(pg, gamma):
 def test_tune_gamma_in_the_browser(page, tmp_path):
     pg = page
     first = check_matches(pg, 3000.0)
-    assert "success" in pg.evaluate(f"{model('verdict')}.text")
+    assert "verdict pass" in pg.evaluate(f"{model('verdict')}.text")
     assert shown_metric(pg, "status") == "ok"
 
     # a change of gamma through the field: plots and metrics follow
@@ -261,3 +261,12 @@ def test_tune_gamma_in_the_browser(page, tmp_path):
     if keep:
         shutil.copy(shot, keep)
     assert pg.errors == []
+
+
+def test_the_page_fits_a_1600_px_window(page):
+    """At 1,600 px nothing of the page (panels, metric names) lies beyond the window's right edge."""
+    page.set_viewport_size({"width": 1600, "height": 1000})
+    page.wait_for_timeout(500)
+    width = page.evaluate("() => document.documentElement.scrollWidth")
+    assert width <= 1600, f"the page is {width} px wide at a 1600 px window"
+    assert not page.errors, page.errors

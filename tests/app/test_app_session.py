@@ -134,11 +134,16 @@ def test_trajectory_csv_holds_the_run():
     np.testing.assert_allclose(data[:, 7], run.result.u, rtol=1e-8, atol=1e-9)
 
 
-def test_verdict():
-    ok, text = verdict(simulate(short()))
-    assert ok and text == "success: the loop holds and |e1| settles within 0.01 rad"
+def test_verdict_is_the_command_lines():
+    r = simulate(short())
+    ok, text = verdict(r)
+    assert ok == (r.verdict == "pass") and text.startswith(f"verdict {r.verdict}")
+    strict = simulate(short().with_overrides({"metrics.max_abs_e1_steady": 1e-9}))
+    ok, text = verdict(strict)
+    assert strict.verdict == "fail" and not ok and text.startswith("verdict fail: the loop holds, but ")
+    assert strict.verdict_reasons[0] in text
     ok, text = verdict(simulate(short().with_overrides({"controller.gamma": 1e-3, "controller.theta0": "zeros"})))
-    assert not ok and text.startswith("diverged at t = ")
+    assert not ok and text.startswith("verdict fail: diverged at t = ")
 
 
 def test_baselines_run_on_the_experiments_plant_and_signals():

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import copy
 import io
-import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -248,10 +247,10 @@ def decimate(t: np.ndarray, y: np.ndarray, points: int = DRAWN_POINTS) -> tuple[
 
 
 def verdict(result: Result) -> tuple[bool, str]:
-    """Whether a run succeeded, and a sentence that says why.
+    """Whether a run passed, and a sentence that says why: the verdict the command line prints.
 
-    Success means that the loop holds (the run did not diverge) and that |e1| settles within the
-    experiment's settling band (its ``settling_time`` metric is finite).
+    A run passes when the loop holds (it did not diverge) and its metrics meet the experiment's
+    ``[metrics]`` bounds (`Result.verdict`, the same "verdict pass" as ``adaptfuzz run``).
 
     Parameters
     ----------
@@ -261,19 +260,18 @@ def verdict(result: Result) -> tuple[bool, str]:
     Returns
     -------
     ok : bool
-        True on success.
+        True when the verdict is pass.
     sentence : str
-        The verdict, with the divergence time in s and its reason, or the settling band in the
-        unit of the tracked state.
+        The verdict, with the divergence time in s and its reason, or the bounds met or missed.
     """
-    b = result.experiment.built
     if not result.ok:
-        return False, f"diverged at t = {result.diverged_at:.4g} s ({result.reason})"
-    ts = result.metrics.get("settling_time", math.inf)
-    unit = b.plant.state_units[b.plant.tracked[0]] if b.plant.state_units else ""
-    if math.isfinite(ts):
-        return True, f"success: the loop holds and |e1| settles within {b.settling_band:g} {unit}"
-    return False, f"holds, but |e1| does not stay within the settling band {b.settling_band:g} {unit}"
+        return False, f"verdict fail: diverged at t = {result.diverged_at:.4g} s ({result.reason})"
+    bounds = result.experiment.built.criteria
+    if result.verdict == "pass":
+        met = ", ".join(f"{k} <= {v:g}" for k, v in bounds.items())
+        return True, "verdict pass: the loop holds" + (f" and meets the [metrics] bounds ({met})" if met else
+                                                       " (no [metrics] bounds)")
+    return False, f"verdict fail: the loop holds, but {'; '.join(result.verdict_reasons)}"
 
 
 def experiment_toml(exp: Experiment, edits: list[str] | None = None) -> str:

@@ -36,7 +36,7 @@ __all__ = ["AppView"]
 SET_LABELS_5 = ("NL", "NS", "Z", "PS", "PL")
 #: The curves of a run drawn in the time plots, one per plot (the reference, "ref", is drawn with "x1").
 CURVES = ("x1", "e1", "e1_steady", "u", "V")
-WIDTH, HEIGHT = 420, 250
+WIDTH, HEIGHT = 380, 250   # three plots and the 390 px control tabs within 1,600 px
 CURRENT, PREVIOUS = "#1f5fbf", "#9a9a9a"
 BASELINE_COLORS = dict(zip(BASELINES, [Category10_10[i] for i in (1, 2, 3, 4, 6)]))
 
@@ -711,7 +711,7 @@ class AppView:
                                             name="metrics-table")
         # the columns keep these widths (the table does not fit them to its width: that rewrote its style
         # sheet on every redraw); a baseline's column holds a value of 4 significant digits
-        cols = [TableColumn(field="metric", title="metric", width=116), TableColumn(field="current", title="this run", width=66),
+        cols = [TableColumn(field="metric", title="metric", width=136), TableColumn(field="current", title="this run", width=66),
                 TableColumn(field="change", title="vs previous", width=66), TableColumn(field="previous", title="previous", width=66)]
         cols += [TableColumn(field=n, title={"feedback-linearization": "fb-lin.", "sliding-mode": "sliding"}.get(n, n), width=62)
                  for n in BASELINES]
@@ -734,7 +734,7 @@ class AppView:
         right = column(self.header, self.verdict, self.status, row(overlay, downloads),
                        row(self.fig_x, self.fig_e, self.fig_es),
                        row(self.fig_u, self.fig_v, column(self.fig_theta, self.fig_theta_bars, self.time)),
-                       row(column(self.metrics_note, self.metrics), self.fig_mf[0], self.fig_mf[1], self.fig_mf[2]),
+                       column(self.metrics_note, self.metrics), row(self.fig_mf[0], self.fig_mf[1], self.fig_mf[2]),
                        self.system_row)
         self.header.tags = [self.run_info]  # in the document (a bare source as a root stalls the page's loading)
         self.doc.add_root(row(self.tabs, right))
