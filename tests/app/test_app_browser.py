@@ -33,6 +33,9 @@ if not Path(CHROMIUM).exists():
                 allow_module_level=True)
 sync_api = pytest.importorskip("playwright.sync_api", reason="the browser test needs Playwright: pip install playwright")
 
+# slow: a server and a browser per test, tens of runs driven through the page
+pytestmark = pytest.mark.slow
+
 DOC = "Bokeh.documents[0]"
 
 

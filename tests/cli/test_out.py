@@ -108,3 +108,19 @@ def test_the_compare_table_fits_the_terminal_and_names_its_units(width):
     assert "[rad]" in lines[1] and len(lines) == 2 + len(rows) + 1
     if width >= 120:
         assert "[N]" in lines[1] and "[s]" in lines[1]
+
+
+def test_metrics_json_gives_every_metric_its_unit(workdir):
+    assert main(["run", "paper", "--no-figures", *FAST]) == 0
+    info = json.loads((workdir / "runs" / "paper" / "metrics.json").read_text())
+    assert set(info["units"]) == set(info["metrics"])
+    assert info["units"]["rms_e1_steady"] == "rad" and info["units"]["max_abs_u"] == "N"
+    assert info["units"]["settling_time"] == "s" and info["units"]["chatter_u"] == "1"
+
+
+def test_config_list_names_the_packaged_studies(capsys):
+    from adaptfuzz.studies.montecarlo import packaged_studies
+
+    assert main(["config", "list"]) == 0
+    out = capsys.readouterr().out
+    assert "paper" in out and packaged_studies() and all(name in out for name in packaged_studies())

@@ -23,7 +23,8 @@ from adaptfuzz.config.experiment import packaged_experiments
 # The mutations feed the design maths huge, NaN and infinite gains on purpose: scipy's Riccati and
 # Lyapunov solvers and numpy warn on the way (overflow, QZ failed) before the outcome checked here,
 # a clean run or a one-line AdaptfuzzError. Those warnings are the input's, not a defect's.
-pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning", "ignore::scipy.linalg.LinAlgWarning")
+# Slow as a whole: every packaged experiment mutated in hundreds of ways, two to three minutes here.
+pytestmark = [pytest.mark.filterwarnings("ignore::RuntimeWarning", "ignore::scipy.linalg.LinAlgWarning"), pytest.mark.slow]
 from adaptfuzz.errors import AdaptfuzzError
 
 PACKAGED = packaged_experiments()

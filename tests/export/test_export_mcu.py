@@ -26,6 +26,9 @@ import pytest
 import adaptfuzz
 from adaptfuzz.export.c import TNORMS, export_c
 
+# slow: sanitizer builds and QEMU runs of 20,000 steps each (`-m "not slow"` leaves them out; CI runs them)
+pytestmark = pytest.mark.slow
+
 HERE = Path(__file__).parent / "mcu"
 HOST_CC = shutil.which("gcc")
 ARM_CC = shutil.which("arm-none-eabi-gcc")

@@ -33,6 +33,9 @@ NUMBER = re.compile(r"^[\s\u2212+-]*[0-9.]")
 PLOTTING = Path(plotting.__file__).parent
 TIPPER = Path(__file__).resolve().parents[1] / "data" / "matlab" / "tipper.fis"
 
+# slow: makes every figure of the project once (runs, studies, a tuning, fuzzy systems), about a minute
+pytestmark = pytest.mark.slow
+
 
 def figure_functions() -> set[str]:
     """module.function of every function of adaptfuzz.plotting that saves a figure."""
