@@ -43,6 +43,7 @@ def local_rows(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_rows_are_the_same_on_a_process_pool_and_with_any_chunking(local_rows, tmp_path):
     statuses = {r[2 + len(VARY) + 1] for r in local_rows}
     assert {"ok", "diverged"} <= statuses or {"ok", "invalid"} <= statuses, statuses  # every path is exercised
@@ -56,6 +57,7 @@ def test_rows_are_the_same_on_a_process_pool_and_with_any_chunking(local_rows, t
     assert rows(tmp_path / "ones.db") == local_rows
 
 
+@pytest.mark.slow
 def test_rows_are_the_same_through_dask(local_rows, tmp_path):
     distributed = pytest.importorskip("dask.distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
@@ -64,6 +66,7 @@ def test_rows_are_the_same_through_dask(local_rows, tmp_path):
     assert rows(tmp_path / "dask.db") == local_rows
 
 
+@pytest.mark.slow
 def test_resume_on_an_executor_completes_a_local_share(local_rows, tmp_path):
     db = tmp_path / "mixed.db"
     montecarlo.run(study(), db, indices=range(0, 24, 3))
@@ -131,6 +134,7 @@ def test_chunk_defaults_and_errors():
         adaptfuzz.simulate_many(["paper"], chunk=0)
 
 
+@pytest.mark.slow
 def test_scheduler_without_a_reachable_scheduler_names_it():
     pytest.importorskip("dask.distributed")
     from adaptfuzz.studies.executors import dask_executor

@@ -140,6 +140,7 @@ def test_seed_flags_vary_the_noise_and_theta0_seeds(tmp_path):
 
 # ---------------------------------------------------------------- distributions
 
+@pytest.mark.slow
 def test_distributions_stay_within_their_bounds():
     vary = {
         "plant.mp": {"uniform": [0.05, 0.15]},
@@ -316,6 +317,7 @@ def test_study_in_the_experiment_file_and_in_a_study_file(tmp_path):
 
 # ---------------------------------------------------------------- CLI
 
+@pytest.mark.slow
 def test_cli_writes_the_database_summary_and_figures(tmp_path, capsys):
     out = tmp_path / "mc"
     argv = ["montecarlo", "paper-montecarlo", "--runs", "6", "--out", str(out), "--quiet",
