@@ -11,6 +11,9 @@ import adaptfuzz
 from adaptfuzz import ConfigError, _core, design
 from adaptfuzz.analysis import excitation
 
+#: numpy >= 2 names it trapezoid; 1.24 to 1.26 (which the project supports) only trapz
+trapezoid = getattr(np, "trapezoid", None) or np.trapz
+
 CASES = {"theorem1": 60.0, "theorem1-order3": 80.0}  # experiment -> end of the transient (s)
 
 
@@ -150,7 +153,7 @@ def test_excitation_measure_matches_a_direct_integral():
     t0, lo, hi = excitation(t, psi, 2.0, every=2500)
     for s, a, b in zip(t0, lo, hi):
         m = (t >= s) & (t <= s + 2.0 + 1e-9)
-        g = np.trapezoid(psi[m, :, None] * psi[m, None, :], t[m], axis=0)
+        g = trapezoid(psi[m, :, None] * psi[m, None, :], t[m], axis=0)
         np.testing.assert_allclose([a, b], np.linalg.eigvalsh(g)[[0, -1]], rtol=1e-9)
     with pytest.raises(ValueError, match="window: 20 s is longer than the run"):
         excitation(t, psi, 20.0)
