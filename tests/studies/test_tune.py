@@ -109,6 +109,7 @@ def test_feasible_candidates_rank_before_infeasible_ones_by_violation(tmp_path):
 
 # ---------------------------------------------------------------- the search
 
+@pytest.mark.slow
 def test_same_seed_same_search_other_seed_differs_and_executor_agrees(tmp_path):
     study = small_study(tmp_path)
     b = budget_for(2)
@@ -131,6 +132,7 @@ def test_same_seed_same_search_other_seed_differs_and_executor_agrees(tmp_path):
     assert u == one.metrics["max_abs_u"]
 
 
+@pytest.mark.slow
 def test_ctrl_c_then_the_same_call_resumes_to_the_same_result(tmp_path):
     study = small_study(tmp_path)
     b = budget_for(4)
@@ -159,6 +161,7 @@ def test_ctrl_c_then_the_same_call_resumes_to_the_same_result(tmp_path):
     assert {"best", "feasible", "elapsed", "restart"} <= set(seen[0])
 
 
+@pytest.mark.slow
 def test_kill_9_then_the_same_command_resumes_to_the_same_result(tmp_path):
     study = small_study(tmp_path)
     b = budget_for(5)
@@ -191,6 +194,7 @@ def test_kill_9_then_the_same_command_resumes_to_the_same_result(tmp_path):
 
 # ---------------------------------------------------------------- the packaged paper-literal study, small budget
 
+@pytest.mark.slow
 def test_paper_literal_tune_improves_on_its_start_and_tuned_toml_reproduces_it(tmp_path, capsys):
     study = small_study(tmp_path)
     out = tmp_path / "out"
