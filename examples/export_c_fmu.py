@@ -33,7 +33,8 @@ print(fmu)
 r = adaptfuzz.simulate(exp)
 md = read_model_description(str(fmu))
 vr = {v.name: v.valueReference for v in md.modelVariables}
-slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu), unzipdir=str(folder / "pend-unzipped")),
+unzipped = extract(str(fmu), unzipdir=str((folder / "pend-unzipped").resolve()))   # fmpy wants an absolute folder
+slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
                   modelIdentifier=md.coSimulation.modelIdentifier, instanceName="pend")
 slave.instantiate()
 slave.setupExperiment(startTime=0.0)

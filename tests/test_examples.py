@@ -52,8 +52,9 @@ def test_example_runs_and_writes_its_figure(name, tmp_path):
     if name == "export_c_fmu.py" and not any(shutil.which(c) for c in ("cc", "gcc", "clang")):
         pytest.skip("export_c_fmu.py needs a C compiler")
     env = {**os.environ, "MPLBACKEND": "Agg"}
-    r = subprocess.run([sys.executable, str(EXAMPLES / name), str(tmp_path)], cwd=tmp_path, capture_output=True,
+    # OUT relative to the working folder, as a user types it
+    r = subprocess.run([sys.executable, str(EXAMPLES / name), "out"], cwd=tmp_path, capture_output=True,
                        text=True, env=env, timeout=600)
     assert r.returncode == 0, r.stderr[-3000:]
-    assert (tmp_path / figure).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (tmp_path / "out" / figure).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "Traceback" not in r.stderr and "Warning" not in r.stderr, r.stderr[-3000:]
