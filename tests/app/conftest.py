@@ -18,7 +18,9 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def wait_http(url: str, proc: subprocess.Popen, timeout: float = 30.0) -> float:
+# The deadline only bounds a hung server: on 2 cores shared with other builds (load average 15) the app's start,
+# Bokeh's import and the first run, took over 30 s.
+def wait_http(url: str, proc: subprocess.Popen, timeout: float = 180.0) -> float:
     """Seconds until ``url`` answers 200; fails if the process ends or the time runs out."""
     t0 = time.monotonic()
     while time.monotonic() - t0 < timeout:
