@@ -155,7 +155,7 @@ def theta_norms(runs, path, radius: float | None = None):
     Path
         ``path``.
     """
-    fig, ax = subplots(1, 2, figsize=(13, 4.6), gridspec_kw={"width_ratios": [1.6, 1]})
+    fig, ax = subplots(1, 2, figsize=(13, 6.0), gridspec_kw={"width_ratios": [1.6, 1]})
     labels, values, colors = [], [], []
     log_axis(ax[0])
     for i, (name, r) in enumerate(runs):
@@ -173,8 +173,8 @@ def theta_norms(runs, path, radius: float | None = None):
     ax[0].set_ylabel(label(f"||θ{HAT}||", unit))
     ax[0].set_title(f"||θ{HAT}|| under measurement noise")
     ax[0].grid(alpha=0.3)
-    # beside the curves, not on them: the norms of several runs fill the axes
-    ax[0].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    # below the axes, not on the curves: the norms of several runs fill them
+    ax[0].legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, borderaxespad=0.0)
     y = np.arange(len(labels))
     ax[1].barh(y, np.nan_to_num(values, nan=0.0), color=colors)
     ax[1].set_yticks(y, labels, fontsize=7)
