@@ -153,7 +153,7 @@ def add_parser(sub) -> None:
                        description="Run a packaged experiment (e.g. paper) or a TOML file and write into OUT: "
                                    "metrics.json (metrics, verdict, design, units), trajectory.csv (or .npz), fig6.png, "
                                    "membership.png (grid fuzzy systems), friction.png (plants with friction), theta.png "
-                                   "(adaptive controllers), lyapunov.png (V(t) and its rises), frames.png (a cart-pole) "
+                                   "(adaptive controllers), lyapunov.png (V(t) and its rises), frames.png (a cart-pole), "
                                    "estimates.png and excitation.png where the controller logs them, and compare.json and theta_norms.png for an "
                                    "experiment with a [compare] table.")
     r.add_argument("experiment", nargs="?", default="paper", help="packaged name or TOML path (default: paper)")
