@@ -11,6 +11,9 @@ import urllib.request
 
 import pytest
 
+# slow: each test starts the app's server (Bokeh's import and a first run): tens of seconds on a loaded machine
+pytestmark = pytest.mark.slow
+
 pytest.importorskip("bokeh", reason="the app needs the 'app' extra: pip install 'adaptfuzz[app]'")
 pytest.importorskip("tomli_w", reason="the app needs the 'app' extra: pip install 'adaptfuzz[app]'")
 

@@ -184,7 +184,7 @@ def test_rule_viewer_and_coverage_figures(tmp_path, tipper):
     # the input marker of each rule row sits at the input
     lines = [ln for ln in axes[0].get_lines() if len(set(ln.get_xdata())) == 1]
     assert lines and lines[0].get_xdata()[0] == 3.0
-    assert axes[-1].get_xlabel() == f"tip = {tipper.evaluate([3.0, 8.0])[0]:.4g}"
+    assert axes[-1].get_xlabel() == f"tip = {tipper.evaluate([3.0, 8.0])[0]:.4g} (unit not given)"   # a file carries no units
     g = io.loads_fll(GAPS, "gaps.fll")
     fig = fplot.coverage(g, points=41)
     assert "no rule fired on" in fig.axes[0].get_title()

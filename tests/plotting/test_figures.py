@@ -130,6 +130,7 @@ def test_a_runs_figures_are_each_drawn_once(monkeypatch, tmp_path):
     assert len(files) == 5 and len(draws) == 5 and len(set(map(id, draws))) == 5
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", packaged_experiments())
 def test_the_layout_with_ticks_placed_once_is_tight_layouts(monkeypatch, tmp_path, name):
     """Every packaged experiment's run figures, byte for byte those laid out by matplotlib's own tight_layout."""

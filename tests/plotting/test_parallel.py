@@ -24,6 +24,7 @@ def paper():
     return simulate("paper")
 
 
+@pytest.mark.slow
 @forks
 @pytest.mark.parametrize("processes", [2, 3])
 def test_side_by_side_the_files_are_those_of_one_process(paper, tmp_path, processes):
