@@ -17,7 +17,7 @@ __all__ = ["montecarlo_figures", "compare_figures", "TUNE_FIGURES", "tune", "the
 
 
 def montecarlo_figures(rows: list[dict], out: str | Path, *, title: str = "Monte Carlo", metric: str = "rms_e1_steady",
-                       log_keys=()) -> list[Path]:
+                       log_keys=(), units=None, key_units=None) -> list[Path]:
     """A Monte Carlo study's figures: distributions and scatter plots (`adaptfuzz.plotting.montecarlo.write_figures`).
 
     The seed keys get no scatter plot.
@@ -34,6 +34,8 @@ def montecarlo_figures(rows: list[dict], out: str | Path, *, title: str = "Monte
         The metric of the scatter plots.
     log_keys : iterable of str, optional
         Keys drawn on a log axis (`MonteCarlo.log_keys`).
+    units, key_units : dict of str to str, optional
+        The units of the metrics and of the varied keys, for the axes.
 
     Returns
     -------
@@ -43,7 +45,7 @@ def montecarlo_figures(rows: list[dict], out: str | Path, *, title: str = "Monte
     from .plotting.montecarlo import write_figures as draw
 
     return draw(rows, out, title=title, metric=metric, log_keys=log_keys, skip_keys=tuple(SEED_KEYS.values()),
-                quantiles=QUANTILES)
+                quantiles=QUANTILES, units=units, key_units=key_units)
 
 
 def compare_figures(results, out: Path) -> list[Path]:
@@ -75,12 +77,20 @@ def compare_figures(results, out: Path) -> list[Path]:
     return files
 
 
+def _units(res) -> dict:
+    """The units of the metrics of a tuning study's plant."""
+    from .metrics import units
+
+    plant = res.tune.start.built.plant
+    return units([plant.state_units[i] for i in plant.tracked], plant.input_unit)
+
+
 def _convergence(res, path: Path) -> Path:
     from .plotting.tune import convergence_figure
 
     tn = res.tune
     return convergence_figure(res.candidates, path, parameters=tn.parameters, title=tn.name,
-                              objective=_tune.summary(res)["objective"],
+                              objective=_tune.summary(res)["objective"], unit=_units(res).get(tn.objective[0].metric, ""),
                               reference=res.reference["objective"] if res.reference and res.reference["feasible"] else None)
 
 
@@ -89,7 +99,7 @@ def _heldout(res, path: Path) -> Path:
 
     tn = res.tune
     return heldout_figure({k: v["rows"] for k, v in res.held_out.items()}, path, metric=tn.objective[0].metric,
-                          success=lambda r: _tune.succeeded(tn, r), title=tn.name,
+                          success=lambda r: _tune.succeeded(tn, r), title=tn.name, units=_units(res),
                           labels={"reference": f"reference ({tn.reference.name})" if tn.reference else "reference"})
 
 

@@ -46,7 +46,8 @@ def test_overlays_show_the_saturation_and_units(figures, tmp_path):
     _, results = compare("paper", ["adaptive-fuzzy", "pid"], ["saturation"])
     compare_figures(results, tmp_path)
     ax = figures[0].axes
-    assert ax[0].get_ylabel() == "tracking error e₁ [rad]" and ax[1].get_ylabel() == "applied input u [N]"
+    assert ax[0].get_ylabel() == "tracking error |e₁| (log scale) [rad]" and ax[1].get_ylabel() == "applied input u [N]"
+    assert ax[0].get_yscale() == "log"   # steady errors 4x apart stay apart under the transient
     texts = [t.get_text() for t in ax[1].texts]
     assert "actuator saturation ±10 N" in texts
     assert any("clipped at the limit" in t.get_text() for t in ax[1].get_legend().get_texts())
@@ -130,6 +131,7 @@ def test_a_runs_figures_are_each_drawn_once(monkeypatch, tmp_path):
     assert len(files) == 5 and len(draws) == 5 and len(set(map(id, draws))) == 5
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", packaged_experiments())
 def test_the_layout_with_ticks_placed_once_is_tight_layouts(monkeypatch, tmp_path, name):
     """Every packaged experiment's run figures, byte for byte those laid out by matplotlib's own tight_layout."""

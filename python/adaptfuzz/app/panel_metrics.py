@@ -49,7 +49,7 @@ class MetricsPanel:
                                             name="metrics-table")
         # the columns keep these widths (the table does not fit them to its width: that rewrote its style
         # sheet on every redraw); a baseline's column holds a value of 4 significant digits
-        cols = [TableColumn(field="metric", title="metric", width=116), TableColumn(field="current", title="this run", width=66),
+        cols = [TableColumn(field="metric", title="metric", width=136), TableColumn(field="current", title="this run", width=66),
                 TableColumn(field="change", title="vs previous", width=66), TableColumn(field="previous", title="previous", width=66)]
         cols += [TableColumn(field=n, title={"feedback-linearization": "fb-lin.", "sliding-mode": "sliding"}.get(n, n), width=62)
                  for n in BASELINES]

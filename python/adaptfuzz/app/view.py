@@ -158,7 +158,7 @@ class AppView:
         right = column(self.header, self.verdict, self.status, row(overlay, downloads),
                        row(p.fig_x, p.fig_e, p.fig_es),
                        row(p.fig_u, p.fig_v, column(t.fig_theta, t.fig_theta_bars, t.time)),
-                       row(column(m.metrics_note, m.metrics), *self.sets.fig_mf),
+                       column(m.metrics_note, m.metrics), row(*self.sets.fig_mf),
                        self.system.system_row)
         self.header.tags = [self.run_info]  # in the document (a bare source as a root stalls the page's loading)
         self.doc.add_root(row(self.panel.tabs, right))
