@@ -139,6 +139,23 @@ def _variants():
             {"type": "dead-zone", "width": 0.001, "tau_f": 0.0}, {"type": "box", "lower": -10.0, "upper": 10.0}]
     for m in mods:
         yield "paper", {**paper, "controller": {**paper["controller"], "modification": m}}
+    design = {"poles": [-5.0, -5.0], "q": [100.0, 1.0]}
+    literature = [{"type": "mrac", "gamma": 50.0, "sigma": 0.01, "design": design},
+                  {"type": "l1", "gamma": 3000.0, "bandwidth": 40.0, "omega_bounds": [0.2, 5.0], "design": design},
+                  {"type": "rbf-nn", "sets": 5, "span": [1.0, 2.0], "gamma": 500.0, "k_d": 5.0, "design": design,
+                   "modification": {"type": "sigma", "sigma": 0.01}},
+                  {"type": "wang-indirect", "sets": 5, "span": [1.0, 2.0], "g_bounds": [0.5, 3.0], "design": design},
+                  {"type": "observer-fuzzy", "sets": 5, "span": [0.5, 2.0], "b0": 1.0, "observer_poles": [-50.0, -50.0],
+                   "design": design}]
+    for c in literature:
+        yield "paper", {**paper, "controller": c}
+    # the literature's plants, each under MRAC designed on its tracked states
+    plants = [({"type": "rohrs"}, 3, 1), ({"type": "duffing"}, 2, 2), ({"type": "van-der-pol"}, 2, 2),
+              ({"type": "maglev"}, 2, 2), ({"type": "flexible-joint"}, 4, 4)]
+    for plant, dim, n in plants:
+        x0 = [0.011, 0.0] if plant["type"] == "maglev" else [0.0] * dim
+        yield "paper", {**paper, "plant": plant, "initial": {**paper.get("initial", {}), "x0": x0},
+                        "controller": {"type": "mrac", "design": {"poles": [-5.0] * n}}}
     yield "paper", {**paper, "plant": {"type": "pendulum", "friction": {"type": "tanh", "fc": 0.01, "fv": 0.005, "fs": 0.005,
                                                                             "vs": 0.1, "eps": 0.01}}}
 

@@ -9,26 +9,119 @@ from ``[controller.design]`` as the paper's controller does (`design_table`: pol
 Grid keys of the Gaussian controllers: ``centres`` and ``widths`` (one list and one width per
 input), or ``sets`` (default 5) uniform on +-``span`` (one per input) with widths equal to the
 spacing, so that neighbouring sets cross at exp(-1/4).
+
+Each table is declared (type, unit, default, range and description of every key) by the class
+registered with its builder.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Annotated, Literal
 
 import numpy as np
+from msgspec import field as msgspec_field
 
 from .. import _core
 from . import budgets, values
-from .controllers import ControllerBuild, design_table
+from .controllers import _MODIFICATION, _SEED, _THETA0_SCALE, ControllerBuild, DesignTable, design_table
 from .modifications import modification
 from .plants import PlantBuild
 from .registry import register
-from .tables import Context, call_core, check_keys, table
+from .schema import Table, key
+from .tables import Context, call_core, table
 from .values import number, numbers
 
-__all__: list[str] = []
+__all__ = ["MracTable", "L1Table", "RbfNetworkTable", "WangIndirectTable", "ObserverFuzzyTable"]
 
-GRID_KEYS = ["centres", "widths", "sets", "span"]
+_DESIGN = Annotated[DesignTable, key("the error dynamics (reference model) and P")]
+_GAMMA = Annotated[float | list[float], key("the adaptation rate: a number, or one per parameter", gt=0)]
+_B_SIGN = Annotated[float, key("the sign of the input gain, 1 or -1")]
+_CENTRES = Annotated[list[list[float]], key("the Gaussian sets' centres, one list per input (instead of sets, span)")]
+_WIDTHS = Annotated[list[float], key("with centres: one width per input", gt=0)]
+_SETS = Annotated[int, key("Gaussian sets per input, uniform on +-span, their widths the spacing", ge=2)]
+
+
+def _span(default: str):
+    return Annotated[list[float], key(f"the half-width of each input's sets (default {default})", gt=0)]
+
+
+class _GridTable(Table):
+    """The Gaussian grid keys of a network or fuzzy controller (see the module's docstring)."""
+
+    centres: _CENTRES = []
+    widths: _WIDTHS = []
+    sets: _SETS = 5
+
+
+class MracTable(Table):
+    """Model reference adaptive control: the Lyapunov rule on [K_x, K_r], sigma-modification and projection."""
+
+    gamma: _GAMMA = 10.0
+    theta0: Annotated[Literal["zeros"] | list[float], key("Theta-hat(0): \"zeros\" or [K_x, K_r], n + 1 numbers")] = "zeros"
+    b_sign: _B_SIGN = 1.0
+    sigma: Annotated[float, key("the leakage (0: none)", ge=0)] = 0.0
+    radius: Annotated[float, key("the projection radius (inf: none)", gt=0)] = math.inf
+    design: _DESIGN = {}
+
+
+class L1Table(Table):
+    """L1 adaptive control (Hovakimyan & Cao): state predictor, projection, low-pass filtered control."""
+
+    gamma: _GAMMA = 1000.0
+    theta0: Annotated[Literal["zeros"] | list[float], key("Theta-hat(0): [theta, sigma, omega], n + 2 numbers within the bounds "
+                                                          "(default zeros, omega0 last)")] = []
+    omega0: Annotated[float, key("without theta0: the initial estimate of the input gain omega")] = 1.0
+    theta_bound: Annotated[float, key("the bound on each |theta_i|", gt=0)] = 100.0
+    sigma_bound: Annotated[float, key("the bound on |sigma|", gt=0)] = 100.0
+    omega_bounds: Annotated[list[float], key("[lower, upper] of omega, 0 < lower <= upper", gt=0, min_length=2,
+                                             max_length=2)] = msgspec_field(
+        default_factory=lambda: [0.1, 10.0])
+    bandwidth: Annotated[float, key("the low-pass filter's gain K", unit="1/s", gt=0)] = 20.0
+    design: _DESIGN = {}
+
+
+class RbfNetworkTable(_GridTable):
+    """Gaussian RBF network adaptive control (Sanner & Slotine): u = h-hat v + w-hat . phi(x) - k_d E1."""
+
+    span: _span("all 2") = []
+    gamma: _GAMMA = 50.0
+    theta0: Annotated[Literal["zeros"] | list[float], key("Theta-hat(0): \"zeros\" or [h, one weight per node]")] = "zeros"
+    b_sign: _B_SIGN = 1.0
+    k_d: Annotated[float, key("the damping gain on E1", ge=0)] = 0.0
+    design: _DESIGN = {}
+    modification: _MODIFICATION = {}
+
+
+class WangIndirectTable(_GridTable):
+    """Wang's indirect adaptive fuzzy controller u = (v - f-hat(x)) / g-hat(x), both estimates projected."""
+
+    span: _span("all 1") = []
+    gamma_f: Annotated[float, key("the adaptation rate of theta_f", gt=0)] = 500.0
+    gamma_g: Annotated[float, key("the adaptation rate of theta_g", gt=0)] = 10.0
+    f_bound: Annotated[float, key("the projection's bound on each |theta_f|", gt=0)] = 100.0
+    g_bounds: Annotated[list[float], key("[lower, upper] of each theta_g, of one sign", min_length=2, max_length=2)] = msgspec_field(
+        default_factory=lambda: [0.1, 10.0])
+    g0: Annotated[float | None, key("without theta0: theta_g(0) on every rule (default 1 clipped into g_bounds)")] = None
+    theta0: Annotated[list[float], key("Theta-hat(0): theta_f, then theta_g, two numbers per rule (default zeros and g0)")] = []
+    design: _DESIGN = {}
+
+
+class ObserverFuzzyTable(_GridTable):
+    """Output-feedback adaptive fuzzy control through an observer of the error (e_1 measured only)."""
+
+    span: _span("0.5, 2, 8, .. : 0.5 4^i") = []
+    gamma: _GAMMA = 3000.0
+    theta0: Annotated[Literal["zeros", "random"] | list[float], key("Theta-hat(0): \"zeros\", \"random\" or one number per rule",
+                                                                    unit="N")] = "zeros"
+    theta0_scale: _THETA0_SCALE = 0.01
+    seed: _SEED = 0
+    b_hat: Annotated[float, key("the estimate of the input gain b, nonzero, of its sign")] = 1.0
+    b0: Annotated[float, key("the observer's nominal input gain")] = 0.0
+    observer_poles: Annotated[list[float], key("the observer's poles, one per tracked state, all < 0 (default all -50)",
+                                               unit="1/s", lt=0)] = []
+    substeps: Annotated[int, key("the observer's Euler steps per control period", ge=1)] = 10
+    design: _DESIGN = {}
 
 
 def _grid(tbl: dict, path: str, ctx: Context, n: int, span: list[float]) -> tuple[list[list[float]], list[float]]:
@@ -67,9 +160,8 @@ def _meta(dyn) -> dict:
     return {"gains": dyn.gains, "P": dyn.p, "Q": dyn.q, "A": dyn.a}
 
 
-@register("controller", "mrac")
+@register("controller", "mrac", MracTable)
 def mrac(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
-    check_keys(tbl, ["type", "gamma", "theta0", "b_sign", "sigma", "radius", "design"], path, ctx)
     n = len(pb.tracked)
     dyn = _design(tbl, path, ctx, n)
     kw = {"gains": dyn.gains, "p": dyn.p, "gamma": values.number_or_list(f"{path}.gamma", tbl.get("gamma", 10.0), ctx),
@@ -79,9 +171,8 @@ def mrac(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
     return ControllerBuild(call_core(_core.Mrac, kw, path, ctx), _meta(dyn))
 
 
-@register("controller", "l1")
+@register("controller", "l1", L1Table)
 def l1(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
-    check_keys(tbl, ["type", "gamma", "theta0", "omega0", "theta_bound", "sigma_bound", "omega_bounds", "bandwidth", "design"], path, ctx)
     n = len(pb.tracked)
     dyn = _design(tbl, path, ctx, n)
     if "theta0" in tbl:
@@ -96,9 +187,8 @@ def l1(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
     return ControllerBuild(call_core(_core.L1Controller, kw, path, ctx), _meta(dyn))
 
 
-@register("controller", "rbf-nn")
+@register("controller", "rbf-nn", RbfNetworkTable)
 def rbf_nn(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
-    check_keys(tbl, ["type", *GRID_KEYS, "gamma", "theta0", "b_sign", "k_d", "design", "modification"], path, ctx)
     n = len(pb.tracked)
     dyn = _design(tbl, path, ctx, n)
     centres, widths = _grid(tbl, path, ctx, n, [2.0] * n)
@@ -111,9 +201,8 @@ def rbf_nn(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuil
     return ControllerBuild(call_core(_core.RbfNetworkController, kw, path, ctx), _meta(dyn))
 
 
-@register("controller", "wang-indirect")
+@register("controller", "wang-indirect", WangIndirectTable)
 def wang_indirect(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
-    check_keys(tbl, ["type", *GRID_KEYS, "gamma_f", "gamma_g", "f_bound", "g_bounds", "g0", "theta0", "design"], path, ctx)
     n = len(pb.tracked)
     dyn = _design(tbl, path, ctx, n)
     centres, widths = _grid(tbl, path, ctx, n, [1.0] * n)
@@ -130,10 +219,8 @@ def wang_indirect(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> Control
     return ControllerBuild(call_core(_core.WangIndirectController, kw, path, ctx), _meta(dyn))
 
 
-@register("controller", "observer-fuzzy")
+@register("controller", "observer-fuzzy", ObserverFuzzyTable)
 def observer_fuzzy(tbl: dict, path: str, ctx: Context, pb: PlantBuild) -> ControllerBuild:
-    check_keys(tbl, ["type", *GRID_KEYS, "gamma", "theta0", "theta0_scale", "seed", "b_hat", "b0", "observer_poles", "substeps", "design"],
-               path, ctx)
     n = len(pb.tracked)
     dyn = _design(tbl, path, ctx, n)
     centres, widths = _grid(tbl, path, ctx, n, [0.5 * 4.0**i for i in range(n)])
