@@ -36,7 +36,7 @@ from . import budgets, values
 from .values import number, numbers
 
 __all__ = ["ControllerBuild", "design_table", "grid_fls", "with_b_hat", "ADAPTIVE_FUZZY_KEYS", "DesignTable", "FuzzyTable",
-           "AdaptiveFuzzyTable", "TNORMS"]
+           "AdaptiveFuzzyTable", "TNORMS", "MODIFICATION", "THETA0_SCALE", "SEED"]
 
 #: The t-norms of a grid fuzzy system's rules (the core's names).
 TNORMS = ("minimum", "product", "bounded_difference", "drastic_product", "einstein_product", "hamacher_product",
@@ -67,10 +67,11 @@ class FuzzyTable(Table):
 
 _GAMMA = Annotated[float | list[float], key("the adaptation gain Gamma = gamma I: a number, or one per rule", gt=0)]
 _B_HAT = Annotated[float, key("the estimate of the input gain b (B = [0 .. 0 b_hat]^T)")]
-_MODIFICATION = Annotated[dict, nested("modification", "the robust modification of the adaptation law; absent: none")]
+#: Keys that more than one controller's table declares alike (the literature's controllers too).
+MODIFICATION = Annotated[dict, nested("modification", "the robust modification of the adaptation law; absent: none")]
 _ESTIMATOR = Annotated[dict, nested("estimator", "estimates e_2 .. e_n from the measured e_1; absent: e is measured")]
-_THETA0_SCALE = Annotated[float, key("theta0 = \"random\": uniform on [-theta0_scale, theta0_scale]", unit="N", ge=0, le=1e300)]
-_SEED = Annotated[int, key("theta0 = \"random\": the seed of the draw", ge=0)]
+THETA0_SCALE = Annotated[float, key("theta0 = \"random\": uniform on [-theta0_scale, theta0_scale]", unit="N", ge=0, le=1e300)]
+SEED = Annotated[int, key("theta0 = \"random\": the seed of the draw", ge=0)]
 _MODEL = Annotated[dict, nested("plant", "the design model (a plant table); absent: the experiment's plant")]
 
 
@@ -82,13 +83,13 @@ class AdaptiveFuzzyTable(Table):
     theta0: Annotated[Literal["zeros", "random", "table"] | list[float],
                       key("Theta-hat(0): \"zeros\", \"random\", \"table\" (Table 1 laid out) or one number per rule",
                           unit="N")] = "random"
-    theta0_scale: _THETA0_SCALE = 0.01
-    seed: _SEED = 0
+    theta0_scale: THETA0_SCALE = 0.01
+    seed: SEED = 0
     table: Annotated[list[list[float]], key("theta0 = \"table\": the rule table, rows e2, columns e1 (default Table 1)")] = []
     table_scale: Annotated[float, key("theta0 = \"table\": the factor on the table's cells")] = 1.0
     design: Annotated[DesignTable, key("the error dynamics and P")] = {}
     fuzzy: Annotated[FuzzyTable, key("the fuzzy system")] = {}
-    modification: _MODIFICATION = {}
+    modification: MODIFICATION = {}
     estimator: _ESTIMATOR = {}
 
 
@@ -101,7 +102,7 @@ class RegressorAdaptiveTable(Table):
     theta0: Annotated[Literal["zeros"] | list[float], key("Theta-hat(0): \"zeros\" or [1/b, a_1/b, .., a_n/b]")] = "zeros"
     monitor: Annotated[bool, key("hand the plant's true parameters to the Lyapunov monitor when they match")] = True
     design: Annotated[DesignTable, key("the error dynamics and P")] = {}
-    modification: _MODIFICATION = {}
+    modification: MODIFICATION = {}
 
 
 class PidTable(Table):
@@ -162,8 +163,8 @@ class WangTable(Table):
     v_bar: Annotated[float, key("the supervisory term's threshold V-bar")] = 1.0
     theta0: Annotated[Literal["zeros", "random"] | list[float], key("Theta-hat(0): \"zeros\", \"random\" or one number "
                                                                   "per rule", unit="N")] = "zeros"
-    theta0_scale: _THETA0_SCALE = 0.01
-    seed: _SEED = 0
+    theta0_scale: THETA0_SCALE = 0.01
+    seed: SEED = 0
     on_error: Annotated[bool, key("the fuzzy system's inputs are the errors (true) or the state (false)")] = False
 
 

@@ -24,7 +24,7 @@ from msgspec import field as msgspec_field
 
 from .. import _core
 from . import budgets, values
-from .controllers import _MODIFICATION, _SEED, _THETA0_SCALE, ControllerBuild, DesignTable, design_table
+from .controllers import MODIFICATION, SEED, THETA0_SCALE, ControllerBuild, DesignTable, design_table
 from .modifications import modification
 from .plants import PlantBuild
 from .registry import register
@@ -90,7 +90,7 @@ class RbfNetworkTable(_GridTable):
     b_sign: _B_SIGN = 1.0
     k_d: Annotated[float, key("the damping gain on E1", ge=0)] = 0.0
     design: _DESIGN = {}
-    modification: _MODIFICATION = {}
+    modification: MODIFICATION = {}
 
 
 class WangIndirectTable(_GridTable):
@@ -114,8 +114,8 @@ class ObserverFuzzyTable(_GridTable):
     gamma: _GAMMA = 3000.0
     theta0: Annotated[Literal["zeros", "random"] | list[float], key("Theta-hat(0): \"zeros\", \"random\" or one number per rule",
                                                                     unit="N")] = "zeros"
-    theta0_scale: _THETA0_SCALE = 0.01
-    seed: _SEED = 0
+    theta0_scale: THETA0_SCALE = 0.01
+    seed: SEED = 0
     b_hat: Annotated[float, key("the estimate of the input gain b, nonzero, of its sign")] = 1.0
     b0: Annotated[float, key("the observer's nominal input gain")] = 0.0
     observer_poles: Annotated[list[float], key("the observer's poles, one per tracked state, all < 0 (default all -50)",
