@@ -117,7 +117,8 @@ BASES = {"Plant", "Controller"}   # abstract: no constructor, reached through th
 
 
 def _classes():
-    return {n for n, c in inspect.getmembers(_core, inspect.isclass) if not n.startswith("_")}
+    """The core's classes but its errors (which `test_every_error_class_pickles` covers)."""
+    return {n for n, c in inspect.getmembers(_core, inspect.isclass) if not n.startswith("_") and not issubclass(c, BaseException)}
 
 
 def test_every_class_is_covered():

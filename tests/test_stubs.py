@@ -78,7 +78,10 @@ def _decorators(fn: ast.FunctionDef):
 def test_class_stub_matches_the_class(name):
     cls, node = getattr(_core, name), CLASSES[name]
     bases = [b.id for b in node.bases if isinstance(b, ast.Name)]
-    assert [c.__name__ for c in cls.__mro__[1:-1]] == bases
+    # an error's builtin bases (ValueError, Exception, BaseException) are named by its first one
+    ours = [c.__name__ for c in cls.__mro__[1:-1] if c.__module__ != "builtins"]
+    builtin = [c.__name__ for c in cls.__mro__[1:-1] if c.__module__ == "builtins"][:1]
+    assert ours + (builtin if not ours else []) == bases
     stubbed = set()
     for fn in _members(node):
         stubbed.add(fn.name)
@@ -97,7 +100,8 @@ def test_class_stub_matches_the_class(name):
             assert callable(attr) and not inspect.isdatadescriptor(attr), f"{where} is stubbed as a method"
             _check_signature(where, fn, attr, skip_self=True)
     # and the other way: what the class itself defines is stubbed on it or on a stubbed base
-    inherited = set().union(*(set(n.name for n in _members(CLASSES[b])) for b in bases)) if bases else set()
+    inherited = set().union(*(set(n.name for n in _members(CLASSES[b])) for b in bases if b in CLASSES)) if bases else set()
     own = {k for k in vars(cls) if not k.startswith("_")}
     assert own <= stubbed | inherited, f"{name}: not in the stub: {sorted(own - stubbed - inherited)}"
-    assert ("__new__" in vars(cls)) == ("__init__" in stubbed), f"{name}: constructor stubbed iff the class has one"
+    own_constructor = "__new__" in vars(cls) or "__init__" in vars(cls)
+    assert own_constructor == ("__init__" in stubbed), f"{name}: constructor stubbed iff the class has one"

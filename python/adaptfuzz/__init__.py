@@ -18,7 +18,6 @@ from typing import TYPE_CHECKING
 from . import _core
 from ._core import FuzzySystem
 from .errors import AdaptfuzzError, ConfigError, DesignError, ExportError, FormatError, ParameterError
-from .version import __version__
 
 if TYPE_CHECKING:
     from . import analysis, controllers, design, fuzzy, io, metrics, plants, signals
@@ -35,7 +34,30 @@ _MODULES = frozenset({"plants", "controllers", "signals", "fuzzy", "io", "design
 
 #: The public names defined in a module of the package, imported from it on first access.
 _NAMES = {"Experiment": "config", "build_controller": "config", "Result": "simulation", "simulate": "simulation",
-          "simulate_many": "simulation", "tune": "studies.tune"}
+          "simulate_many": "simulation", "tune": "studies.tune", "__version__": "version"}
+
+
+def _plant_to_nlsys(self):
+    """This plant as a python-control ``NonlinearIOSystem`` (continuous time; inputs u and d, outputs
+    the state): `adaptfuzz.interop.control.plant_system` of it (needs the ``control`` extra)."""
+    return importlib.import_module(f"{__name__}.interop.control").plant_system(self)
+
+
+def _controller_to_nlsys(self, ts: float):
+    """This controller as a python-control discrete-time system of period ``ts`` whose states are
+    Theta-hat: `adaptfuzz.interop.control.controller_system` of it (needs the ``control`` extra)."""
+    return importlib.import_module(f"{__name__}.interop.control").controller_system(self, ts)
+
+
+# The bridge to python-control is Python (adaptfuzz.interop.control); the core's classes get it
+# as a method here, so that the extension imports no module of the package. Like the public names
+# below, the bridge is imported on first use (the package's root sits above every layer).
+for _cls, _method in ((_core.Plant, _plant_to_nlsys), (_core.AdaptiveFuzzyController, _controller_to_nlsys),
+                      (_core.RegressorAdaptiveController, _controller_to_nlsys),
+                      (_core.AdaptiveGeneralController, _controller_to_nlsys)):
+    _method.__name__ = _method.__qualname__ = "to_nlsys"
+    setattr(_cls, "to_nlsys", _method)
+del _cls, _method
 
 
 def __getattr__(name: str):

@@ -15,6 +15,27 @@ _Vector = NDArray[np.float64]
 _Matrix = NDArray[np.float64]
 _Friction = StribeckFriction | TanhFriction | LuGreFriction
 
+# ------------------------------------------------------------------ errors
+
+class AdaptfuzzError(ValueError):
+    """Base of every error adaptfuzz raises on bad input (`adaptfuzz.errors.AdaptfuzzError`)."""
+
+class ParameterError(AdaptfuzzError):
+    """A value refused by a core constructor or call (`adaptfuzz.errors.ParameterError`).
+
+    Parameters
+    ----------
+    message : str
+        The whole message (``"mp: must be > 0, got -1"``).
+    field : str, optional
+        The argument or field at fault (``"mp"``); ``""`` (and None) when the call as a whole is at fault.
+    reason : str, optional
+        The message without the field (default the message).
+    """
+    field: str
+    reason: str
+    def __init__(self, message: str, field: str | None = None, reason: str | None = None) -> None: ...
+
 # ------------------------------------------------------------------ friction
 
 class StribeckFriction:

@@ -5,6 +5,10 @@ catching the builtin keeps working. Each carries structured attributes (the key,
 line it is about and the reason) besides its one-line message, and pickles, so that it crosses a
 process pool or a cluster intact.
 
+`AdaptfuzzError` and `ParameterError` (what the core raises when it refuses a value) are created
+by the extension in its own module, ``adaptfuzz._core``, and named here; the others are defined
+here, on that base.
+
 >>> from adaptfuzz.errors import ConfigError
 >>> str(ConfigError("plant.mp", "must be > 0, got -1", "mine.toml"))
 'mine.toml: plant.mp: must be > 0, got -1'
@@ -14,14 +18,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ._core import AdaptfuzzError, ParameterError
+
 __all__ = ["AdaptfuzzError", "ConfigError", "ParameterError", "DesignError", "FormatError", "ExportError"]
-
-
-class AdaptfuzzError(ValueError):
-    """Base of every error adaptfuzz raises on bad input.
-
-    Its ``str`` is the one-line message a user reads; the subclasses add where the problem is.
-    """
 
 
 class ConfigError(AdaptfuzzError):
@@ -46,28 +45,6 @@ class ConfigError(AdaptfuzzError):
 
     def __reduce__(self):
         return (type(self), (self.key, self.reason, self.source))
-
-
-class ParameterError(AdaptfuzzError):
-    """A value refused by a core constructor or call.
-
-    Parameters
-    ----------
-    message : str
-        The whole message (``"mp: must be > 0, got -1"``).
-    field : str, optional
-        The argument or field at fault (``"mp"``), ``""`` when the call as a whole is at fault.
-    reason : str, optional
-        The message without the field.
-    """
-
-    def __init__(self, message: str, field: str | None = "", reason: str | None = None):
-        self.field = field or ""
-        self.reason = message if reason is None else reason
-        super().__init__(message)
-
-    def __reduce__(self):
-        return (type(self), (str(self), self.field, self.reason))
 
 
 class DesignError(AdaptfuzzError):

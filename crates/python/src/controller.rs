@@ -45,12 +45,6 @@ pub(crate) fn snapshot<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAn
     obj.py().import("copy")?.call_method1("copy", (obj,))
 }
 
-/// `controller` as a python-control discrete-time system of period `ts` whose states are
-/// Theta-hat: `adaptfuzz.interop.control.controller_system(controller, ts)`.
-fn nlsys<'py>(controller: &Bound<'py, PyAny>, ts: f64) -> PyResult<Bound<'py, PyAny>> {
-    controller.py().import("adaptfuzz.interop.control")?.call_method1("controller_system", (controller, ts))
-}
-
 #[pymethods]
 impl PyController {
     /// Current Theta-hat.
@@ -143,12 +137,6 @@ impl PyAdaptiveFuzzyController {
 
 #[pymethods]
 impl PyAdaptiveFuzzyController {
-    /// This controller as a python-control discrete-time system of period `ts` (inputs e_1..e_n,
-    /// output u, states Theta-hat): `adaptfuzz.interop.control.controller_system(self, ts)`.
-    fn to_nlsys<'py>(slf: &Bound<'py, Self>, ts: f64) -> PyResult<Bound<'py, PyAny>> {
-        nlsys(slf.as_any(), ts)
-    }
-
     #[new]
     #[pyo3(signature = (*, fls, p, b_hat, gamma, theta0, modification = None, estimator = None))]
     #[allow(clippy::too_many_arguments)]
@@ -227,13 +215,6 @@ pub struct PyRegressorAdaptiveController {
 
 #[pymethods]
 impl PyRegressorAdaptiveController {
-    /// This controller as a python-control discrete-time system of period `ts` (inputs e_1..e_n
-    /// and the reference x*_1..x*_n, x*_n'; output u; states Theta-hat):
-    /// `adaptfuzz.interop.control.controller_system(self, ts)`.
-    fn to_nlsys<'py>(slf: &Bound<'py, Self>, ts: f64) -> PyResult<Bound<'py, PyAny>> {
-        nlsys(slf.as_any(), ts)
-    }
-
     #[new]
     #[pyo3(signature = (*, functions, gains, p, b_hat, gamma, theta0, modification = None, true_parameters = None))]
     #[allow(clippy::too_many_arguments)]
@@ -315,12 +296,6 @@ pub struct PyAdaptiveGeneralController {
 
 #[pymethods]
 impl PyAdaptiveGeneralController {
-    /// This controller as a python-control discrete-time system of period `ts` (inputs e_1..e_n,
-    /// output u, states Theta-hat): `adaptfuzz.interop.control.controller_system(self, ts)`.
-    fn to_nlsys<'py>(slf: &Bound<'py, Self>, ts: f64) -> PyResult<Bound<'py, PyAny>> {
-        nlsys(slf.as_any(), ts)
-    }
-
     /// `system`: FuzzySystem whose inputs are the tracking errors; `theta0` None for its rule constants.
     #[new]
     #[pyo3(signature = (*, system, p, b_hat, gamma, theta0 = None, modification = None, estimator = None))]

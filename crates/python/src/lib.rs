@@ -4,7 +4,7 @@
 //! One file per concept. Each file uses only the files before it in this list (the `use
 //! crate::` graph is a chain from the bottom up, with no cycle):
 //!
-//! 1. `errors`: core errors as `adaptfuzz.errors.ParameterError`
+//! 1. `errors`: the extension's errors `AdaptfuzzError` and `ParameterError` (re-exported by `adaptfuzz.errors`)
 //! 2. `convert`: Python sequences and arrays to and from the core's slices
 //! 3. `pickling`: `__reduce__` and equality by value
 //! 4. `friction`: Stribeck, tanh and LuGre friction
@@ -40,6 +40,7 @@ mod sim;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    errors::register(m)?;
     friction::register(m)?;
     plant::register(m)?;
     literature_plant::register(m)?;

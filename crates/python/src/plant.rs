@@ -54,12 +54,6 @@ pub(crate) fn take_failure(slot: &Option<Failure>) -> Option<PyErr> {
 
 #[pymethods]
 impl PyPlant {
-    /// This plant as a python-control `NonlinearIOSystem` (continuous time; inputs u and d,
-    /// outputs the state): `adaptfuzz.interop.control.plant_system(self)`.
-    fn to_nlsys<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
-        slf.py().import("adaptfuzz.interop.control")?.call_method1("plant_system", (slf,))
-    }
-
     #[getter]
     fn dim(&self) -> usize {
         self.inner.dim()
