@@ -122,3 +122,16 @@ def test_the_imports_form_no_cycle():
     for n in sorted(graph):
         if n not in state:
             visit(n)
+
+
+BINDINGS = Path(__file__).resolve().parents[1] / "crates" / "python" / "src"
+
+
+@pytest.mark.parametrize("path", sorted(BINDINGS.glob("*.rs")), ids=lambda p: p.name)
+def test_the_extension_imports_no_module_of_the_package(path):
+    # an import from the bottom layer up: the extension is what every Python module stands on
+    text = path.read_text()
+    found = [line.strip() for line in text.splitlines() if "import(" in line and f'"{PACKAGE}' in line]
+    found += [line.strip() for line in text.splitlines() if "import(" in line and "c\"" + PACKAGE in line]
+    assert found == []
+    assert BINDINGS.is_dir() and any(BINDINGS.glob("*.rs"))

@@ -297,6 +297,17 @@ def test_every_error_class_pickles():
         assert vars(back) == vars(e)
 
 
+def test_the_core_s_errors_are_the_extension_s_and_a_parameter_error_made_in_python_pickles():
+    assert errors.AdaptfuzzError is _core.AdaptfuzzError and errors.ParameterError is _core.ParameterError
+    assert issubclass(errors.ParameterError, errors.AdaptfuzzError) and issubclass(errors.AdaptfuzzError, ValueError)
+    for e, field, reason in ((errors.ParameterError("x: must be finite"), "", "x: must be finite"),
+                             (errors.ParameterError("x: must be finite", "x", "must be finite"), "x", "must be finite"),
+                             (errors.ParameterError("bad", field=None, reason=None), "", "bad")):
+        assert (e.field, e.reason, e.args) == (field, reason, (str(e),))
+        back = pickle.loads(pickle.dumps(e))
+        assert type(back) is errors.ParameterError and (str(back), back.field, back.reason) == (str(e), field, reason)
+
+
 def test_parameter_error_from_the_core_pickles():
     e = _parameter_error()
     assert (str(e), e.field, e.reason) == ("mp: must be > 0, got -1", "mp", "must be > 0, got -1")
