@@ -5,6 +5,10 @@ catching the builtin keeps working. Each carries structured attributes (the key,
 line it is about and the reason) besides its one-line message, and pickles, so that it crosses a
 process pool or a cluster intact.
 
+`AdaptfuzzError` and `ParameterError` (what the core raises when it refuses a value) are created
+by the extension in its own module, ``adaptfuzz._core``, and named here; the others are defined
+here, on that base.
+
 >>> from adaptfuzz.errors import ConfigError
 >>> str(ConfigError("plant.mp", "must be > 0, got -1", "mine.toml"))
 'mine.toml: plant.mp: must be > 0, got -1'
@@ -15,17 +19,12 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from ._core import AdaptfuzzError, ParameterError
+
 #: The note the extension adds to an error raised while converting an argument.
 _ARGUMENT_NOTE = re.compile(r"while processing '(\w+)'")
 
 __all__ = ["AdaptfuzzError", "ConfigError", "ParameterError", "DesignError", "FormatError", "ExportError"]
-
-
-class AdaptfuzzError(ValueError):
-    """Base of every error adaptfuzz raises on bad input.
-
-    Its ``str`` is the one-line message a user reads; the subclasses add where the problem is.
-    """
 
 
 class ConfigError(AdaptfuzzError):
@@ -52,49 +51,9 @@ class ConfigError(AdaptfuzzError):
         return (type(self), (self.key, self.reason, self.source))
 
 
-class ParameterError(AdaptfuzzError):
-    """A value refused by a core constructor or call.
 
-    Parameters
-    ----------
-    message : str
-        The whole message (``"mp: must be > 0, got -1"``).
-    field : str, optional
-        The argument or field at fault (``"mp"``), ``""`` when the call as a whole is at fault.
-    reason : str, optional
-        The message without the field.
-    """
-
-    def __init__(self, message: str, field: str | None = "", reason: str | None = None):
-        self.field = field or ""
-        self.reason = message if reason is None else reason
-        super().__init__(message)
-
-    def add_note(self, note: str) -> None:
-        """Add a note; the extension's note on which argument a refused value was given for
-        ("while processing 'mp'") names the field of an error that had none.
-
-        The core's conversions refuse a value (a bool, a string, a negative count) before they
-        know the argument's name; the extension then adds that note, and the error becomes
-        ``"mp: must be a number, got a bool (bool True)"`` with ``field = "mp"`` (an item of a list
-        argument: ``field = "tracked[0]"``).
-
-        Parameters
-        ----------
-        note : str
-            The note; any other note is added as `BaseException.add_note` adds it.
-        """
-        m = _ARGUMENT_NOTE.fullmatch(note)
-        if m and (not self.field or self.field.startswith("[")):
-            self.field = m.group(1) + self.field
-            self.args = (f"{self.field}: {self.reason}",)
-            return
-        super().add_note(note)
-
-    def __reduce__(self):
-        return (type(self), (str(self), self.field, self.reason))
-
-
+#: The note the extension adds to an error raised while converting an argument.
+_ARGUMENT_NOTE = re.compile(r"while processing '(\w+)'")
 class DesignError(AdaptfuzzError):
     """A design input that cannot give a stable error dynamics.
 

@@ -33,10 +33,7 @@ def cmd_show(args) -> int:
 
 
 def cmd_list(args) -> int:
-    import tomllib
-    from importlib import resources
-
-    from ..studies.montecarlo import packaged_studies
+    from ..config.studyfile import packaged_studies, read_document
 
     print("experiments (adaptfuzz run NAME):")
     for name in packaged_experiments():
@@ -44,7 +41,7 @@ def cmd_list(args) -> int:
         print(f"  {name:<20} {exp.config.get('description', '')}")
     print("studies (adaptfuzz montecarlo NAME, adaptfuzz tune NAME):")
     for name in packaged_studies():
-        cfg = tomllib.loads(resources.files("adaptfuzz").joinpath("experiments", "studies", f"{name}.toml").read_text())
+        cfg = read_document(name)[0]
         kind = "tune" if "tune" in cfg else "montecarlo"
         about = cfg.get("description") or cfg.get(kind, {}).get("description", "")
         print(f"  {name:<20} [{kind}] {about}".rstrip())
