@@ -67,9 +67,11 @@ def cmd_compare(args) -> int:
     rows, results = compare(exp, controllers, scenarios)
     files = write_table(rows, out)
     if not args.no_figures:
-from ..config import ConfigError
-from .common import add_out, add_set, experiment_of, name_of, output_folder, source_of
-from ..studies.compare import SCENARIOS, compare, inapplicable, write_table
+        from ..reports import compare_figures
+
+        files += compare_figures(results, out)
+    print(terminal_table(rows, exp))
+    print(f"wrote {len(files)} files to {out}/ (every metric of every run: {out / 'metrics.md'})")
     return 0
 
 
