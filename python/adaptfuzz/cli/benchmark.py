@@ -9,6 +9,8 @@ import sys
 import time
 from pathlib import Path
 
+from .common import add_out, output_folder
+
 __all__ = ["add_parser"]
 
 
@@ -25,7 +27,10 @@ def cmd_benchmark(args) -> int:
     if args.runs is not None and args.runs < 1:
         raise ConfigError("--runs", f"must be > 0, got {args.runs}")
     suite = benchmark.load(args.suite, runs=args.runs)
-    out = Path(args.out) if args.out else Path("runs") / f"benchmark-{suite.name}"
+    packaged = args.suite in benchmark.packaged_suites()
+    name = args.suite if packaged else Path(args.suite).stem
+    source = f"packaged:{args.suite}" if packaged else str(Path(args.suite).resolve())
+    out = output_folder(args, f"{name}-benchmark", "benchmark", source)
     t0 = time.perf_counter()
 
     def report(i, row):
@@ -51,7 +56,7 @@ def add_parser(sub) -> None:
                                    "states and noise seeds, resumable; writes DIR/table.csv and the figures.")
     p.add_argument("suite", nargs="?", metavar="SUITE", help="a packaged suite (see --list) or a TOML file")
     p.add_argument("--list", action="store_true", help="name the packaged suites and exit")
-    p.add_argument("--out", metavar="DIR", help="output folder (default runs/benchmark-<suite>)")
+    add_out(p, "runs/NAME-benchmark")
     p.add_argument("--runs", type=int, metavar="N", help="Monte Carlo runs per cell (default the suite's)")
     p.add_argument("--no-figures", action="store_true", help="write the table only")
     p.add_argument("--quiet", action="store_true", help="no line per cell")
