@@ -1,47 +1,37 @@
-//! Evaluation of a compiled [`Engine`]: fuzzify the inputs, activate the rule blocks,
-//! aggregate and defuzzify, in a preallocated [`Workspace`] (no allocation, no string lookup).
+//! Evaluation of a compiled [`Engine`]: fuzzify the inputs, activate the rule blocks
+//! (`activate`), aggregate and defuzzify (`aggregate`), in a preallocated [`Workspace`] (no
+//! allocation, no string lookup).
 
-use super::spec::Activation;
-use super::{Engine, ZMode};
-use crate::fuzzy::defuzzifier::{self, Defuzzifier, Maximum};
-use crate::fuzzy::hedge::Hedge;
-use crate::fuzzy::rule::{Op, VarRef};
-use crate::fuzzy::{SNorm, TNorm};
+use super::activate::Act;
+use super::block::ROWS;
+use super::Engine;
+use crate::fuzzy::defuzzifier::Defuzzifier;
 use crate::Error;
 #[cfg(not(feature = "std"))]
 #[allow(unused_imports)]
 use num_traits::Float;
 use alloc::{format, vec, vec::Vec};
 
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Act {
-    pub(super) out: usize,
-    pub(super) term: usize,
-    pub(super) degree: f64,
-    /// The block that fired it (whose implication shapes its set).
-    pub(super) block: usize,
-}
-
 /// Scratch space of one evaluation thread, and the state lock-previous needs.
 #[derive(Clone, Debug)]
 pub struct Workspace {
-    values: Vec<f64>,
-    mu: Vec<f64>,
+    pub(super) values: Vec<f64>,
+    pub(super) mu: Vec<f64>,
     pub(super) acc: Vec<f64>,
     pub(super) hits: Vec<u32>,
-    count: Vec<u32>,
+    pub(super) count: Vec<u32>,
     pub(super) acts: Vec<Act>,
-    stack: Vec<f64>,
-    degrees: Vec<f64>,
-    picked: Vec<bool>,
-    prev: Vec<f64>,
+    pub(super) stack: Vec<f64>,
+    pub(super) degrees: Vec<f64>,
+    pub(super) picked: Vec<bool>,
+    pub(super) prev: Vec<f64>,
     /// The aggregated set of a tabulated output at its sample abscissae.
-    agg: Vec<f64>,
+    pub(super) agg: Vec<f64>,
     /// Per rule, the degree it fired with in the last detailed evaluation (0: did not fire).
-    fired: Vec<f64>,
+    pub(super) fired: Vec<f64>,
     /// Scratch of exact defuzzification: knots, lines, pieces (grown on first use, then
     /// reused).
-    exact: (Vec<f64>, Vec<(f64, f64)>, Vec<crate::fuzzy::exact::Piece>),
+    pub(super) exact: (Vec<f64>, Vec<(f64, f64)>, Vec<crate::fuzzy::exact::Piece>),
 }
 
 /// How one evaluation came about, written by [`Engine::evaluate_detail`] into buffers the
@@ -102,29 +92,6 @@ impl Workspace {
     }
 }
 
-/// agg_i = s(agg_i, imp(d, row_i)) for every sample i (imp None: row_i itself), with the usual
-/// pairs of norms as loops of their own (the norms chosen once, not per sample). Every value is
-/// a number here (the table is finite, a fired degree is a number and the sums start at 0), so
-/// min and max are plain comparisons (what `f64::min`/`max` give on numbers, vectorised).
-#[inline]
-fn combine(agg: &mut [f64], row: &[f64], d: f64, imp: Option<&TNorm>, s: &SNorm) {
-    #[inline(always)]
-    fn max(a: f64, b: f64) -> f64 {
-        if a > b { a } else { b }
-    }
-    #[inline(always)]
-    fn min(a: f64, b: f64) -> f64 {
-        if a < b { a } else { b }
-    }
-    match (imp, s) {
-        (Some(TNorm::Minimum), SNorm::Maximum) => agg.iter_mut().zip(row).for_each(|(a, &y)| *a = max(*a, min(d, y))),
-        (Some(TNorm::AlgebraicProduct), SNorm::Maximum) => agg.iter_mut().zip(row).for_each(|(a, &y)| *a = max(*a, d * y)),
-        (None, SNorm::Maximum) => agg.iter_mut().zip(row).for_each(|(a, &y)| *a = max(*a, y)),
-        (Some(TNorm::Minimum), SNorm::UnboundedSum) => agg.iter_mut().zip(row).for_each(|(a, &y)| *a += min(d, y)),
-        (Some(TNorm::AlgebraicProduct), SNorm::UnboundedSum) => agg.iter_mut().zip(row).for_each(|(a, &y)| *a += d * y),
-        _ => agg.iter_mut().zip(row).for_each(|(a, &y)| *a = s.apply(*a, imp.map_or(y, |t| t.apply(d, y)))),
-    }
-}
 
 impl Engine {
     /// A workspace sized for this engine (allocate once, reuse for every evaluation).
@@ -147,97 +114,6 @@ impl Engine {
         }
     }
 
-    #[inline]
-    fn antecedent(&self, r: usize, conj: Option<&TNorm>, disj: Option<&SNorm>, ws: &mut Workspace) -> f64 {
-        if let Some(slots) = &self.conj[r] {
-            let mut v = ws.mu[slots[0]];
-            let mut nan = v.is_nan();
-            if slots.len() > 1 {
-                let t = conj.unwrap_or(&TNorm::Minimum); // checked at construction
-                for &s in &slots[1..] {
-                    let m = ws.mu[s];
-                    nan |= m.is_nan();
-                    v = t.apply(v, m);
-                }
-            }
-            return if nan { f64::NAN } else { self.rules[r].weight * v };
-        }
-        self.antecedent_program(r, conj, disj, ws)
-    }
-
-    fn antecedent_program(&self, r: usize, conj: Option<&TNorm>, disj: Option<&SNorm>, ws: &mut Workspace) -> f64 {
-        let rule = &self.rules[r];
-        let slots = &self.slots[r];
-        let mut sp = 0usize;
-        for op in &rule.antecedent {
-            match *op {
-                Op::Prop(p) => {
-                    let prop = &rule.propositions[p as usize];
-                    let s = slots[p as usize];
-                    let mut v = match prop.var {
-                        VarRef::Input(i) if !self.inputs[i].enabled => 0.0,
-                        VarRef::Output(o) if !self.outputs[o].enabled => 0.0,
-                        _ if s == usize::MAX => f64::NAN, // `any`: hedges give 1
-                        VarRef::Input(_) => ws.mu[s],
-                        VarRef::Output(_) => ws.acc[s],
-                    };
-                    for h in prop.hedges.iter().rev() {
-                        v = h.apply(v);
-                    }
-                    ws.stack[sp] = v;
-                    sp += 1;
-                }
-                Op::Not => {
-                    let v = ws.stack[sp - 1];
-                    ws.stack[sp - 1] = Hedge::Not.apply(v);
-                }
-                Op::And | Op::Or => {
-                    let (a, b) = (ws.stack[sp - 2], ws.stack[sp - 1]);
-                    sp -= 1;
-                    ws.stack[sp - 1] = if a.is_nan() || b.is_nan() {
-                        f64::NAN
-                    } else if *op == Op::And {
-                        conj.map_or(f64::NAN, |t| t.apply(a, b))
-                    } else {
-                        disj.map_or(f64::NAN, |s| s.apply(a, b))
-                    };
-                }
-            }
-        }
-        rule.weight * ws.stack[0]
-    }
-
-    /// Fire rule `r` with `degree` into its consequents; `DETAIL` records the degree per rule.
-    #[inline]
-    fn fire<const DETAIL: bool>(&self, r: usize, degree: f64, block: usize, ws: &mut Workspace) {
-        if !(degree > 0.0 && degree >= self.spec.firing_threshold) {
-            return;
-        }
-        if DETAIL {
-            ws.fired[r] = degree;
-        }
-        for c in &self.rules[r].consequents {
-            let out = &self.outputs[c.output];
-            if !out.enabled {
-                continue;
-            }
-            let mut d = degree;
-            for h in c.hedges.iter().rev() {
-                d = h.apply(d);
-            }
-            let slot = out.acc + c.term;
-            ws.acc[slot] = match &out.aggregation {
-                Some(s) if ws.hits[slot] > 0 => s.apply(ws.acc[slot], d),
-                Some(_) => d,
-                None => ws.acc[slot] + d,
-            };
-            ws.hits[slot] += 1;
-            ws.count[c.output] += 1;
-            if self.needs_acts {
-                ws.acts.push(Act { out: c.output, term: c.term, degree: d, block });
-            }
-        }
-    }
 
     fn set_inputs(&self, x: &[f64], ws: &mut Workspace) {
         for (i, v) in self.inputs.iter().enumerate() {
@@ -255,244 +131,6 @@ impl Engine {
         }
     }
 
-    fn activate_blocks<const DETAIL: bool>(&self, ws: &mut Workspace) {
-        if DETAIL {
-            ws.fired.iter_mut().for_each(|v| *v = 0.0);
-        }
-        ws.acc.iter_mut().for_each(|v| *v = 0.0);
-        ws.hits.iter_mut().for_each(|v| *v = 0);
-        ws.count.iter_mut().for_each(|v| *v = 0);
-        ws.acts.clear();
-        for &bi in &self.order {
-            let b = &self.blocks[bi];
-            if !b.enabled {
-                continue;
-            }
-            match b.activation {
-                Activation::General => {
-                    for &r in &b.rules {
-                        let d = self.antecedent(r, b.conjunction.as_ref(), b.disjunction.as_ref(), ws);
-                        ws.degrees[r] = d;
-                        self.fire::<DETAIL>(r, d, bi, ws);
-                    }
-                }
-                act => {
-                    for &r in &b.rules {
-                        ws.degrees[r] = self.antecedent(r, b.conjunction.as_ref(), b.disjunction.as_ref(), ws);
-                        ws.picked[r] = false;
-                    }
-                    let positive = |d: f64| d > 0.0;
-                    match act {
-                        Activation::Proportional => {
-                            let sum: f64 = b.rules.iter().map(|&r| ws.degrees[r]).filter(|d| positive(*d)).sum();
-                            for &r in &b.rules {
-                                let d = ws.degrees[r];
-                                if positive(d) {
-                                    self.fire::<DETAIL>(r, d / sum, bi, ws);
-                                }
-                            }
-                        }
-                        Activation::First { n, threshold } | Activation::Last { n, threshold } => {
-                            let mut fired = 0;
-                            let first = matches!(act, Activation::First { .. });
-                            for k in 0..b.rules.len() {
-                                let r = if first { b.rules[k] } else { b.rules[b.rules.len() - 1 - k] };
-                                let d = ws.degrees[r];
-                                if fired < n && positive(d) && d >= threshold {
-                                    self.fire::<DETAIL>(r, d, bi, ws);
-                                    fired += 1;
-                                }
-                            }
-                        }
-                        Activation::Highest(n) | Activation::Lowest(n) => {
-                            let hi = matches!(act, Activation::Highest(_));
-                            for _ in 0..n {
-                                let mut best: Option<usize> = None;
-                                for &r in &b.rules {
-                                    let d = ws.degrees[r];
-                                    if ws.picked[r] || !positive(d) {
-                                        continue;
-                                    }
-                                    if best.is_none_or(|q| if hi { d > ws.degrees[q] } else { d < ws.degrees[q] }) {
-                                        best = Some(r);
-                                    }
-                                }
-                                let Some(r) = best else { break };
-                                ws.picked[r] = true;
-                                self.fire::<DETAIL>(r, ws.degrees[r], bi, ws);
-                            }
-                        }
-                        Activation::Threshold(c, v) => {
-                            for &r in &b.rules {
-                                let d = ws.degrees[r];
-                                if c.holds(d, v) {
-                                    self.fire::<DETAIL>(r, d, bi, ws);
-                                }
-                            }
-                        }
-                        Activation::General => unreachable!(),
-                    }
-                }
-            }
-        }
-    }
-
-    /// The membership of output `o`'s aggregated set at x, evaluating its terms (the path of
-    /// outputs without a table, and of Bisector).
-    pub(super) fn aggregated_at<'a>(&'a self, o: usize, ws: &'a Workspace) -> impl Fn(f64) -> f64 + 'a {
-        let out = &self.outputs[o];
-        move |x: f64| {
-            let vars = &ws.values;
-            let mut m = 0.0f64;
-            if matches!(out.defuzzifier, Some(Defuzzifier::CenterOfSums(_))) {
-                for a in ws.acts.iter().filter(|a| a.out == o) {
-                    let y = out.terms[a.term].membership(x, vars);
-                    m += self.blocks[a.block].implication.as_ref().map_or(y, |t| t.apply(a.degree, y));
-                }
-                return m;
-            }
-            if let Some(imp) = &out.grouped {
-                for (t, term) in out.terms.iter().enumerate() {
-                    if ws.hits[out.acc + t] > 0 {
-                        let y = term.membership(x, vars);
-                        m = m.max(imp.as_ref().map_or(y, |i| i.apply(ws.acc[out.acc + t], y)));
-                    }
-                }
-                return m;
-            }
-            let s = out.aggregation.as_ref().unwrap_or(&SNorm::Maximum);
-            for a in ws.acts.iter().filter(|a| a.out == o) {
-                let y = out.terms[a.term].membership(x, vars);
-                m = s.apply(m, self.blocks[a.block].implication.as_ref().map_or(y, |t| t.apply(a.degree, y)));
-            }
-            m
-        }
-    }
-
-    /// The aggregated set of tabulated output `o` at its abscissae, into `agg`: the same
-    /// operations in the same order as [`aggregated_at`](Self::aggregated_at) per sample, with
-    /// the terms read from the table and the norms chosen once per activated term. With
-    /// Minimum or product implication (or none) and Maximum or sum aggregation, a term adds
-    /// nothing where its membership is 0, so only its support is combined; the samples
-    /// [start, end) returned (aligned to 4 from `start`, as [`centroid_samples`] sums) hold
-    /// the set, which is 0 outside them. `agg` is written on [start, end) only.
-    ///
-    /// [`centroid_samples`]: defuzzifier::centroid_samples
-    fn aggregate_table(&self, o: usize, ws: &Workspace, agg: &mut [f64]) -> (usize, usize) {
-        let out = &self.outputs[o];
-        let n = out.grid.len();
-        let sparse = |imp: Option<&TNorm>, s: &SNorm| matches!(imp, None | Some(TNorm::Minimum) | Some(TNorm::AlgebraicProduct)) && matches!(s, SNorm::Maximum | SNorm::UnboundedSum);
-        let sum = matches!(out.defuzzifier, Some(Defuzzifier::CenterOfSums(_)));
-        let s = if sum { &SNorm::UnboundedSum } else { out.aggregation.as_ref().unwrap_or(&SNorm::Maximum) };
-        // the contributions in order: (term, degree, implication)
-        let grouped = out.grouped.as_ref().filter(|_| !sum);
-        let contributions = |f: &mut dyn FnMut(usize, f64, Option<&TNorm>)| {
-            if let Some(imp) = grouped {
-                for t in 0..out.terms.len() {
-                    if ws.hits[out.acc + t] > 0 {
-                        f(t, ws.acc[out.acc + t], imp.as_ref());
-                    }
-                }
-            } else {
-                for a in ws.acts.iter().filter(|a| a.out == o) {
-                    f(a.term, a.degree, self.blocks[a.block].implication.as_ref());
-                }
-            }
-        };
-        let (mut lo, mut hi) = (n, 0usize);
-        contributions(&mut |t, _, imp| {
-            let (a, b) = if sparse(imp, s) { out.support[t] } else { (0, n) };
-            if a < b {
-                lo = lo.min(a);
-                hi = hi.max(b);
-            }
-        });
-        if lo >= hi {
-            return (0, 0);
-        }
-        let (lo, hi) = (lo / 4 * 4, (hi.div_ceil(4) * 4).min(n));
-        agg[lo..hi].iter_mut().for_each(|v| *v = 0.0);
-        contributions(&mut |t, d, imp| {
-            let (a, b) = if sparse(imp, s) { out.support[t] } else { (0, n) };
-            combine(&mut agg[a..b], &out.table[t * n + a..t * n + b], d, imp, s);
-        });
-        (lo, hi)
-    }
-
-    fn defuzzify(&self, o: usize, ws: &mut Workspace) -> f64 {
-        let out = &self.outputs[o];
-        let Some(d) = out.defuzzifier else { return f64::NAN };
-        let (lo, hi) = (out.lo, out.hi);
-        if !out.table.is_empty() {
-            let mut agg = core::mem::take(&mut ws.agg);
-            let (a, b) = self.aggregate_table(o, ws, &mut agg);
-            let at = |i: usize, _: f64| if (a..b).contains(&i) { agg[i] } else { 0.0 };
-            let y = match d {
-                Defuzzifier::Centroid(_) | Defuzzifier::CenterOfSums(_) => defuzzifier::centroid_samples(&out.grid[a..b], &agg[a..b]),
-                Defuzzifier::MeanOfMaximum(r) => defuzzifier::maximum_at(at, lo, hi, r, Maximum::Mean),
-                Defuzzifier::SmallestOfMaximum(r) => defuzzifier::maximum_at(at, lo, hi, r, Maximum::Smallest),
-                Defuzzifier::LargestOfMaximum(r) => defuzzifier::maximum_at(at, lo, hi, r, Maximum::Largest),
-                Defuzzifier::Discrete(m, n) => defuzzifier::discrete_at(at, lo, hi, n, m),
-                _ => unreachable!("only sampling defuzzifiers have a table"),
-            };
-            ws.agg = agg;
-            return y;
-        }
-        // centre of sets needs no set: its exact centres are computed once
-        if d.is_exact() && !matches!(d, Defuzzifier::CenterOfSets(_)) {
-            return self.defuzzify_exact(o, d, ws);
-        }
-        let vars = &ws.values;
-        let mu = self.aggregated_at(o, ws);
-        match d {
-            Defuzzifier::Centroid(r) | Defuzzifier::CenterOfSums(r) => defuzzifier::centroid(mu, lo, hi, r),
-            Defuzzifier::Bisector(r) => defuzzifier::bisector(mu, lo, hi, r),
-            Defuzzifier::MeanOfMaximum(r) => defuzzifier::maximum(mu, lo, hi, r, Maximum::Mean),
-            Defuzzifier::SmallestOfMaximum(r) => defuzzifier::maximum(mu, lo, hi, r, Maximum::Smallest),
-            Defuzzifier::LargestOfMaximum(r) => defuzzifier::maximum(mu, lo, hi, r, Maximum::Largest),
-            Defuzzifier::Discrete(m, n) => defuzzifier::discrete(mu, lo, hi, n, m),
-            Defuzzifier::WeightedAverage(_) | Defuzzifier::WeightedSum(_) => {
-                let (mut sum, mut wsum) = (0.0, 0.0);
-                for t in 0..out.terms.len() {
-                    if let Some((w, z)) = self.weighted_term(o, t, ws, vars) {
-                        sum += w * z;
-                        wsum += w;
-                    }
-                }
-                if matches!(d, Defuzzifier::WeightedAverage(_)) { sum / wsum } else { sum }
-            }
-            Defuzzifier::CenterOfSets(_) => {
-                let (mut sum, mut wsum) = (0.0, 0.0);
-                for t in 0..out.terms.len() {
-                    if let Some((w, z)) = self.weighted_term(o, t, ws, vars) {
-                        sum += w * z;
-                        wsum += w;
-                    }
-                }
-                sum / wsum
-            }
-        }
-    }
-
-    /// Of an activated term `t` of a weighted output (or of centre of sets) `o`: its degree w
-    /// and value z (Takagi-Sugeno: the term's value; Tsukamoto: where it reaches w; centre of
-    /// sets: its centroid). None when no rule activated it.
-    #[inline(always)]
-    fn weighted_term(&self, o: usize, t: usize, ws: &Workspace, vars: &[f64]) -> Option<(f64, f64)> {
-        let out = &self.outputs[o];
-        if ws.hits[out.acc + t] == 0 {
-            return None;
-        }
-        let w = ws.acc[out.acc + t];
-        let z = match out.defuzzifier {
-            Some(Defuzzifier::CenterOfSets(_)) => out.centers[t],
-            _ => match out.z[t] {
-                ZMode::Crisp => out.terms[t].membership(w, vars),
-                ZMode::Tsukamoto => out.terms[t].tsukamoto(w),
-            },
-        };
-        Some((w, z))
-    }
 
     /// Evaluate at inputs `x` (length n_inputs) into `out` (length n_outputs).
     pub fn evaluate(&self, x: &[f64], out: &mut [f64], ws: &mut Workspace) -> crate::Result<()> {
@@ -607,6 +245,19 @@ impl Engine {
             return Err(Error::new("x", format!("expected {} x {} inputs and {} x {} outputs, got {} and {}", n, self.inputs.len(), n, no, x.len(), out.len())));
         }
         if no == 0 {
+            return Ok(());
+        }
+        if self.blockable() {
+            let (rows_x, rows_o) = (ROWS * ni, ROWS * no);
+            #[cfg(feature = "std")]
+            if n >= 2 * ROWS {
+                use rayon::prelude::*;
+                // 16 blocks a task: few enough tasks to spread over the threads, each long
+                // enough to make its scratch worth allocating
+                out.par_chunks_mut(16 * rows_o).zip(x.par_chunks(16 * rows_x)).for_each_init(|| self.block_scratch(), |bs, (o, xi)| self.evaluate_blocks(xi, o, bs));
+                return Ok(());
+            }
+            self.evaluate_blocks(x, out, &mut self.block_scratch());
             return Ok(());
         }
         #[cfg(feature = "std")]

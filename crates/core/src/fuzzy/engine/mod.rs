@@ -24,6 +24,9 @@
 //! turns a spec into an [`Engine`] (named steps, each with its checks), `evaluate` runs it on a
 //! [`Workspace`].
 
+mod activate;
+mod aggregate;
+mod block;
 mod compile;
 mod evaluate;
 mod exact;
