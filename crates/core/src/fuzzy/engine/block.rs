@@ -135,16 +135,24 @@ impl Engine {
                     let slot = (o.acc + c.term) * ROWS;
                     let (acc, hits) = (&mut bs.acc[slot..slot + m], &mut bs.hits[slot..slot + m]);
                     let count = &mut bs.count[c.output * ROWS..c.output * ROWS + m];
+                    let Some(agg) = &o.aggregation else {
+                        // no aggregation: the sum, without branches (a row that does not fire
+                        // keeps its accumulator)
+                        for k in 0..m {
+                            let d = deg[k];
+                            let fires = d > 0.0 && d >= th;
+                            acc[k] = if fires { acc[k] + d } else { acc[k] };
+                            hits[k] += fires as u32;
+                            count[k] += fires as u32;
+                        }
+                        continue;
+                    };
                     for k in 0..m {
                         let d = deg[k];
                         if !(d > 0.0 && d >= th) {
                             continue;
                         }
-                        acc[k] = match &o.aggregation {
-                            Some(s) if hits[k] > 0 => s.apply(acc[k], d),
-                            Some(_) => d,
-                            None => acc[k] + d,
-                        };
+                        acc[k] = if hits[k] > 0 { agg.apply(acc[k], d) } else { d };
                         hits[k] += 1;
                         count[k] += 1;
                     }
@@ -166,9 +174,10 @@ impl Engine {
                             continue;
                         }
                         let w = bs.acc[s];
-                        let z = match v.z[t] {
-                            ZMode::Crisp => term.membership(w, &bs.vals),
-                            ZMode::Tsukamoto => term.tsukamoto(w),
+                        let z = match (v.z[t], &term.shape) {
+                            (ZMode::Crisp, Shape::Constant(c)) => *c,
+                            (ZMode::Crisp, _) => term.membership(w, &bs.vals),
+                            (ZMode::Tsukamoto, _) => term.tsukamoto(w),
                         };
                         sum += w * z;
                         wsum += w;
