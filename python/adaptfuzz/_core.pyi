@@ -35,6 +35,9 @@ class ParameterError(AdaptfuzzError):
     field: str
     reason: str
     def __init__(self, message: str, field: str | None = None, reason: str | None = None) -> None: ...
+    def add_note(self, note: str) -> None:
+        """Add a note; the extension's note "while processing 'mp'" names the field of an error that had none."""
+        ...
 
 # ------------------------------------------------------------------ friction
 

@@ -52,8 +52,34 @@ class ConfigError(AdaptfuzzError):
 
 
 
-#: The note the extension adds to an error raised while converting an argument.
-_ARGUMENT_NOTE = re.compile(r"while processing '(\w+)'")
+
+def _add_note(self, note: str) -> None:
+    """Add a note; the extension's note on which argument a refused value was given for
+    ("while processing 'mp'") names the field of an error that had none.
+
+    The core's conversions refuse a value (a bool, a string, a negative count) before they know
+    the argument's name; the extension then adds that note, and the error becomes
+    ``"mp: must be a number, got a bool (bool True)"`` with ``field = "mp"`` (an item of a list
+    argument: ``field = "tracked[0]"``).
+
+    Parameters
+    ----------
+    note : str
+        The note; any other note is added as `BaseException.add_note` adds it.
+    """
+    m = _ARGUMENT_NOTE.fullmatch(note)
+    field = self.field or ""
+    if m and (not field or field.startswith("[")):
+        self.field = m.group(1) + field
+        self.args = (f"{self.field}: {self.reason}",)
+        return
+    BaseException.add_note(self, note)
+
+
+# ParameterError is the extension's class (the core raises it); naming the argument from the note is Python.
+ParameterError.add_note = _add_note
+
+
 class DesignError(AdaptfuzzError):
     """A design input that cannot give a stable error dynamics.
 
