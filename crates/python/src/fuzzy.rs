@@ -86,7 +86,7 @@ pub struct PyGridFls {
 #[pymethods]
 impl PyGridFls {
     #[new]
-    #[pyo3(signature = (partitions, tnorm = "product".to_string()))]
+    #[pyo3(signature = (partitions, tnorm = "product".to_string()), text_signature = "(partitions, tnorm='product')")]
     fn new(#[pyo3(from_py_with = list_of)] partitions: Vec<PyTriangularPartition>, #[pyo3(from_py_with = text)] tnorm: String) -> PyResult<Self> {
         let t = TNorm::parse(&tnorm).map_err(err)?;
         Ok(Self { inner: GridFls::new(partitions.into_iter().map(|p| p.inner).collect(), t).map_err(err)? })

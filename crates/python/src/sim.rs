@@ -95,7 +95,8 @@ pub struct PySettings {
 #[pymethods]
 impl PySettings {
     #[new]
-    #[pyo3(signature = (*, ts, t_end, tracked, substeps = 1, bounds = None, mode = "sampled".to_string(), theta_every = 1, wrap = None, log_every = 1))]
+    #[pyo3(signature = (*, ts, t_end, tracked, substeps = 1, bounds = None, mode = "sampled".to_string(), theta_every = 1, wrap = None, log_every = 1),
+           text_signature = "(*, ts, t_end, tracked, substeps=1, bounds=None, mode='sampled', theta_every=1, wrap=None, log_every=1)")]
     #[allow(clippy::too_many_arguments)]
     fn new(#[pyo3(from_py_with = real)] ts: f64, #[pyo3(from_py_with = real)] t_end: f64, #[pyo3(from_py_with = counts)] tracked: Vec<usize>, #[pyo3(from_py_with = count)] substeps: usize, #[pyo3(from_py_with = opt_pairs)] bounds: Option<Vec<(usize, f64)>>, #[pyo3(from_py_with = text)] mode: String, #[pyo3(from_py_with = count)] theta_every: usize, #[pyo3(from_py_with = opt_counts)] wrap: Option<Vec<usize>>, #[pyo3(from_py_with = count)] log_every: usize) -> PyResult<Self> {
         let mut s = Settings::new(ts, substeps, t_end, tracked).map_err(err)?;
