@@ -27,7 +27,7 @@ With --engines, every .fll engine of ADAPTFUZZ_CONFORMANCE and of tests/data/pyf
 load, adaptfuzz's evaluate(X) on one thread against pyfuzzylite 8's vectorised process() in this
 interpreter (the `bench` extra), interleaved round after round, medians per row and their ratio; and
 exact defuzzification (resolution "exact") against the files' sampled one on the engines it applies to:
-    ADAPTFUZZ_CONFORMANCE=/work/shared/conformance python3 benchmarks/bench_fuzzy.py --engines
+    ADAPTFUZZ_CONFORMANCE=../shared/conformance python3 benchmarks/bench_fuzzy.py --engines
 """
 
 from __future__ import annotations
@@ -441,7 +441,7 @@ def engines_section(args) -> str:
              f"(a shared machine: absolute figures are inflated, the ratios compare like with like in one run). "
              f"Date: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}. pyfuzzylite {fl.__version__}, numpy {np.__version__}. "
              f"Medians of {args.fll_rounds} interleaved rounds; RAYON_NUM_THREADS=1.", "",
-             "Reproduce: `ADAPTFUZZ_CONFORMANCE=/work/shared/conformance python3 benchmarks/bench_fuzzy.py --engines`", "",
+             "Reproduce: `ADAPTFUZZ_CONFORMANCE=../shared/conformance python3 benchmarks/bench_fuzzy.py --engines`", "",
              "| engine | adaptfuzz ns/row | pyfuzzylite ns/row | pyfuzzylite / adaptfuzz | rows |", "|---|---|---|---|---|", *table, "",
              "### Exact defuzzification against the file's sampled one", "",
              "The same engine with each integral defuzzifier's resolution replaced by `exact` (where its outputs are piecewise linear).", "",
