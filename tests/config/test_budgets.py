@@ -80,7 +80,7 @@ FINDINGS = [
     ({"controller.fuzzy.breakpoints": [[-1, 0, 1], [-1, 0, 1]]}, "controller.fuzzy.breakpoints: conflicts with sets and spans"),
     ({"simulation.substeps": 1.5}, "simulation.substeps: must be an integer, got 1.5"),
     ({"simulation.log_every": 0}, "simulation.log_every: must be >= 1, got 0"),
-    ({"actuator.delay": -1}, "actuator.delay: must be >= 0, got -1"),
+    ({"actuator.delay": -1}, "actuator.delay: must be a non-negative integer below 2^64, got -1"),
     ({"controller.design.poles": [5.0, -5.0]}, "controller.design.poles: must all have negative real parts for A to be "
                                                "Hurwitz, got [5.0, -5.0]"),
     ({"controller.design.poles": [-1e308, -5.0]}, "controller.design.poles: are too large: the gains overflow"),

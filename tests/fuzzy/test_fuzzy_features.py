@@ -113,7 +113,7 @@ def test_arc_tsukamoto_inverse():
     for ui, yi in zip(u, got):
         engine.input_variable("u").value = ui
         engine.process()
-        assert float(engine.output_variable("y").value) == pytest.approx(yi, rel=1e-12, nan_ok=True)
+        assert np.asarray(engine.output_variable("y").value, dtype=float).item() == pytest.approx(yi, rel=1e-12, nan_ok=True)
 
 
 @given(st.floats(0.0, 3.0), st.floats(0.05, 2.0), st.floats(0.0, 3.0), st.lists(st.floats(-10, 10), min_size=5, max_size=40))
@@ -238,7 +238,7 @@ def test_remainder_by_dialect_and_comparison_functions():
     for ui, yi in zip(u, py):
         engine.input_variable("u").value = ui
         engine.process()
-        assert float(engine.output_variable("y").value) == pytest.approx(yi, abs=1e-15)
+        assert np.asarray(engine.output_variable("y").value, dtype=float).item() == pytest.approx(yi, abs=1e-15)
 
 
 def triangle_system(defuzzifier: str, a=0.0, b=2.0, c=10.0):
