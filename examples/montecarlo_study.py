@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from adaptfuzz.metrics import units
+from adaptfuzz.reports import montecarlo_figures
 from adaptfuzz.studies import montecarlo
 
 study = montecarlo.load(Path(__file__).with_name("own_experiment.toml"), study="paper-montecarlo", runs=100)
@@ -20,5 +21,5 @@ q = s["quantiles"]["rms_e1_steady"]
 print(f"{s['ok']} of {s['runs']} runs held; steady RMS |e1| 5/50/95 %: {q['5%']:.2e} / {q['50%']:.2e} / {q['95%']:.2e} rad")
 _, rows = montecarlo.read_rows(db, runs=study.runs)
 plant = study.base.built.plant
-print(*montecarlo.write_figures(rows, out, title="own-experiment under paper-montecarlo", log_keys=study.log_keys,
-                                units=units([plant.state_units[i] for i in plant.tracked], plant.input_unit)), sep="\n")
+print(*montecarlo_figures(rows, out, title="own-experiment under paper-montecarlo", log_keys=study.log_keys,
+                          units=units([plant.state_units[i] for i in plant.tracked], plant.input_unit)), sep="\n")
