@@ -14,10 +14,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-import adaptfuzz.gym  # noqa: E402
+import adaptfuzz.interop.gym  # noqa: E402
 
 env = gym.make("InvertedPendulum-v5")
-policy = adaptfuzz.gym.policy(env)            # the preset of this id; ts = the environment's step time
+policy = adaptfuzz.interop.gym.policy(env)            # the preset of this id; ts = the environment's step time
 dt = env.unwrapped.dt
 runs = []
 for seed in range(3):
@@ -40,7 +40,7 @@ for seed, angle, fell in runs:
     ax.plot([k * dt for k in range(len(angle))], angle, lw=1.0, label=f"seed {seed}" + (" (fell)" if fell else ""))
 ax.set_xlabel("time [s]")
 ax.set_ylabel("pole angle [rad]")
-ax.set_title(f"InvertedPendulum-v5 under adaptfuzz.gym.policy, step {dt:g} s")
+ax.set_title(f"InvertedPendulum-v5 under adaptfuzz.interop.gym.policy, step {dt:g} s")
 ax.grid(alpha=0.3)
 ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
 fig.tight_layout()

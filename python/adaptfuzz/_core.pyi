@@ -36,7 +36,13 @@ class ParameterError(AdaptfuzzError):
     reason: str
     def __init__(self, message: str, field: str | None = None, reason: str | None = None) -> None: ...
     def add_note(self, note: str) -> None:
-        """Add a note; the extension's note "while processing 'mp'" names the field of an error that had none."""
+        """Add a note; the extension's note "while processing 'mp'" names the field of an error that had none.
+
+        Parameters
+        ----------
+        note : str
+            The note; any other note is added as `BaseException.add_note` adds it.
+        """
         ...
 
 # ------------------------------------------------------------------ friction

@@ -78,6 +78,7 @@ def drawn(tmp_path_factory):
 
 def _make_every_figure(tmp: Path) -> None:
     from adaptfuzz.plotting.experiment import write_run
+    from adaptfuzz.reports import theta_norms
     from adaptfuzz.studies.variants import write_variants
 
     for name, sets in (("paper", {}), ("theorem1", {"simulation.t_end": 20.0, "metrics.steady_from": 10.0}), ("swingup", {})):
@@ -86,7 +87,15 @@ def _make_every_figure(tmp: Path) -> None:
         write_run(adaptfuzz.simulate(exp), tmp / name)
     drift = adaptfuzz.Experiment.load("drift").with_overrides({"simulation.t_end": 20.0, "metrics.steady_from": 10.0})
     (tmp / "drift").mkdir()
-    write_variants(drift, tmp / "drift", figures=True)
+    write_variants(drift, tmp / "drift", figure=theta_norms)
+    from adaptfuzz.plotting.benchmark import write_figures as benchmark_figures
+
+    # a benchmark table's rows as `adaptfuzz.studies.benchmark.run` gives them (its columns the figures read)
+    rows = [{"controller": c, "plant": p, "scenario": sc, "pass_rate": rate, "rms_e1_steady": err, "u2_integral": effort}
+            for c, rate, err, effort in (("adaptive-fuzzy", 1.0, 8e-4, 120.0), ("mrac", 0.5, 3e-2, 40.0))
+            for p in ("pendulum", "van-der-pol") for sc in ("nominal", "sensor noise")]
+    (tmp / "benchmark").mkdir()
+    benchmark_figures(rows, tmp / "benchmark")
     fast = ["--set", "simulation.t_end=8"]
     assert main(["compare", "paper", "--controllers", "adaptive-fuzzy,pid,lqr", "--scenarios", "nominal,saturation", *fast]) == 0
     assert main(["study", "gamma", "--points", "5", "--min", "100", "--max", "10000", "--quiet", *fast]) == 0

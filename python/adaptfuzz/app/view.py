@@ -113,10 +113,10 @@ class AppView:
         title = html.escape(f"adaptfuzz · {exp.name}")
         desc = html.escape(str(exp.config.get("description", "")))
         self.header = Div(text=f"<h2 style='margin:4px 0'>{title}</h2><div style='color:#555'>{desc} "
-                               f"<span style='color:#999'>({html.escape(str(exp.source))})</span></div>", width=1200)
+                               f"<span style='color:#999'>({html.escape(str(exp.source))})</span></div>", width=1150)
         # a Div is laid out again on any change, so the verdict changes only with the verdict; the
         # run counter and timings live in a source that nothing draws (the browser test reads it)
-        self.verdict = Div(text="running…", name="verdict", width=1200, height=28)
+        self.verdict = Div(text="running…", name="verdict", width=1150, height=28)
         # requested and sent: the clock times (ms since the epoch) of the request and of the redraw
         # ready to send, for timing the path from the page to the server and back; current: the name
         # of the source of this run's curves
@@ -124,7 +124,7 @@ class AppView:
                                           "draw_ms": [0.0], "superseded": [0], "requested": [0.0], "sent": [0.0],
                                           "current": ["run-a"]},
                                          name="run_info")
-        self.status = Div(text="", name="status", width=1200, visible=False,
+        self.status = Div(text="", name="status", width=1150, visible=False,
                           styles={"color": "#b00020", "font-size": "13px"})
         self.panel = ControlsPanel(exp.config, self.units, self.input_unit, self._on_text, self._on_free)
 

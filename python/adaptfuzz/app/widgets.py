@@ -15,7 +15,7 @@ __all__ = ["set_data", "label", "css", "fmt", "input_name", "WIDTH", "HEIGHT", "
            "SET_LABELS_5"]
 
 SET_LABELS_5 = ("NL", "NS", "Z", "PS", "PL")
-WIDTH, HEIGHT = 380, 250   # three plots and the 390 px control tabs within 1,600 px
+WIDTH, HEIGHT = 374, 250   # three plots and the 390 px control tabs within 1,600 px
 CURRENT, PREVIOUS = "#1f5fbf", "#9a9a9a"
 BASELINE_COLORS = dict(zip(BASELINES, [Category10_10[i] for i in (1, 2, 3, 4, 6)]))
 

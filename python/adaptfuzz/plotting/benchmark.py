@@ -40,7 +40,7 @@ def write_figures(rows: list[dict], out: str | Path) -> list[Path]:
     im = ax.imshow(grid, vmin=0, vmax=1, cmap="RdYlGn", aspect="auto")
     ax.set_xticks(range(len(cols)), [f"{p}\n{s}" for p, s in cols], rotation=90, fontsize=7)
     ax.set_yticks(range(len(ctrls)), ctrls)
-    fig.colorbar(im, ax=ax, label="pass rate")
+    fig.colorbar(im, ax=ax, label="pass rate (dimensionless)")
     ax.set_title("Pass rate per cell")
     fig.tight_layout()
     heat = out / "pass_rate.png"
