@@ -119,7 +119,7 @@ impl Adaptation {
             Modification::None => Modification::None,
             Modification::BallProjection { radius } => {
                 check::positive("radius", radius)?;
-                let norm = norm2(theta0).sqrt();
+                let norm = <f64 as Real>::sqrt(norm2(theta0));
                 if norm > radius {
                     return Err(Error::new("theta0", format!("lies outside the projection ball: ||theta0|| = {norm} > radius = {radius}")));
                 }

@@ -30,7 +30,7 @@ pub fn check_spd(field: &str, p: &[f64], n: usize) -> crate::Result<()> {
         if d <= 0.0 {
             return Err(Error::new(field, "must be positive definite"));
         }
-        let d = d.sqrt();
+        let d = <f64 as Real>::sqrt(d);
         l[j * n + j] = d;
         for i in j + 1..n {
             let mut s = p[i * n + j];

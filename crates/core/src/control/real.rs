@@ -61,7 +61,7 @@ impl Real for f64 {
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
-        f64::sqrt(self)
+        <f64 as num_traits::Float>::sqrt(self)
     }
     #[inline(always)]
     fn copysign(self, sign: Self) -> Self {

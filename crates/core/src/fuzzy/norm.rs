@@ -222,7 +222,7 @@ impl TNorm {
     }
 
     /// From fuzzylite's class name (case-insensitive), a configuration name, or
-    /// "NormFunction <expression of a and b>".
+    /// `"NormFunction <expression of a and b>"`.
     pub fn from_name(name: &str) -> crate::Result<TNorm> {
         if let Some(text) = function_text(name) {
             return NormFunction::parse(text).map(TNorm::Function);
@@ -258,7 +258,7 @@ impl SNorm {
     }
 
     /// From fuzzylite's class name (case-insensitive), a configuration name, or
-    /// "NormFunction <expression of a and b>".
+    /// `"NormFunction <expression of a and b>"`.
     pub fn from_name(name: &str) -> crate::Result<SNorm> {
         if let Some(text) = function_text(name) {
             return NormFunction::parse(text).map(SNorm::Function);

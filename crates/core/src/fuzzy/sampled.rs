@@ -4,7 +4,7 @@
 //!
 //! scikit-fuzzy takes the set linear between consecutive samples, so its centroid and
 //! bisector are those of that piecewise-linear set, computed here with the pieces of
-//! [`exact`](super::exact); its maxima are over the samples themselves.
+//! [`super::exact`]; its maxima are over the samples themselves.
 
 use super::exact::{self, Piece};
 use crate::Error;

@@ -15,7 +15,7 @@ use num_traits::Float;
 ///
 /// with state x = [y, v, v'] (v the output of the unmodelled dynamics) and d a disturbance added
 /// to y'. With `unmodelled` false the second-order part is the identity (v = u) and the state is
-/// x = [y]: the nominal plant the adaptive design assumes. Defaults: Rohrs' a = 1, k = 2,
+/// x = \[y\]: the nominal plant the adaptive design assumes. Defaults: Rohrs' a = 1, k = 2,
 /// c1 = 30, w0^2 = 229 (poles -1 and -15 +- 2j, DC gain k / a = 2). The classic reference is
 /// r(t) = 0.3 + 1.85 sin(16.1 t) ([`reference`](Rohrs::reference)), whose frequency lies where
 /// the unmodelled dynamics' phase lag is large.
@@ -85,7 +85,7 @@ impl Plant for Rohrs {
         }
     }
 
-    /// x = [y, v, v'], or [y] for the nominal plant.
+    /// x = \[y, v, v'\], or \[y\] for the nominal plant.
     fn state_names(&self) -> Vec<String> {
         let all = strings(&["y", "unmodelled v", "unmodelled v rate"]);
         all[..self.dim()].to_vec()

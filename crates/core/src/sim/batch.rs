@@ -1,6 +1,6 @@
 //! Many independent closed-loop runs (sweeps, Monte Carlo), in parallel over runs with rayon;
 //! the runs that share a shape are stepped together in the lanes of an ensemble
-//! ([`simulate_jobs`](super::ensemble::simulate_jobs)), each bit-identical to the same run alone.
+//! ([`super::ensemble::simulate_jobs`]), each bit-identical to the same run alone.
 
 use super::ensemble::simulate_jobs;
 use super::{Actuator, Logs, Sensor, Settings, Signal, Status};
@@ -9,7 +9,7 @@ use crate::metrics::{self, Window};
 use crate::plant::Plant;
 use alloc::{boxed::Box, vec::Vec};
 
-/// One run of a batch: everything [`simulate`] takes, owned.
+/// One run of a batch: everything [`simulate`](crate::sim::simulate) takes, owned.
 pub struct Job {
     pub plant: Box<dyn Plant>,
     pub controller: Box<dyn Controller>,
@@ -22,7 +22,7 @@ pub struct Job {
 }
 
 /// Run every job, in parallel over jobs (with `lanes`, runs of one shape in the lanes of an
-/// ensemble); results in the order of `jobs`, each as [`simulate`] returns it, with or without
+/// ensemble); results in the order of `jobs`, each as [`simulate`](crate::sim::simulate) returns it, with or without
 /// `lanes`. Each job's controller is advanced in place (its final Theta-hat stays in it).
 pub fn simulate_batch(jobs: &mut [Job], lanes: bool) -> Vec<crate::Result<(Logs, Status)>> {
     simulate_jobs(jobs, lanes, &|_, logs, status| (logs, status))

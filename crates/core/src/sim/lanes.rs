@@ -88,7 +88,7 @@ impl<const L: usize> Real for Lanes<L> {
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
-        self.map(f64::sqrt)
+        self.map(<f64 as num_traits::Float>::sqrt)
     }
     #[inline(always)]
     fn copysign(self, sign: Self) -> Self {

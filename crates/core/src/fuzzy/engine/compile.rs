@@ -11,7 +11,7 @@ use crate::fuzzy::rule::{Names, Op, Rule, VarRef};
 use crate::fuzzy::term::Term;
 use crate::fuzzy::SNorm;
 use crate::Error;
-use alloc::{format, vec, vec::Vec};
+use alloc::{format, string::String, vec, vec::Vec};
 
 struct Resolver<'a> {
     inputs: &'a [InputSpec],

@@ -4,6 +4,10 @@
 //! Every function returns a value in [0, 1] for any x other than NaN (NaN in, NaN out) and
 //! accepts infinite breakpoints for open shoulders.
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)]
+use num_traits::Float;
+
 /// Triangle with feet `a`, `c` and peak `b` (a <= b <= c).
 #[inline]
 pub fn triangle(x: f64, a: f64, b: f64, c: f64) -> f64 {
