@@ -3,6 +3,8 @@
 //! each robust modification, sensor noise and quantisation, actuator saturation, rate limit and
 //! delay) with per-run parameters, initial states, Theta-hat(0), Gamma, seeds and lengths, some
 //! runs diverging, more runs than lanes.
+//! Batches and ensembles need the std feature (threads).
+#![cfg(feature = "std")]
 
 use adaptfuzz_core::control::{AdaptiveFuzzyController, Modification};
 use adaptfuzz_core::fuzzy::{GridFls, TNorm, TriangularPartition};
