@@ -29,6 +29,8 @@ fn system(rules: Vec<String>) -> EngineSpec {
         blocks: vec![RuleBlockSpec { name: String::new(), enabled: true, conjunction: None, disjunction: None, implication: None,
                                      activation: Activation::General, rules }],
         firing_threshold: 0.0,
+        remainder: Default::default(),
+        hedges: Vec::new(),
     }
 }
 
